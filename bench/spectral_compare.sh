@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# bfm-spectral vs pyFM's eigensolver (scipy eigsh shift-invert, sigma = -0.01) on TOSCA cat0
+# and its midpoint subdivisions, same matrices, same run. Usage:
+#   bash bench/spectral_compare.sh [LEVELS (default "0 1 2 3")] [K (default 100)]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(dirname "$here")"
+levels="${1:-0 1 2 3}"
+k="${2:-100}"
+mesh="${BFM_CAT0:-/work/shared/data/TOSCA_Isometric/vtx_5k/cat0.off}"
+out="$here/out/spectral"
+mkdir -p "$out"
+
+if [ ! -x "$here/.venv/bin/python" ]; then
+  python3 -m venv "$here/.venv"
+  "$here/.venv/bin/pip" install --quiet numpy scipy threadpoolctl
+fi
+py="$here/.venv/bin/python"
+
+cd "$root"
+# BFM_PROFILE=test (opt-level 2) reuses the test build when a release build is too costly.
+profile="${BFM_PROFILE:-release}"
+cargo build --profile "$profile" --quiet --example spectral_export
+cargo build --profile "$profile" --quiet -p bfm-spectral --example spectral_solve
+if [ "$profile" = release ]; then sub=release; else sub=debug; fi
+bin="${CARGO_TARGET_DIR:-$root/target}/$sub/examples"
+
+# The machine may set OPENBLAS_CORETYPE/OPENBLAS_L2_SIZE for old OpenBLAS builds; they slow
+# the wheel's current OpenBLAS, so they are unset for the scipy runs only.
+env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE "$py" -c \
+  'import numpy, scipy, threadpoolctl; print("numpy", numpy.__version__, "scipy", scipy.__version__, [(i["internal_api"], i.get("architecture"), i["num_threads"]) for i in threadpoolctl.threadpool_info()])'
+
+printf '%8s %10s %10s %7s %11s %11s %10s %10s\n' n bfm_s scipy_s ratio bfm_res scipy_res bfm_MiB scipy_MiB
+for level in $levels; do
+  dir="$out/level$level"
+  "$bin/spectral_export" "$mesh" "$level" "$dir" > "$dir.export.json"
+  "$bin/spectral_solve" "$dir" "$k" > "$dir.bfm.json"
+  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS="${SCIPY_THREADS:-1}" "$py" "$here/spectral_compare.py" "$dir" "$k" > "$dir.scipy.json"
+  "$py" - "$dir.bfm.json" "$dir.scipy.json" <<'PY'
+import json, sys
+b, s = (json.load(open(p)) for p in sys.argv[1:3])
+print(f"{b['n']:8d} {b['seconds']:10.3f} {s['seconds']:10.3f} {s['seconds']/b['seconds']:6.2f}x "
+      f"{b['residual']:11.2e} {s['residual']:11.2e} {b['peak_rss_mib']:10.1f} {s['peak_rss_mib']:10.1f}")
+PY
+done

@@ -1,0 +1,243 @@
+//! Balanced point-map recovery (BFM): a pair of point maps, each close to the functional
+//! map, penalized for not being mutual inverses. See docs/algorithm.md for the derivation.
+
+use ndarray::{Array2, ArrayView2, Axis};
+use ndarray_linalg::SVD;
+
+use crate::error::AssignError;
+use crate::recovery::{query_embedding, PointMapRecovery};
+use crate::search::{nearest_rows, Search};
+
+/// Balanced recovery. With `P: N → M`, `Q: M → N` (as point maps) and
+/// `a = Φ_N C`, `b = Φ_M C⁺`, it minimizes
+///
+/// `E(P, Q) = Σ_i ‖Φ_M[P(i)] − a_i‖² + Σ_j ‖Φ_N[Q(j)] − b_j‖²
+///          + β (Σ_i ‖Φ_N[Q(P(i))] − Φ_N[i]‖² + Σ_j ‖Φ_M[P(Q(j))] − Φ_M[j]‖²)`,
+///
+/// i.e. `‖PΦ_M − Φ_N C‖² + ‖QΦ_N − Φ_M C⁺‖² + β(‖PQΦ_N − Φ_N‖² + ‖QPΦ_M − Φ_M‖²)` with
+/// `P`, `Q` as pull-back matrices, by exact block-coordinate descent from the two plain
+/// nearest-neighbour maps: with `Q` fixed, `E` separates over the vertices `i` of N and
+/// each `P(i)` is an exact nearest neighbour in a stacked embedding (then the same for `Q`),
+/// until no point changes or `max_iterations` rounds. `E` never increases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Balanced {
+    /// Weight `β ≥ 0` of the inverse-consistency terms (`β = 0`: plain nearest neighbour).
+    pub beta: f64,
+    /// Bound on the alternating rounds (one round updates `P` then `Q`).
+    pub max_iterations: usize,
+    /// Singular values of `C` below `rcond · σ_max` are dropped from `C⁺`.
+    pub rcond: f64,
+    /// Search strategy of the nearest-neighbour steps.
+    pub search: Search,
+}
+
+impl Default for Balanced {
+    fn default() -> Self {
+        Self {
+            beta: 1.0,
+            max_iterations: 30,
+            rcond: 1e-10,
+            search: Search::Auto,
+        }
+    }
+}
+
+/// Result of [`Balanced::solve`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BalancedMaps {
+    /// `P: N → M` (one entry per vertex of N).
+    pub p: Vec<usize>,
+    /// `Q: M → N` (one entry per vertex of M).
+    pub q: Vec<usize>,
+    /// `E(P, Q)` after initialization and after every round.
+    pub energies: Vec<f64>,
+    /// Whether a round changed no point (rather than hitting the iteration bound).
+    pub converged: bool,
+}
+
+/// One side of the problem: the embedding of the shape being mapped to (`target`), the
+/// embedding of the source shape in its own basis (`own`), and the queries (`own` mapped
+/// through the functional map to the target's basis).
+struct Side<'a> {
+    target: ArrayView2<'a, f64>,
+    own: ArrayView2<'a, f64>,
+    queries: ArrayView2<'a, f64>,
+}
+
+impl Balanced {
+    /// Both maps, with the energy trace.
+    pub fn solve(
+        &self,
+        phi_m: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<BalancedMaps, AssignError> {
+        if !(self.beta.is_finite() && self.beta >= 0.0) {
+            return Err(AssignError::InvalidParameter(format!(
+                "beta = {}",
+                self.beta
+            )));
+        }
+        if !(self.rcond.is_finite() && self.rcond >= 0.0) {
+            return Err(AssignError::InvalidParameter(format!(
+                "rcond = {}",
+                self.rcond
+            )));
+        }
+        let a = query_embedding(phi_m, phi_n, c)?;
+        let b = phi_m.dot(&pseudo_inverse(c, self.rcond)?);
+        // P: N → M. Its side: targets Φ_M, own Φ_N, queries a.
+        let side_p = Side {
+            target: phi_m,
+            own: phi_n,
+            queries: a.view(),
+        };
+        let side_q = Side {
+            target: phi_n,
+            own: phi_m,
+            queries: b.view(),
+        };
+        let mut p = nearest_rows(phi_m, a.view(), self.search);
+        let mut q = nearest_rows(phi_n, b.view(), self.search);
+        let mut energies = vec![energy(&side_p, &side_q, &p, &q, self.beta)];
+        let mut converged = self.beta == 0.0;
+        for _ in 0..self.max_iterations {
+            if converged {
+                break;
+            }
+            let new_p = self.step(&side_p, &q);
+            let changed_p = new_p != p;
+            p = new_p;
+            let new_q = self.step(&side_q, &p);
+            let changed_q = new_q != q;
+            q = new_q;
+            energies.push(energy(&side_p, &side_q, &p, &q, self.beta));
+            converged = !changed_p && !changed_q;
+        }
+        Ok(BalancedMaps {
+            p,
+            q,
+            energies,
+            converged,
+        })
+    }
+
+    /// The exact update of the map of `side` (vertex `i` of the source → vertex `v` of the
+    /// target) with the reverse map `back` (target → source) fixed. For source vertex `i`
+    /// with preimage `R_i = back⁻¹(i)` (size `r_i`, target-embedding sum `s_i`):
+    /// `cost(v) = ‖T[v] − a_i‖² + β ‖O[back(v)] − O[i]‖² + β Σ_{j∈R_i} ‖T[v] − T[j]‖²
+    ///          = (1 + β r_i) ‖T[v] − (a_i + β s_i)/(1 + β r_i)‖² + β ‖O[back(v)] − O[i]‖² + const`,
+    /// a nearest-neighbour problem in the stacked embedding `[√(1+βr) T[v], √β O[back(v)]]`,
+    /// solved exactly for each distinct preimage size `r`.
+    fn step(&self, side: &Side<'_>, back: &[usize]) -> Vec<usize> {
+        let (n_source, k_t) = side.queries.dim();
+        let k_o = side.own.ncols();
+        let mut counts = vec![0usize; n_source];
+        let mut sums = Array2::<f64>::zeros((n_source, k_t));
+        for (j, &i) in back.iter().enumerate() {
+            counts[i] += 1;
+            sums.row_mut(i).scaled_add(1.0, &side.target.row(j));
+        }
+        let mut sizes = counts.clone();
+        sizes.sort_unstable();
+        sizes.dedup();
+        let sqrt_beta = self.beta.sqrt();
+        let back_own = side.own.select(Axis(0), back);
+        let mut result = vec![0usize; n_source];
+        for &r in &sizes {
+            let members: Vec<usize> = (0..n_source).filter(|&i| counts[i] == r).collect();
+            let w = 1.0 + self.beta * r as f64;
+            let sw = w.sqrt();
+            let mut targets = Array2::<f64>::zeros((side.target.nrows(), k_t + k_o));
+            targets
+                .slice_mut(ndarray::s![.., ..k_t])
+                .assign(&(&side.target * sw));
+            targets
+                .slice_mut(ndarray::s![.., k_t..])
+                .assign(&(&back_own * sqrt_beta));
+            let mut queries = Array2::<f64>::zeros((members.len(), k_t + k_o));
+            for (row, &i) in members.iter().enumerate() {
+                let mut dst = queries.row_mut(row);
+                for k in 0..k_t {
+                    dst[k] = sw * (side.queries[[i, k]] + self.beta * sums[[i, k]]) / w;
+                }
+                for k in 0..k_o {
+                    dst[k_t + k] = sqrt_beta * side.own[[i, k]];
+                }
+            }
+            let found = nearest_rows(targets.view(), queries.view(), self.search);
+            for (&i, v) in members.iter().zip(found) {
+                result[i] = v;
+            }
+        }
+        result
+    }
+}
+
+fn squared(a: ndarray::ArrayView1<'_, f64>, b: ndarray::ArrayView1<'_, f64>) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// `E(P, Q)` of [`Balanced`].
+fn energy(side_p: &Side<'_>, side_q: &Side<'_>, p: &[usize], q: &[usize], beta: f64) -> f64 {
+    let (phi_m, phi_n) = (side_p.target, side_q.target);
+    let fit_p: f64 = p
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| squared(phi_m.row(v), side_p.queries.row(i)))
+        .sum();
+    let fit_q: f64 = q
+        .iter()
+        .enumerate()
+        .map(|(j, &u)| squared(phi_n.row(u), side_q.queries.row(j)))
+        .sum();
+    let cycle_n: f64 = p
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| squared(phi_n.row(q[v]), phi_n.row(i)))
+        .sum();
+    let cycle_m: f64 = q
+        .iter()
+        .enumerate()
+        .map(|(j, &u)| squared(phi_m.row(p[u]), phi_m.row(j)))
+        .sum();
+    fit_p + fit_q + beta * (cycle_n + cycle_m)
+}
+
+/// Moore–Penrose pseudo-inverse by SVD, dropping singular values below `rcond · σ_max`.
+fn pseudo_inverse(c: ArrayView2<'_, f64>, rcond: f64) -> Result<Array2<f64>, AssignError> {
+    let (u, s, vt) = c
+        .to_owned()
+        .svd(true, true)
+        .map_err(|e| AssignError::InvalidParameter(format!("SVD of C failed: {e}")))?;
+    let (u, vt) = (u.expect("requested U"), vt.expect("requested Vᵀ"));
+    let cutoff = rcond * s.iter().fold(0.0f64, |m, &v| m.max(v));
+    let mut pinv = Array2::<f64>::zeros((c.ncols(), c.nrows()));
+    for (r, &sigma) in s.iter().enumerate() {
+        if sigma > cutoff && sigma > 0.0 {
+            let v = vt.row(r);
+            let ur = u.column(r);
+            for a in 0..c.ncols() {
+                for b in 0..c.nrows() {
+                    pinv[[a, b]] += v[a] * ur[b] / sigma;
+                }
+            }
+        }
+    }
+    Ok(pinv)
+}
+
+impl PointMapRecovery for Balanced {
+    fn name(&self) -> &'static str {
+        "balanced"
+    }
+
+    fn recover(
+        &self,
+        phi_m: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<Vec<usize>, AssignError> {
+        Ok(self.solve(phi_m, phi_n, c)?.p)
+    }
+}

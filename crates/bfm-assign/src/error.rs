@@ -1,0 +1,32 @@
+//! Errors of point-map recovery.
+
+use thiserror::Error;
+
+/// Everything that can go wrong when recovering a point map.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AssignError {
+    /// Array shapes do not fit together.
+    #[error("dimension mismatch: {0}")]
+    DimensionMismatch(String),
+    /// An input contains NaN or infinity.
+    #[error("non-finite value (NaN or infinity) in {0}")]
+    NonFinite(&'static str),
+    /// A shape has no vertex or the embedding has no dimension.
+    #[error("empty input: {0}")]
+    Empty(&'static str),
+    /// The dense cost matrix of the exact assignment would exceed the configured limit.
+    #[error("exact assignment needs a dense {rows}×{cols} cost matrix ({entries} entries), above the limit of {limit}; use NearestNeighbor or Balanced, or raise ExactAssignment::max_entries")]
+    TooLarge {
+        /// Rows of the cost matrix.
+        rows: usize,
+        /// Columns of the cost matrix.
+        cols: usize,
+        /// `rows · cols`.
+        entries: usize,
+        /// The configured limit.
+        limit: usize,
+    },
+    /// An invalid option value.
+    #[error("invalid parameter: {0}")]
+    InvalidParameter(String),
+}

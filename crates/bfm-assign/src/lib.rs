@@ -1,0 +1,52 @@
+//! # bfm-assign
+//!
+//! Point maps from functional maps. Every method implements [`PointMapRecovery`]: from the
+//! embeddings `Φ_M` (`n_M × k_M`), `Φ_N` (`n_N × k_N`) and a functional map `C`
+//! (`k_N × k_M`, coefficients on M → coefficients on N, see `bfm-fmap`) it returns
+//! `T: N → M` as one vertex of M per vertex of N, comparing the rows of `Φ_N C` with the
+//! rows of `Φ_M` (the pyFM convention).
+//!
+//! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
+//!   up to [`KD_TREE_MAX_DIM`] dimensions, a blocked parallel brute force above).
+//! - [`ExactAssignment`]: linear assignment (shortest augmenting paths, Jonker–Volgenant
+//!   family) on the dense squared-distance matrix: a bijection when `n_M = n_N`.
+//! - [`Balanced`]: the balanced functional-map recovery (BFM): a pair of maps `N → M`,
+//!   `M → N` fit to `C` and `C⁺` and pushed towards being mutual inverses, by exact
+//!   alternating nearest-neighbour steps.
+//!
+//! ```
+//! use bfm_assign::{many_to_one, Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
+//! use ndarray::Array2;
+//!
+//! // A 1D "embedding" of 6 points on M, and N = the same points, shuffled.
+//! let phi_m = Array2::from_shape_vec((6, 1), vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
+//! let order = [3usize, 0, 5, 1, 4, 2];
+//! let phi_n = Array2::from_shape_fn((6, 1), |(i, _)| phi_m[[order[i], 0]]);
+//! let c = Array2::eye(1);
+//! for method in [&NearestNeighbor::default() as &dyn PointMapRecovery,
+//!                &ExactAssignment::default(), &Balanced::default()] {
+//!     let t = method.recover(phi_m.view(), phi_n.view(), c.view())?;
+//!     assert_eq!(t, order);
+//!     assert_eq!(many_to_one(&t), 0);
+//! }
+//! # Ok::<(), bfm_assign::AssignError>(())
+//! ```
+
+mod balanced;
+mod error;
+mod exact;
+mod kdtree;
+mod lsap;
+mod nn;
+mod recovery;
+mod search;
+#[cfg(test)]
+mod tests;
+
+pub use balanced::{Balanced, BalancedMaps};
+pub use error::AssignError;
+pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
+pub use kdtree::KdTree;
+pub use nn::NearestNeighbor;
+pub use recovery::{many_to_one, PointMapRecovery};
+pub use search::{nearest_rows, Search, KD_TREE_MAX_DIM};

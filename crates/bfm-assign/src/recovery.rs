@@ -1,0 +1,68 @@
+//! The point-map recovery plug-in trait and the checks every method shares.
+
+use ndarray::{Array2, ArrayView2};
+
+use crate::error::AssignError;
+
+/// Recovers a point map `T: N → M` from the spectral embeddings of both shapes and a
+/// functional map.
+///
+/// Arguments: `phi_m` (`n_M × k_M`) and `phi_n` (`n_N × k_N`) are the basis functions used
+/// (typically the first columns of each eigenbasis), `c` (`k_N × k_M`) maps coefficients on
+/// M to coefficients on N. The result has one entry per vertex of N: `t[i]` is the vertex
+/// of M matched to vertex `i` of N.
+pub trait PointMapRecovery: Sync {
+    /// Short name (`nn`, `exact`, `balanced`).
+    fn name(&self) -> &'static str;
+
+    /// The point map `T: N → M`.
+    fn recover(
+        &self,
+        phi_m: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<Vec<usize>, AssignError>;
+}
+
+/// Checks shapes and finiteness; returns the query embedding `Φ_N C` (`n_N × k_M`), whose
+/// rows are compared with the rows of `Φ_M` (the pyFM convention).
+pub(crate) fn query_embedding(
+    phi_m: ArrayView2<'_, f64>,
+    phi_n: ArrayView2<'_, f64>,
+    c: ArrayView2<'_, f64>,
+) -> Result<Array2<f64>, AssignError> {
+    if phi_m.nrows() == 0 || phi_n.nrows() == 0 {
+        return Err(AssignError::Empty("a shape has no vertex"));
+    }
+    if phi_m.ncols() == 0 || phi_n.ncols() == 0 {
+        return Err(AssignError::Empty("an embedding has no basis function"));
+    }
+    if c.dim() != (phi_n.ncols(), phi_m.ncols()) {
+        return Err(AssignError::DimensionMismatch(format!(
+            "C is {}×{}, expected k_N × k_M = {}×{}",
+            c.nrows(),
+            c.ncols(),
+            phi_n.ncols(),
+            phi_m.ncols()
+        )));
+    }
+    for (a, what) in [
+        (phi_m, "basis of M"),
+        (phi_n, "basis of N"),
+        (c, "functional map"),
+    ] {
+        if a.iter().any(|v| !v.is_finite()) {
+            return Err(AssignError::NonFinite(what));
+        }
+    }
+    Ok(phi_n.dot(&c))
+}
+
+/// Number of entries of a point map that share their image with another entry:
+/// `len − |image|` (0 for an injective map).
+pub fn many_to_one(t: &[usize]) -> usize {
+    let mut image = t.to_vec();
+    image.sort_unstable();
+    image.dedup();
+    t.len() - image.len()
+}

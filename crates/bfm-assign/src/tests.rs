@@ -1,0 +1,201 @@
+//! Synthetic tests of the recovery methods on random embeddings.
+
+use ndarray::{Array2, ArrayView2};
+
+use crate::*;
+
+fn noise(seed: u64, shape: (usize, usize)) -> Array2<f64> {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    Array2::from_shape_simple_fn(shape, || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    })
+}
+
+fn permutation(n: usize, seed: u64) -> Vec<usize> {
+    let mut p: Vec<usize> = (0..n).collect();
+    let mut state = seed | 1;
+    for i in (1..n).rev() {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        p.swap(i, (state >> 33) as usize % (i + 1));
+    }
+    p
+}
+
+fn cost(phi_m: ArrayView2<'_, f64>, queries: ArrayView2<'_, f64>, t: &[usize]) -> f64 {
+    t.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            phi_m
+                .row(v)
+                .iter()
+                .zip(queries.row(i))
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+fn methods() -> Vec<Box<dyn PointMapRecovery>> {
+    vec![
+        Box::new(NearestNeighbor::default()),
+        Box::new(NearestNeighbor {
+            search: Search::BruteForce,
+        }),
+        Box::new(ExactAssignment::default()),
+        Box::new(Balanced::default()),
+    ]
+}
+
+#[test]
+fn identity_and_permutations_are_recovered() {
+    let phi = noise(1, (200, 8));
+    let c = Array2::eye(8);
+    let identity: Vec<usize> = (0..200).collect();
+    let perm = permutation(200, 5);
+    let shuffled = phi.select(ndarray::Axis(0), &perm);
+    for m in methods() {
+        assert_eq!(
+            m.recover(phi.view(), phi.view(), c.view()).unwrap(),
+            identity,
+            "{}",
+            m.name()
+        );
+        assert_eq!(
+            m.recover(phi.view(), shuffled.view(), c.view()).unwrap(),
+            perm,
+            "{}",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn exact_is_a_cheaper_bijection() {
+    // A noisy C: nearest neighbour is many-to-one, the assignment a bijection of no higher cost.
+    let (n, k) = (300, 6);
+    let phi_m = noise(2, (n, k));
+    let phi_n = noise(3, (n, k));
+    let c = Array2::eye(k) + noise(4, (k, k)) * 0.3;
+    let queries = phi_n.dot(&c);
+    let nn = NearestNeighbor::default()
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    let exact = ExactAssignment::default()
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    assert!(many_to_one(&nn) > 0);
+    assert_eq!(many_to_one(&exact), 0);
+    let (cn, ce) = (
+        cost(phi_m.view(), queries.view(), &nn),
+        cost(phi_m.view(), queries.view(), &exact),
+    );
+    assert!(
+        ce >= cn - 1e-9,
+        "nearest neighbour is the unconstrained minimum"
+    );
+    // Optimality against a swap of any two assignments (2-opt).
+    for a in 0..n {
+        for b in a + 1..n {
+            let mut swapped = exact.clone();
+            swapped.swap(a, b);
+            assert!(cost(phi_m.view(), queries.view(), &swapped) >= ce - 1e-9);
+        }
+    }
+}
+
+#[test]
+fn exact_handles_rectangular_and_large_inputs() {
+    let phi_m = noise(5, (50, 4));
+    let phi_n = noise(6, (30, 4));
+    let c = Array2::eye(4);
+    // Fewer vertices on N: injective.
+    let t = ExactAssignment::default()
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    assert_eq!((t.len(), many_to_one(&t)), (30, 0));
+    // More vertices on N: every vertex of M used exactly once by the matched part.
+    let partial = ExactAssignment::default()
+        .assign(phi_n.view(), phi_m.view(), c.view())
+        .unwrap();
+    let mut used: Vec<usize> = partial.iter().flatten().copied().collect();
+    assert_eq!(used.len(), 30);
+    used.sort_unstable();
+    used.dedup();
+    assert_eq!(used.len(), 30);
+    let small = ExactAssignment { max_entries: 100 };
+    assert!(matches!(
+        small.recover(phi_m.view(), phi_n.view(), c.view()),
+        Err(AssignError::TooLarge {
+            rows: 30,
+            cols: 50,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn balanced_energy_never_increases_and_reduces_collisions() {
+    let (n, k) = (400, 6);
+    let phi_m = noise(7, (n, k));
+    let phi_n = noise(8, (n + 20, k));
+    let c = Array2::eye(k) + noise(9, (k, k)) * 0.2;
+    let maps = Balanced {
+        beta: 1.0,
+        ..Balanced::default()
+    }
+    .solve(phi_m.view(), phi_n.view(), c.view())
+    .unwrap();
+    assert!(
+        maps.energies
+            .windows(2)
+            .all(|w| w[1] <= w[0] * (1.0 + 1e-12)),
+        "{:?}",
+        maps.energies
+    );
+    assert!(maps.energies.len() >= 2);
+    let nn = NearestNeighbor::default()
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    assert!(many_to_one(&maps.p) < many_to_one(&nn));
+    // β = 0 is nearest neighbour.
+    let zero = Balanced {
+        beta: 0.0,
+        ..Balanced::default()
+    };
+    assert_eq!(
+        zero.recover(phi_m.view(), phi_n.view(), c.view()).unwrap(),
+        nn
+    );
+    assert!(Balanced {
+        beta: -1.0,
+        ..Balanced::default()
+    }
+    .recover(phi_m.view(), phi_n.view(), c.view())
+    .is_err());
+}
+
+#[test]
+fn bad_inputs_are_rejected() {
+    let phi = noise(1, (10, 3));
+    let nn = NearestNeighbor::default();
+    assert!(matches!(
+        nn.recover(phi.view(), phi.view(), Array2::eye(2).view()),
+        Err(AssignError::DimensionMismatch(_))
+    ));
+    let mut nan = phi.clone();
+    nan[[0, 0]] = f64::NAN;
+    assert_eq!(
+        nn.recover(nan.view(), phi.view(), Array2::eye(3).view()),
+        Err(AssignError::NonFinite("basis of M"))
+    );
+    let empty = Array2::<f64>::zeros((0, 3));
+    assert!(matches!(
+        nn.recover(empty.view(), phi.view(), Array2::eye(3).view()),
+        Err(AssignError::Empty(_))
+    ));
+}

@@ -1,0 +1,46 @@
+//! Errors of functional-map estimation.
+
+use bfm_spectral::SpectralError;
+use thiserror::Error;
+
+/// Everything that can go wrong when building or solving for a functional map.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FmapError {
+    /// Array shapes do not fit together.
+    #[error("dimension mismatch: {0}")]
+    DimensionMismatch(String),
+    /// An input contains NaN or infinity.
+    #[error("non-finite value (NaN or infinity) in {0}")]
+    NonFinite(&'static str),
+    /// A point-map entry is not a vertex of the target shape.
+    #[error("point map entry {index} is {value}, but the shape has {n} vertices")]
+    PointOutOfRange {
+        /// Position in the point map.
+        index: usize,
+        /// The offending vertex.
+        value: usize,
+        /// Number of vertices of the shape it should index.
+        n: usize,
+    },
+    /// The closed-form system of one row of C is singular (too few descriptors and no
+    /// regularizing term for that row).
+    #[error(
+        "closed-form system of row {row} of C is singular; add descriptors or a Laplacian term"
+    )]
+    Singular {
+        /// Row of C.
+        row: usize,
+    },
+    /// The closed form was requested but a term has none.
+    #[error("term {0} has no closed form; use the L-BFGS solver")]
+    NoClosedForm(usize),
+    /// The problem has no energy term.
+    #[error("the problem has no energy term")]
+    Empty,
+    /// An invalid option value.
+    #[error("invalid parameter: {0}")]
+    InvalidParameter(String),
+    /// An error of the spectral basis.
+    #[error(transparent)]
+    Spectral(#[from] SpectralError),
+}

@@ -1,0 +1,122 @@
+//! Functional maps induced by point maps.
+
+use bfm_spectral::Basis;
+use ndarray::{s, Array2, ArrayView2, Axis};
+use ndarray_linalg::Solve;
+
+use crate::error::FmapError;
+
+/// The functional map `C` (`k_n × k_m`) induced by the point map `t: N → M`
+/// (`t[i]` = vertex of M matched to vertex `i` of N, one entry per vertex of N).
+///
+/// `t` defines the pull-back `Π` (`n_N × n_M`, `Π[i, t[i]] = 1`) taking functions on M to
+/// functions on N. `C` is the least-squares solution of `Φ_N C ≈ Π Φ_M` in the mass norm of
+/// N: since `Φ_N` is `M_N`-orthonormal, `C = Φ_Nᵀ M_N Π Φ_M`, i.e. the spectral
+/// coefficients on N of the pulled-back basis functions of M (only their first `k_m`
+/// columns and first `k_n` coefficients are kept).
+pub fn fmap_from_pointmap<BM: Basis + ?Sized, BN: Basis + ?Sized>(
+    basis_m: &BM,
+    basis_n: &BN,
+    t: &[usize],
+    k_n: usize,
+    k_m: usize,
+) -> Result<Array2<f64>, FmapError> {
+    if t.len() != basis_n.n() {
+        return Err(FmapError::DimensionMismatch(format!(
+            "point map has {} entries, N has {} vertices",
+            t.len(),
+            basis_n.n()
+        )));
+    }
+    if k_m == 0 || k_m > basis_m.k() || k_n == 0 || k_n > basis_n.k() {
+        return Err(FmapError::DimensionMismatch(format!(
+            "requested a {k_n}×{k_m} map from bases of {} (N) and {} (M) functions",
+            basis_n.k(),
+            basis_m.k()
+        )));
+    }
+    check_pointmap(t, basis_m.n())?;
+    let phi_m = basis_m.eigenvectors();
+    let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), t);
+    let c = basis_n.project(pulled.view())?;
+    Ok(c.slice(s![..k_n, ..]).to_owned())
+}
+
+/// Checks that every entry of `t` is below `n`.
+pub fn check_pointmap(t: &[usize], n: usize) -> Result<(), FmapError> {
+    match t.iter().position(|&v| v >= n) {
+        Some(index) => Err(FmapError::PointOutOfRange {
+            index,
+            value: t[index],
+            n,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The least-squares `C` (`k_n × k_m`) of sparse correspondences: vertex `n_vertices[p]` of
+/// N corresponds to `m_vertices[p]` of M, and `C` minimizes
+/// `Σ_p ‖Φ_N[n_p] C − Φ_M[m_p]‖²` (unweighted: the samples carry no area). Needs at least
+/// `k_n` pairs with linearly independent embeddings.
+pub fn fmap_from_correspondences<BM: Basis + ?Sized, BN: Basis + ?Sized>(
+    basis_m: &BM,
+    basis_n: &BN,
+    m_vertices: &[usize],
+    n_vertices: &[usize],
+    k_n: usize,
+    k_m: usize,
+) -> Result<Array2<f64>, FmapError> {
+    if m_vertices.len() != n_vertices.len() {
+        return Err(FmapError::DimensionMismatch(format!(
+            "{} vertices of M paired with {} of N",
+            m_vertices.len(),
+            n_vertices.len()
+        )));
+    }
+    crate::terms::check_k(k_m, basis_m.k(), "M")?;
+    crate::terms::check_k(k_n, basis_n.k(), "N")?;
+    check_pointmap(m_vertices, basis_m.n())?;
+    check_pointmap(n_vertices, basis_n.n())?;
+    let a = basis_n
+        .eigenvectors()
+        .slice_move(s![.., ..k_n])
+        .select(Axis(0), n_vertices);
+    let b = basis_m
+        .eigenvectors()
+        .slice_move(s![.., ..k_m])
+        .select(Axis(0), m_vertices);
+    least_squares_fmap(a.view(), b.view())
+}
+
+/// `C` minimizing `‖A C − B‖²` for embeddings `A` (`s × k_n`, rows on N) and `B`
+/// (`s × k_m`, the corresponding rows on M), by the normal equations.
+pub fn least_squares_fmap(
+    a: ArrayView2<'_, f64>,
+    b: ArrayView2<'_, f64>,
+) -> Result<Array2<f64>, FmapError> {
+    let (s, k_n) = a.dim();
+    if b.nrows() != s {
+        return Err(FmapError::DimensionMismatch(format!(
+            "{s} rows on N, {} on M",
+            b.nrows()
+        )));
+    }
+    if s < k_n {
+        return Err(FmapError::InvalidParameter(format!(
+            "{s} correspondences cannot determine {k_n} coefficients per column"
+        )));
+    }
+    let normal = a.t().dot(&a);
+    let rhs = a.t().dot(&b);
+    let mut c = Array2::zeros((k_n, b.ncols()));
+    for (j, column) in rhs.axis_iter(Axis(1)).enumerate() {
+        let x = normal
+            .solve(&column.to_owned())
+            .map_err(|_| FmapError::Singular { row: j })?;
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(FmapError::Singular { row: j });
+        }
+        c.column_mut(j).assign(&x);
+    }
+    Ok(c)
+}

@@ -1,0 +1,173 @@
+//! A weighted sum of energy terms and its two solvers: the row-wise closed form and L-BFGS.
+
+use ndarray::{Array1, Array2, ArrayView2};
+use ndarray_linalg::{FactorizeCInto, SolveC, UPLO};
+
+use crate::energy::{Energy, RowQuadratic};
+use crate::error::FmapError;
+use crate::lbfgs::{lbfgs, LbfgsOptions, LbfgsReport};
+
+/// The energy `Σ_t w_t E_t(C)` over maps `C` of shape `k_n × k_m`.
+pub struct FmapProblem {
+    k_n: usize,
+    k_m: usize,
+    terms: Vec<(f64, Box<dyn Energy>)>,
+}
+
+/// Which solver [`FmapProblem::solve`] used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolveMethod {
+    /// Every term was row-separable: one `k_m × k_m` linear system per row of C.
+    ClosedForm,
+    /// L-BFGS (warm-started from the closed form of the separable terms when it exists).
+    Lbfgs(LbfgsReport),
+}
+
+impl FmapProblem {
+    /// An empty problem for `k_n × k_m` maps.
+    pub fn new(k_n: usize, k_m: usize) -> Self {
+        Self {
+            k_n,
+            k_m,
+            terms: Vec::new(),
+        }
+    }
+
+    /// Adds `weight · term`; the term's shape must be `k_n × k_m`, the weight finite and
+    /// non-negative.
+    pub fn add(
+        &mut self,
+        weight: f64,
+        term: impl Energy + 'static,
+    ) -> Result<&mut Self, FmapError> {
+        if term.shape() != (self.k_n, self.k_m) {
+            return Err(FmapError::DimensionMismatch(format!(
+                "term of shape {:?} added to a {}×{} problem",
+                term.shape(),
+                self.k_n,
+                self.k_m
+            )));
+        }
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(FmapError::InvalidParameter(format!("term weight {weight}")));
+        }
+        self.terms.push((weight, Box::new(term)));
+        Ok(self)
+    }
+
+    /// `(k_n, k_m)`.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.k_n, self.k_m)
+    }
+
+    /// The energy at `c`.
+    pub fn value(&self, c: ArrayView2<'_, f64>) -> f64 {
+        self.terms.iter().map(|(w, t)| w * t.value(c)).sum()
+    }
+
+    /// The gradient at `c`.
+    pub fn gradient(&self, c: ArrayView2<'_, f64>) -> Array2<f64> {
+        let mut g = Array2::zeros((self.k_n, self.k_m));
+        for (w, t) in &self.terms {
+            g.scaled_add(*w, &t.gradient(c));
+        }
+        g
+    }
+
+    /// Whether every term has a closed form.
+    pub fn is_separable(&self) -> bool {
+        self.terms.iter().all(|(_, t)| t.row_quadratic().is_some())
+    }
+
+    /// The exact minimizer when every term is row-separable: row `i` of C solves
+    /// `(S + diag(D_i)) c_i = L_i` (see [`RowQuadratic`]).
+    pub fn closed_form(&self) -> Result<Array2<f64>, FmapError> {
+        if self.terms.is_empty() {
+            return Err(FmapError::Empty);
+        }
+        let mut total = RowQuadratic::zeros(self.k_n, self.k_m);
+        for (index, (w, t)) in self.terms.iter().enumerate() {
+            let q = t.row_quadratic().ok_or(FmapError::NoClosedForm(index))?;
+            total.add_scaled(*w, &q);
+        }
+        solve_rows(&total)
+    }
+
+    /// L-BFGS from `init` (zeros when `None`).
+    pub fn lbfgs(
+        &self,
+        init: Option<ArrayView2<'_, f64>>,
+        options: &LbfgsOptions,
+    ) -> Result<(Array2<f64>, LbfgsReport), FmapError> {
+        if self.terms.is_empty() {
+            return Err(FmapError::Empty);
+        }
+        let shape = (self.k_n, self.k_m);
+        let x0 = match init {
+            Some(c) if c.dim() != shape => {
+                return Err(FmapError::DimensionMismatch(format!(
+                    "initial map {:?}, problem {:?}",
+                    c.dim(),
+                    shape
+                )))
+            }
+            Some(c) => c.iter().copied().collect(),
+            None => vec![0.0; self.k_n * self.k_m],
+        };
+        let objective = |x: &[f64]| {
+            let c = ArrayView2::from_shape(shape, x).expect("length k_n·k_m");
+            (self.value(c), self.gradient(c).iter().copied().collect())
+        };
+        let report = lbfgs(objective, x0, options);
+        if !report.value.is_finite() {
+            return Err(FmapError::NonFinite("energy during L-BFGS"));
+        }
+        let c = Array2::from_shape_vec(shape, report.x.clone()).expect("length k_n·k_m");
+        Ok((c, report))
+    }
+
+    /// The closed form when every term allows it, L-BFGS otherwise (warm-started from the
+    /// closed form of the separable terms alone when that system is regular).
+    pub fn solve(&self, options: &LbfgsOptions) -> Result<(Array2<f64>, SolveMethod), FmapError> {
+        if self.is_separable() {
+            return Ok((self.closed_form()?, SolveMethod::ClosedForm));
+        }
+        let mut separable = RowQuadratic::zeros(self.k_n, self.k_m);
+        for (w, t) in &self.terms {
+            if let Some(q) = t.row_quadratic() {
+                separable.add_scaled(*w, &q);
+            }
+        }
+        let init = solve_rows(&separable).ok();
+        let (c, report) = self.lbfgs(init.as_ref().map(|c| c.view()), options)?;
+        Ok((c, SolveMethod::Lbfgs(report)))
+    }
+}
+
+/// Solves `(S + diag(D_i)) c_i = L_i` for every row `i` by Cholesky; a pivot below
+/// `1e-12 ·` the largest diagonal entry marks the system as singular.
+fn solve_rows(q: &RowQuadratic) -> Result<Array2<f64>, FmapError> {
+    let (k_n, k_m) = q.diagonal.dim();
+    let mut c = Array2::zeros((k_n, k_m));
+    for i in 0..k_n {
+        let mut system = q.shared.clone();
+        for j in 0..k_m {
+            system[[j, j]] += q.diagonal[[i, j]];
+        }
+        let singular = FmapError::Singular { row: i };
+        let largest = (0..k_m).fold(0.0f64, |m, j| m.max(system[[j, j]]));
+        let factor = system
+            .factorizec_into(UPLO::Lower)
+            .map_err(|_| singular.clone())?;
+        if (0..k_m).any(|j| factor.factor[[j, j]].powi(2) <= 1e-12 * largest) {
+            return Err(singular);
+        }
+        let rhs: Array1<f64> = q.linear.row(i).to_owned();
+        let row = factor.solvec(&rhs).map_err(|_| singular.clone())?;
+        if row.iter().any(|v| !v.is_finite()) {
+            return Err(singular);
+        }
+        c.row_mut(i).assign(&row);
+    }
+    Ok(c)
+}

@@ -1,0 +1,86 @@
+//! Vertex correspondence files: one target vertex number per line.
+//!
+//! `.map` files (a map A → B: line `i` is the vertex of B that vertex `i` of A maps to)
+//! come 0- or 1-based depending on their producer, so reading takes an explicit
+//! [`IndexBase`]; this crate writes them 0-based. `.vts` files (benchmark ground truth)
+//! are 1-based. In memory a correspondence is always 0-based (`Vec<u32>`).
+
+use std::io::{BufWriter, Read, Write};
+
+use crate::error::{IoError, IoErrorKind};
+use crate::text::Cursor;
+
+/// How the vertex numbers in a correspondence file are counted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IndexBase {
+    /// The first vertex is 0.
+    Zero,
+    /// The first vertex is 1 (`.vts`, MATLAB-produced `.map` files).
+    One,
+}
+
+impl IndexBase {
+    fn offset(self) -> u32 {
+        match self {
+            IndexBase::Zero => 0,
+            IndexBase::One => 1,
+        }
+    }
+}
+
+/// Reads a correspondence from `reader`, checking every entry against `n_target`
+/// target vertices if given. Returns 0-based vertex indices.
+pub fn read<R: Read>(
+    mut reader: R,
+    base: IndexBase,
+    n_target: Option<usize>,
+) -> Result<Vec<u32>, IoError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes)?;
+    parse(&bytes, base, n_target)
+}
+
+/// Parses a correspondence held in memory; see [`read`].
+pub fn parse(bytes: &[u8], base: IndexBase, n_target: Option<usize>) -> Result<Vec<u32>, IoError> {
+    let offset = u64::from(base.offset());
+    let limit = n_target.map_or(u64::from(u32::MAX) + 1, |n| n as u64);
+    let mut map = Vec::with_capacity(bytes.len() / 5);
+    let mut cursor = Cursor::new(bytes, None);
+    while cursor.next_line() {
+        let index = cursor.u64("a vertex number")?;
+        if let Some(extra) = cursor.token() {
+            return Err(cursor.bad("one vertex number per line", extra));
+        }
+        let entry = map.len();
+        let zero_based = index.checked_sub(offset).ok_or_else(|| {
+            cursor.error(IoErrorKind::Malformed(format!(
+                "entry {entry} is vertex 0, but the file is 1-based"
+            )))
+        })?;
+        if zero_based >= limit {
+            return Err(cursor.error(IoErrorKind::CorrespondenceOutOfRange {
+                entry,
+                index,
+                base: base.offset(),
+                n_target: n_target.unwrap_or(u32::MAX as usize + 1),
+            }));
+        }
+        map.push(zero_based as u32);
+    }
+    if map.is_empty() {
+        return Err(IoError::new(IoErrorKind::Malformed(
+            "the correspondence file has no entries".into(),
+        )));
+    }
+    Ok(map)
+}
+
+/// Writes a 0-based correspondence, one vertex number per line, counted from `base`.
+pub fn write<W: Write>(writer: W, map: &[u32], base: IndexBase) -> Result<(), IoError> {
+    let mut out = BufWriter::new(writer);
+    for &v in map {
+        writeln!(out, "{}", u64::from(v) + u64::from(base.offset()))?;
+    }
+    out.flush()?;
+    Ok(())
+}

@@ -1,0 +1,82 @@
+//! Wavefront OBJ meshes (positions and faces only).
+//!
+//! Reading keeps the file's vertex order, so vertex `i` of the mesh is the `i`-th `v`
+//! statement: correspondence files stay valid. Faces may use `v`, `v/vt`, `v//vn` or
+//! `v/vt/vn` corners and negative (relative) indices; polygons are fan-triangulated.
+//! Statements without triangle geometry (`vt`, `vn`, `g`, `o`, `s`, `usemtl`, `l`, `p`,
+//! ...) are skipped. Extra per-vertex values (`w`, colors) are ignored.
+//!
+//! This is a small dedicated parser rather than `tobj`, because `tobj` renumbers
+//! vertices in order of first use by a face and drops unreferenced ones, which would
+//! break vertex correspondences, and its errors carry no line numbers.
+
+use std::io::{BufWriter, Read, Write};
+
+use bfm_mesh::TriMesh;
+
+use crate::error::{IoError, IoErrorKind};
+use crate::number::{parse_i64, write_values};
+use crate::polygons::{finite_vertex, Polygons};
+use crate::text::Cursor;
+
+/// Reads an OBJ mesh from `reader`.
+pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes)?;
+    parse(&bytes)
+}
+
+/// Parses an OBJ mesh held in memory.
+pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
+    let mut vertices = Vec::new();
+    let mut polygons = Polygons::with_capacity(0);
+    let mut corners = Vec::new();
+    let mut cursor = Cursor::new(bytes, Some(b'#'));
+    while cursor.next_line() {
+        match cursor.token() {
+            Some(b"v") => {
+                let xyz = [
+                    cursor.f64("a coordinate")?,
+                    cursor.f64("a coordinate")?,
+                    cursor.f64("a coordinate")?,
+                ];
+                vertices.push(finite_vertex(xyz, vertices.len(), Some(cursor.line()))?);
+            }
+            Some(b"f") => {
+                corners.clear();
+                while let Some(corner) = cursor.token() {
+                    let position = corner.split(|&b| b == b'/').next().unwrap_or_default();
+                    let index =
+                        parse_i64(position).ok_or_else(|| cursor.bad("a vertex index", corner))?;
+                    corners.push(match index {
+                        0 => {
+                            return Err(cursor.error(IoErrorKind::Malformed(
+                                "vertex index 0 (OBJ indices start at 1)".to_string(),
+                            )))
+                        }
+                        i if i > 0 => i - 1,
+                        i => (vertices.len() as i64).saturating_add(i),
+                    });
+                }
+                polygons.push(&corners, Some(cursor.line()))?;
+            }
+            _ => {}
+        }
+    }
+    polygons.into_mesh(vertices)
+}
+
+/// Writes `mesh` as OBJ (`v` and `f` statements, 1-based indices).
+pub fn write<W: Write>(writer: W, mesh: &TriMesh) -> Result<(), IoError> {
+    let mut out = BufWriter::new(writer);
+    for p in mesh.vertices() {
+        out.write_all(b"v ")?;
+        write_values(&mut out, p.coords.as_slice())?;
+        out.write_all(b"\n")?;
+    }
+    for [a, b, c] in mesh.faces() {
+        writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1)?;
+    }
+    out.flush()?;
+    Ok(())
+}

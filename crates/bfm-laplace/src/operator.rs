@@ -1,0 +1,98 @@
+//! The assembled operator (stiffness and mass) and the trait every discretization implements.
+
+use bfm_mesh::TriMesh;
+use nalgebra_sparse::CsrMatrix;
+use thiserror::Error;
+
+/// The mass matrix of a discretization.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Mass {
+    /// A diagonal (lumped) mass: one entry per vertex, all positive.
+    Diagonal(Vec<f64>),
+    /// A general sparse symmetric positive definite mass (e.g. a consistent FEM mass).
+    Sparse(CsrMatrix<f64>),
+}
+
+impl Mass {
+    /// The identity mass of size `n` (the paper's CWS: W φ = λ φ).
+    pub fn identity(n: usize) -> Self {
+        Mass::Diagonal(vec![1.0; n])
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        match self {
+            Mass::Diagonal(d) => d.len(),
+            Mass::Sparse(m) => m.nrows(),
+        }
+    }
+
+    /// Whether the mass is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `y = M x`.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        match self {
+            Mass::Diagonal(d) => {
+                for ((yi, xi), di) in y.iter_mut().zip(x).zip(d) {
+                    *yi = di * xi;
+                }
+            }
+            Mass::Sparse(m) => {
+                for (i, row) in m.row_iter().enumerate() {
+                    y[i] = row
+                        .col_indices()
+                        .iter()
+                        .zip(row.values())
+                        .map(|(&j, v)| v * x[j])
+                        .sum();
+                }
+            }
+        }
+    }
+}
+
+/// A discrete Laplace–Beltrami operator: `W φ = λ M φ`.
+///
+/// `stiffness` (W) is symmetric positive semi-definite with rows summing to zero; `mass` (M)
+/// is symmetric positive definite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaplaceOperator {
+    /// The stiffness matrix W (CSR, symmetric, PSD, zero row sums).
+    pub stiffness: CsrMatrix<f64>,
+    /// The mass matrix M.
+    pub mass: Mass,
+}
+
+impl LaplaceOperator {
+    /// Number of vertices (rows of W).
+    pub fn n(&self) -> usize {
+        self.stiffness.nrows()
+    }
+}
+
+/// Errors of Laplacian assembly.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LaplaceError {
+    /// A vertex has zero area in every incident triangle, so the mass is singular.
+    #[error("vertex {vertex} has zero area (isolated or surrounded by degenerate faces); the mass matrix would be singular")]
+    ZeroVertexArea {
+        /// The vertex.
+        vertex: usize,
+    },
+    /// The mesh cannot be processed by this discretization.
+    #[error("{0}")]
+    Unsupported(String),
+}
+
+/// A discretization of the Laplace–Beltrami operator: the plug-in point for alternative
+/// schemes.
+pub trait Discretization {
+    /// Short name, as used on the command line (`cws`, `ancws`, `intrinsic`).
+    fn name(&self) -> &'static str;
+
+    /// Assembles the stiffness and mass matrices of `mesh`.
+    fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError>;
+}

@@ -1,0 +1,114 @@
+//! Where a refinement iterates: all vertices (mass-weighted maps) or a vertex subsample
+//! (unweighted least squares on the samples).
+
+use bfm_assign::PointMapRecovery;
+use bfm_fmap::{fmap_from_pointmap, least_squares_fmap, Basis};
+use ndarray::{s, Array2, ArrayView2, Axis};
+
+use crate::error::RefineError;
+use crate::subsample::Subsample;
+
+pub(crate) enum Domain<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> {
+    Full {
+        basis_m: &'a BM,
+        basis_n: &'a BN,
+    },
+    Sampled {
+        phi_m: Array2<f64>,
+        phi_n: Array2<f64>,
+    },
+}
+
+impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
+    pub(crate) fn new(
+        basis_m: &'a BM,
+        basis_n: &'a BN,
+        subsample: Option<&Subsample>,
+    ) -> Result<Self, RefineError> {
+        let Some(sample) = subsample else {
+            return Ok(Domain::Full { basis_m, basis_n });
+        };
+        for (set, n, what) in [(&sample.m, basis_m.n(), "M"), (&sample.n, basis_n.n(), "N")] {
+            if set.is_empty() {
+                return Err(RefineError::InvalidParameter(format!(
+                    "empty subsample of {what}"
+                )));
+            }
+            if let Some(&v) = set.iter().find(|&&v| v >= n) {
+                return Err(RefineError::DimensionMismatch(format!(
+                    "subsample vertex {v} of {what}, which has {n} vertices"
+                )));
+            }
+        }
+        Ok(Domain::Sampled {
+            phi_m: basis_m.eigenvectors().select(Axis(0), &sample.m),
+            phi_n: basis_n.eigenvectors().select(Axis(0), &sample.n),
+        })
+    }
+
+    /// The first `k_m` / `k_n` columns of the embeddings of the domain.
+    fn embeddings(&self, k_m: usize, k_n: usize) -> (ArrayView2<'_, f64>, ArrayView2<'_, f64>) {
+        match self {
+            Domain::Full { basis_m, basis_n } => (
+                basis_m.eigenvectors().slice_move(s![.., ..k_m]),
+                basis_n.eigenvectors().slice_move(s![.., ..k_n]),
+            ),
+            Domain::Sampled { phi_m, phi_n } => {
+                (phi_m.slice(s![.., ..k_m]), phi_n.slice(s![.., ..k_n]))
+            }
+        }
+    }
+
+    /// The point map of the domain (indices into the domain's vertices of M) for `c`.
+    pub(crate) fn pointmap<R: PointMapRecovery + ?Sized>(
+        &self,
+        recovery: &R,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<Vec<usize>, RefineError> {
+        let (phi_m, phi_n) = self.embeddings(c.ncols(), c.nrows());
+        Ok(recovery.recover(phi_m, phi_n, c)?)
+    }
+
+    /// The `k_n × k_m` functional map of a point map of the domain.
+    pub(crate) fn fmap(
+        &self,
+        t: &[usize],
+        k_n: usize,
+        k_m: usize,
+    ) -> Result<Array2<f64>, RefineError> {
+        match self {
+            Domain::Full { basis_m, basis_n } => {
+                Ok(fmap_from_pointmap(*basis_m, *basis_n, t, k_n, k_m)?)
+            }
+            Domain::Sampled { phi_m, phi_n } => {
+                let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), t);
+                Ok(least_squares_fmap(
+                    phi_n.slice(s![.., ..k_n]),
+                    pulled.view(),
+                )?)
+            }
+        }
+    }
+}
+
+/// Checks a starting map against the bases.
+pub(crate) fn check_start<BM: Basis + ?Sized, BN: Basis + ?Sized>(
+    basis_m: &BM,
+    basis_n: &BN,
+    c: ArrayView2<'_, f64>,
+) -> Result<(), RefineError> {
+    let (k_n, k_m) = c.dim();
+    if k_n == 0 || k_m == 0 || k_n > basis_n.k() || k_m > basis_m.k() {
+        return Err(RefineError::DimensionMismatch(format!(
+            "C is {k_n}×{k_m}, the bases have {} (N) and {} (M) functions",
+            basis_n.k(),
+            basis_m.k()
+        )));
+    }
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(RefineError::InvalidParameter(
+            "C has non-finite entries".into(),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,66 @@
+//! # bfm-refine
+//!
+//! Refinement of functional maps, generic over the point-map recovery of `bfm-assign`
+//! ([`PointMapRecovery`](bfm_assign::PointMapRecovery): nearest neighbour, exact assignment,
+//! balanced):
+//!
+//! - [`Icp`]: orthogonal ICP (Ovsjanikov et al. 2012) at fixed size;
+//! - [`ZoomOut`]: spectral upsampling from `k` to `k_final` functions, `step` at a time
+//!   (Melzi et al. 2019).
+//!
+//! Both can iterate on a [`Subsample`] of the vertices (e.g. geodesic farthest points,
+//! [`Subsample::farthest_point`]) and return the final point map on all vertices.
+//! Conventions are those of `bfm-fmap`: `C` is `k_N × k_M`, the point map goes `N → M`.
+//!
+//! ```
+//! use bfm_assign::NearestNeighbor;
+//! use bfm_laplace::{Cotangent, Discretization};
+//! use bfm_mesh::{Point3, TriMesh};
+//! use bfm_refine::ZoomOut;
+//! use bfm_spectral::{DenseSolver, Eigensolver};
+//! use ndarray::Array2;
+//!
+//! // A 6 × 6 grid mapped to itself: from C = I of size 4, ZoomOut reaches C = I of size 10
+//! // and the identity map.
+//! let m = 6;
+//! let vertices = (0..m * m).map(|i| Point3::new((i % m) as f64, (i / m) as f64 + 0.1 * (i % 3) as f64, 0.0)).collect();
+//! let id = |x: usize, y: usize| (y * m + x) as u32;
+//! let faces = (0..(m - 1) * (m - 1))
+//!     .flat_map(|i| {
+//!         let (x, y) = (i % (m - 1), i / (m - 1));
+//!         [[id(x, y), id(x + 1, y), id(x + 1, y + 1)], [id(x, y), id(x + 1, y + 1), id(x, y + 1)]]
+//!     })
+//!     .collect();
+//! let mesh = TriMesh::new(vertices, faces)?;
+//! let basis = DenseSolver::default().solve(&Cotangent.assemble(&mesh)?, 12)?;
+//! let zoom = ZoomOut { k_final: 10, step: 2, subsample: None };
+//! let refined = zoom.refine(&basis, &basis, Array2::eye(4).view(), &NearestNeighbor::default())?;
+//! assert_eq!(refined.c.dim(), (10, 10));
+//! assert!((&refined.c - &Array2::<f64>::eye(10)).iter().all(|e| e.abs() < 1e-9));
+//! assert!(refined.t.iter().enumerate().all(|(i, &v)| i == v));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod domain;
+mod error;
+mod icp;
+mod subsample;
+mod zoomout;
+
+pub use error::RefineError;
+pub use icp::Icp;
+pub use subsample::Subsample;
+pub use zoomout::ZoomOut;
+
+use ndarray::Array2;
+
+/// A refined functional map and its point map on all vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// The refined map (`k_N × k_M`).
+    pub c: Array2<f64>,
+    /// The point map `N → M` recovered from it, on all vertices.
+    pub t: Vec<usize>,
+    /// Iterations performed.
+    pub iterations: usize,
+}

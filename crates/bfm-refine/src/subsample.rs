@@ -1,0 +1,51 @@
+//! Vertex subsets for the fast variants, and the least-squares map of a sampled point map.
+
+use bfm_geodesic::{farthest_point_sampling, FastMarching};
+use bfm_mesh::TriMesh;
+use ndarray::{Array2, ArrayView2};
+use ndarray_linalg::SVD;
+
+use crate::error::RefineError;
+
+/// Vertex subsets of M and N on which the refinement iterates.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Subsample {
+    /// Sampled vertices of M.
+    pub m: Vec<usize>,
+    /// Sampled vertices of N.
+    pub n: Vec<usize>,
+}
+
+impl Subsample {
+    /// `count` geodesic farthest-point samples on each mesh (fast marching).
+    pub fn farthest_point(
+        mesh_m: &TriMesh,
+        mesh_n: &TriMesh,
+        count: usize,
+    ) -> Result<Self, RefineError> {
+        let sample = |mesh: &TriMesh| -> Result<Vec<usize>, RefineError> {
+            let fmm = FastMarching::from_mesh(mesh)?;
+            Ok(farthest_point_sampling(
+                &fmm,
+                count.min(mesh.n_vertices()),
+                None,
+            )?)
+        };
+        Ok(Self {
+            m: sample(mesh_m)?,
+            n: sample(mesh_n)?,
+        })
+    }
+}
+
+/// The nearest orthonormal map `U I Vᵀ` of `C = U Σ Vᵀ` (Procrustes).
+pub(crate) fn orthogonalize(c: ArrayView2<'_, f64>) -> Result<Array2<f64>, RefineError> {
+    let (u, _, vt) = c
+        .to_owned()
+        .svd(true, true)
+        .map_err(|e| RefineError::LinearAlgebra(format!("SVD: {e}")))?;
+    let (u, vt) = (u.expect("requested U"), vt.expect("requested Vᵀ"));
+    let r = c.nrows().min(c.ncols());
+    Ok(u.slice(ndarray::s![.., ..r])
+        .dot(&vt.slice(ndarray::s![..r, ..])))
+}

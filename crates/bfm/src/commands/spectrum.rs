@@ -1,0 +1,78 @@
+//! `bfm spectrum MESH --k K`: Laplace–Beltrami eigenpairs, residuals and timings.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use bfm::io::{write_npy, DenseMatrix, NpyDtype};
+use bfm::spectral::{orthonormality_error, relative_residual, Basis, Eigensolver};
+
+use super::options::LaplacianKind;
+use crate::error::CliError;
+
+/// Arguments of `bfm spectrum`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Mesh file (.off, .ply or .obj).
+    mesh: PathBuf,
+    /// Number of eigenpairs (smallest eigenvalues).
+    #[arg(long)]
+    k: usize,
+    /// Discretization of the Laplace–Beltrami operator.
+    #[arg(long, value_enum, default_value_t = LaplacianKind::Ancws)]
+    laplacian: LaplacianKind,
+    /// Write the n×k eigenvectors (rows = vertices) as .npy (f64).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Computes and reports the spectrum.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let t = Instant::now();
+    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    let read = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let operator = args.laplacian.discretization().assemble(&mesh)?;
+    let assemble = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let basis = bfm::spectral::ShiftInvertLanczos::default().solve(&operator, args.k)?;
+    let solve = t.elapsed().as_secs_f64();
+
+    let values = basis.eigenvalues();
+    println!(
+        "{}: {} vertices, {} eigenpairs ({:?})",
+        args.mesh.display(),
+        mesh.n_vertices(),
+        values.len(),
+        args.laplacian
+    );
+    let shown = values.len().min(5);
+    println!("  first eigenvalues: {}", list(&values[..shown]));
+    println!(
+        "  last eigenvalues:  {}",
+        list(&values[values.len() - shown..])
+    );
+    println!(
+        "  residual ‖WΦ − MΦΛ‖/‖MΦΛ‖ = {:.3e}, ‖ΦᵀMΦ − I‖ = {:.3e}",
+        relative_residual(&operator, &basis),
+        orthonormality_error(&basis)
+    );
+    println!("  seconds: read {read:.3}, assemble {assemble:.3}, eigensolve {solve:.3}");
+    if let Some(path) = &args.out {
+        let vectors = basis.eigenvectors();
+        let data = vectors.iter().copied().collect();
+        let matrix = DenseMatrix::from_row_major(vectors.nrows(), vectors.ncols(), data)?;
+        write_npy(path, &matrix, NpyDtype::F64)?;
+        println!("  eigenvectors written to {}", path.display());
+    }
+    Ok(())
+}
+
+fn list(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:.6e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,23 @@
+//! # bfm
+//!
+//! Balanced functional maps for non-rigid 3D shape correspondence. This facade re-exports
+//! every stage of the pipeline under one name, so an application can depend on `bfm` alone;
+//! libraries can instead pick the individual `bfm-*` crates.
+//!
+//! ```
+//! use bfm::mesh::VertexAreaKind;
+//! let sphere = bfm::shapes::icosphere(2);
+//! let areas = sphere.vertex_areas(VertexAreaKind::MixedVoronoi);
+//! assert_eq!(areas.len(), sphere.n_vertices());
+//! ```
+
+pub use bfm_assign as assign;
+pub use bfm_descriptors as descriptors;
+pub use bfm_fmap as fmap;
+pub use bfm_geodesic as geodesic;
+pub use bfm_io as io;
+pub use bfm_laplace as laplace;
+pub use bfm_mesh as mesh;
+pub use bfm_refine as refine;
+pub use bfm_shapes as shapes;
+pub use bfm_spectral as spectral;
