@@ -1,24 +1,25 @@
 //! Balanced point-map recovery (BFM): a pair of point maps, each close to the functional
 //! map, penalized for not being mutual inverses. See docs/algorithm.md for the derivation.
 
-use ndarray::{Array2, ArrayView2, Axis};
+use ndarray::{s, Array2, ArrayView2, Axis};
 use ndarray_linalg::SVD;
 
 use crate::error::AssignError;
-use crate::recovery::{query_embedding, PointMapRecovery};
+use crate::recovery::{target_embedding, PointMapRecovery};
 use crate::search::{nearest_rows, Search};
 
-/// Balanced recovery. With `P: N → M`, `Q: M → N` (as point maps) and
-/// `a = Φ_N C`, `b = Φ_M C⁺`, it minimizes
+/// Balanced recovery. With `P: N → M`, `Q: M → N` (as point maps) it minimizes
 ///
-/// `E(P, Q) = Σ_i ‖Φ_M[P(i)] − a_i‖² + Σ_j ‖Φ_N[Q(j)] − b_j‖²
+/// `E(P, Q) = Σ_i ‖(Φ_M Cᵀ)[P(i)] − Φ_N[i]‖² + Σ_j ‖(Φ_N C⁺ᵀ)[Q(j)] − Φ_M[j]‖²
 ///          + β (Σ_i ‖Φ_N[Q(P(i))] − Φ_N[i]‖² + Σ_j ‖Φ_M[P(Q(j))] − Φ_M[j]‖²)`,
 ///
-/// i.e. `‖PΦ_M − Φ_N C‖² + ‖QΦ_N − Φ_M C⁺‖² + β(‖PQΦ_N − Φ_N‖² + ‖QPΦ_M − Φ_M‖²)` with
-/// `P`, `Q` as pull-back matrices, by exact block-coordinate descent from the two plain
-/// nearest-neighbour maps: with `Q` fixed, `E` separates over the vertices `i` of N and
-/// each `P(i)` is an exact nearest neighbour in a stacked embedding (then the same for `Q`),
-/// until no point changes or `max_iterations` rounds. `E` never increases.
+/// i.e. `‖PΦ_M Cᵀ − Φ_N‖² + ‖QΦ_N C⁺ᵀ − Φ_M‖² + β(‖PQΦ_N − Φ_N‖² + ‖QPΦ_M − Φ_M‖²)` with
+/// `P`, `Q` as pull-back matrices — the paper's energy with each fit term in the
+/// orientation of the nearest-neighbour step ([`crate::NearestNeighbor`]; equal to
+/// `‖PΦ_M − Φ_N C‖²` for orthogonal `C`) — by exact block-coordinate descent from the two
+/// plain nearest-neighbour maps: with `Q` fixed, `E` separates over the vertices `i` of N
+/// and each `P(i)` is an exact nearest neighbour in a stacked embedding (then the same for
+/// `Q`), until no point changes or `max_iterations` rounds. `E` never increases.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Balanced {
     /// Weight `β ≥ 0` of the inverse-consistency terms (`β = 0`: plain nearest neighbour).
@@ -55,13 +56,14 @@ pub struct BalancedMaps {
     pub converged: bool,
 }
 
-/// One side of the problem: the embedding of the shape being mapped to (`target`), the
-/// embedding of the source shape in its own basis (`own`), and the queries (`own` mapped
-/// through the functional map to the target's basis).
+/// One side of the problem, for the map from a source shape to a target shape: the target
+/// embedding compared with the queries in the fit term (`fit`: `Φ_M Cᵀ` for `P`), the
+/// queries (`queries`: the source's own basis `Φ_N`), and the target's basis (`cycle`:
+/// `Φ_M`), in which the other map's cycle term is measured.
 struct Side<'a> {
-    target: ArrayView2<'a, f64>,
-    own: ArrayView2<'a, f64>,
+    fit: ArrayView2<'a, f64>,
     queries: ArrayView2<'a, f64>,
+    cycle: ArrayView2<'a, f64>,
 }
 
 impl Balanced {
@@ -84,21 +86,20 @@ impl Balanced {
                 self.rcond
             )));
         }
-        let a = query_embedding(phi_m, phi_n, c)?;
-        let b = phi_m.dot(&pseudo_inverse(c, self.rcond)?);
-        // P: N → M. Its side: targets Φ_M, own Φ_N, queries a.
+        let fit_p = target_embedding(phi_m, phi_n, c)?;
+        let fit_q = phi_n.dot(&pseudo_inverse(c, self.rcond)?.t());
         let side_p = Side {
-            target: phi_m,
-            own: phi_n,
-            queries: a.view(),
+            fit: fit_p.view(),
+            queries: phi_n,
+            cycle: phi_m,
         };
         let side_q = Side {
-            target: phi_n,
-            own: phi_m,
-            queries: b.view(),
+            fit: fit_q.view(),
+            queries: phi_m,
+            cycle: phi_n,
         };
-        let mut p = nearest_rows(phi_m, a.view(), self.search);
-        let mut q = nearest_rows(phi_n, b.view(), self.search);
+        let mut p = nearest_rows(side_p.fit, phi_n, self.search);
+        let mut q = nearest_rows(side_q.fit, phi_m, self.search);
         let mut energies = vec![energy(&side_p, &side_q, &p, &q, self.beta)];
         let mut converged = self.beta == 0.0;
         for _ in 0..self.max_iterations {
@@ -123,46 +124,50 @@ impl Balanced {
     }
 
     /// The exact update of the map of `side` (vertex `i` of the source → vertex `v` of the
-    /// target) with the reverse map `back` (target → source) fixed. For source vertex `i`
-    /// with preimage `R_i = back⁻¹(i)` (size `r_i`, target-embedding sum `s_i`):
-    /// `cost(v) = ‖T[v] − a_i‖² + β ‖O[back(v)] − O[i]‖² + β Σ_{j∈R_i} ‖T[v] − T[j]‖²
-    ///          = (1 + β r_i) ‖T[v] − (a_i + β s_i)/(1 + β r_i)‖² + β ‖O[back(v)] − O[i]‖² + const`,
-    /// a nearest-neighbour problem in the stacked embedding `[√(1+βr) T[v], √β O[back(v)]]`,
-    /// solved exactly for each distinct preimage size `r`.
+    /// target) with the reverse map `back` (target → source) fixed. With `F` the fit
+    /// embedding, `a_i` the query, `T` the target's basis, `O` the source's basis (= the
+    /// queries) and the preimage `R_i = back⁻¹(i)` (size `r_i`, `T`-sum `s_i`):
+    /// `cost(v) = ‖F[v] − a_i‖² + β ‖O[back(v)] − O[i]‖² + β Σ_{j∈R_i} ‖T[v] − T[j]‖²
+    ///          = ‖F[v] − a_i‖² + β r_i ‖T[v] − s_i/r_i‖² + β ‖O[back(v)] − O[i]‖² + const`,
+    /// a nearest-neighbour problem in the stacked embedding
+    /// `[F[v], √(β r) T[v], √β O[back(v)]]`, solved exactly for each distinct preimage size.
     fn step(&self, side: &Side<'_>, back: &[usize]) -> Vec<usize> {
-        let (n_source, k_t) = side.queries.dim();
-        let k_o = side.own.ncols();
+        let n_source = side.queries.nrows();
+        let (k_f, k_t, k_o) = (side.fit.ncols(), side.cycle.ncols(), side.queries.ncols());
         let mut counts = vec![0usize; n_source];
         let mut sums = Array2::<f64>::zeros((n_source, k_t));
         for (j, &i) in back.iter().enumerate() {
             counts[i] += 1;
-            sums.row_mut(i).scaled_add(1.0, &side.target.row(j));
+            sums.row_mut(i).scaled_add(1.0, &side.cycle.row(j));
         }
         let mut sizes = counts.clone();
         sizes.sort_unstable();
         sizes.dedup();
         let sqrt_beta = self.beta.sqrt();
-        let back_own = side.own.select(Axis(0), back);
+        let back_own = side.queries.select(Axis(0), back);
         let mut result = vec![0usize; n_source];
         for &r in &sizes {
             let members: Vec<usize> = (0..n_source).filter(|&i| counts[i] == r).collect();
-            let w = 1.0 + self.beta * r as f64;
-            let sw = w.sqrt();
-            let mut targets = Array2::<f64>::zeros((side.target.nrows(), k_t + k_o));
+            let w = (self.beta * r as f64).sqrt();
+            let mut targets = Array2::<f64>::zeros((side.fit.nrows(), k_f + k_t + k_o));
+            targets.slice_mut(s![.., ..k_f]).assign(&side.fit);
             targets
-                .slice_mut(ndarray::s![.., ..k_t])
-                .assign(&(&side.target * sw));
+                .slice_mut(s![.., k_f..k_f + k_t])
+                .assign(&(&side.cycle * w));
             targets
-                .slice_mut(ndarray::s![.., k_t..])
+                .slice_mut(s![.., k_f + k_t..])
                 .assign(&(&back_own * sqrt_beta));
-            let mut queries = Array2::<f64>::zeros((members.len(), k_t + k_o));
+            let mut queries = Array2::<f64>::zeros((members.len(), k_f + k_t + k_o));
             for (row, &i) in members.iter().enumerate() {
                 let mut dst = queries.row_mut(row);
-                for k in 0..k_t {
-                    dst[k] = sw * (side.queries[[i, k]] + self.beta * sums[[i, k]]) / w;
+                dst.slice_mut(s![..k_f]).assign(&side.queries.row(i));
+                if r > 0 {
+                    for k in 0..k_t {
+                        dst[k_f + k] = w * sums[[i, k]] / r as f64;
+                    }
                 }
                 for k in 0..k_o {
-                    dst[k_t + k] = sqrt_beta * side.own[[i, k]];
+                    dst[k_f + k_t + k] = sqrt_beta * side.queries[[i, k]];
                 }
             }
             let found = nearest_rows(targets.view(), queries.view(), self.search);
@@ -180,28 +185,20 @@ fn squared(a: ndarray::ArrayView1<'_, f64>, b: ndarray::ArrayView1<'_, f64>) -> 
 
 /// `E(P, Q)` of [`Balanced`].
 fn energy(side_p: &Side<'_>, side_q: &Side<'_>, p: &[usize], q: &[usize], beta: f64) -> f64 {
-    let (phi_m, phi_n) = (side_p.target, side_q.target);
-    let fit_p: f64 = p
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| squared(phi_m.row(v), side_p.queries.row(i)))
-        .sum();
-    let fit_q: f64 = q
-        .iter()
-        .enumerate()
-        .map(|(j, &u)| squared(phi_n.row(u), side_q.queries.row(j)))
-        .sum();
-    let cycle_n: f64 = p
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| squared(phi_n.row(q[v]), phi_n.row(i)))
-        .sum();
-    let cycle_m: f64 = q
-        .iter()
-        .enumerate()
-        .map(|(j, &u)| squared(phi_m.row(p[u]), phi_m.row(j)))
-        .sum();
-    fit_p + fit_q + beta * (cycle_n + cycle_m)
+    let fit = |side: &Side<'_>, map: &[usize]| -> f64 {
+        map.iter()
+            .enumerate()
+            .map(|(i, &v)| squared(side.fit.row(v), side.queries.row(i)))
+            .sum()
+    };
+    // The cycle through the other map, measured in the source's own basis.
+    let cycle = |side: &Side<'_>, map: &[usize], back: &[usize]| -> f64 {
+        map.iter()
+            .enumerate()
+            .map(|(i, &v)| squared(side.queries.row(back[v]), side.queries.row(i)))
+            .sum()
+    };
+    fit(side_p, p) + fit(side_q, q) + beta * (cycle(side_p, p, q) + cycle(side_q, q, p))
 }
 
 /// Moore–Penrose pseudo-inverse by SVD, dropping singular values below `rcond · σ_max`.

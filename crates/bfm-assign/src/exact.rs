@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::error::AssignError;
 use crate::lsap::assign_rows;
-use crate::recovery::{query_embedding, PointMapRecovery};
+use crate::recovery::{target_embedding, PointMapRecovery};
 use crate::search::{nearest_rows, Search};
 
 /// Default bound on the dense cost matrix: 25·10⁶ entries (200 MB of `f64`, e.g. 5000 × 5000).
@@ -42,8 +42,8 @@ impl ExactAssignment {
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
     ) -> Result<Vec<Option<usize>>, AssignError> {
-        let queries = query_embedding(phi_m, phi_n, c)?;
-        let (n_n, n_m) = (queries.nrows(), phi_m.nrows());
+        let targets = target_embedding(phi_m, phi_n, c)?;
+        let (n_n, n_m) = (phi_n.nrows(), targets.nrows());
         let entries = n_n.saturating_mul(n_m);
         if entries > self.max_entries {
             return Err(AssignError::TooLarge {
@@ -55,9 +55,9 @@ impl ExactAssignment {
         }
         // Rows are the smaller side.
         let (rows, cols) = if n_n <= n_m {
-            (queries.view(), phi_m)
+            (phi_n, targets.view())
         } else {
-            (phi_m, queries.view())
+            (targets.view(), phi_n)
         };
         let cost = squared_distances(rows, cols);
         let matched = assign_rows(&cost, rows.nrows(), cols.nrows());
@@ -88,8 +88,8 @@ impl PointMapRecovery for ExactAssignment {
         if partial.iter().all(Option::is_some) {
             return Ok(partial.into_iter().flatten().collect());
         }
-        let queries = query_embedding(phi_m, phi_n, c)?;
-        let nearest = nearest_rows(phi_m, queries.view(), Search::Auto);
+        let targets = target_embedding(phi_m, phi_n, c)?;
+        let nearest = nearest_rows(targets.view(), phi_n, Search::Auto);
         Ok(partial
             .into_iter()
             .zip(nearest)

@@ -3,8 +3,8 @@
 //! Point maps from functional maps. Every method implements [`PointMapRecovery`]: from the
 //! embeddings `Φ_M` (`n_M × k_M`), `Φ_N` (`n_N × k_N`) and a functional map `C`
 //! (`k_N × k_M`, coefficients on M → coefficients on N, see `bfm-fmap`) it returns
-//! `T: N → M` as one vertex of M per vertex of N, comparing the rows of `Φ_N C` with the
-//! rows of `Φ_M` (the pyFM convention).
+//! `T: N → M` as one vertex of M per vertex of N, comparing the rows of `Φ_N` with the
+//! rows of `Φ_M Cᵀ` (the step of ZoomOut and pyFM's `FM_to_p2p`).
 //!
 //! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
 //!   up to [`KD_TREE_MAX_DIM`] dimensions, a blocked parallel brute force above).

@@ -24,9 +24,13 @@ pub trait PointMapRecovery: Sync {
     ) -> Result<Vec<usize>, AssignError>;
 }
 
-/// Checks shapes and finiteness; returns the query embedding `Φ_N C` (`n_N × k_M`), whose
-/// rows are compared with the rows of `Φ_M` (the pyFM convention).
-pub(crate) fn query_embedding(
+/// Checks shapes and finiteness; returns the target embedding `Φ_M Cᵀ` (`n_M × k_N`), whose
+/// rows are compared with the rows of `Φ_N` (the queries): vertex `i` of N goes near the
+/// vertex `v` of M whose delta function, carried to N by `C`, has coefficients closest to
+/// those of `δ_i`. This is the step of ZoomOut (Melzi et al. 2019) and pyFM's `FM_to_p2p`;
+/// it equals comparing `Φ_N C` with `Φ_M` when `C` is orthogonal, and is more accurate
+/// when it is not (e.g. the rectangular or shrinking maps of ZoomOut's iterations).
+pub(crate) fn target_embedding(
     phi_m: ArrayView2<'_, f64>,
     phi_n: ArrayView2<'_, f64>,
     c: ArrayView2<'_, f64>,
@@ -55,7 +59,7 @@ pub(crate) fn query_embedding(
             return Err(AssignError::NonFinite(what));
         }
     }
-    Ok(phi_n.dot(&c))
+    Ok(phi_m.dot(&c.t()))
 }
 
 /// Number of entries of a point map that share their image with another entry:

@@ -81,7 +81,7 @@ fn exact_is_a_cheaper_bijection() {
     let phi_m = noise(2, (n, k));
     let phi_n = noise(3, (n, k));
     let c = Array2::eye(k) + noise(4, (k, k)) * 0.3;
-    let queries = phi_n.dot(&c);
+    let targets = phi_m.dot(&c.t());
     let nn = NearestNeighbor::default()
         .recover(phi_m.view(), phi_n.view(), c.view())
         .unwrap();
@@ -91,8 +91,8 @@ fn exact_is_a_cheaper_bijection() {
     assert!(many_to_one(&nn) > 0);
     assert_eq!(many_to_one(&exact), 0);
     let (cn, ce) = (
-        cost(phi_m.view(), queries.view(), &nn),
-        cost(phi_m.view(), queries.view(), &exact),
+        cost(targets.view(), phi_n.view(), &nn),
+        cost(targets.view(), phi_n.view(), &exact),
     );
     assert!(
         ce >= cn - 1e-9,
@@ -103,7 +103,7 @@ fn exact_is_a_cheaper_bijection() {
         for b in a + 1..n {
             let mut swapped = exact.clone();
             swapped.swap(a, b);
-            assert!(cost(phi_m.view(), queries.view(), &swapped) >= ce - 1e-9);
+            assert!(cost(targets.view(), phi_n.view(), &swapped) >= ce - 1e-9);
         }
     }
 }

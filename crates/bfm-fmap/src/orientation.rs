@@ -12,10 +12,12 @@ use crate::terms::check_k;
 /// 2018 (use it in an [`crate::OperatorCommutativity`]).
 ///
 /// Discretization: `f` and `g` are piecewise linear, so on face `t` (unit normal `n_t`,
-/// area `a_t`) `∇f_t` is constant and the field is `X_t = n_t × ∇f_t`. The operator is
+/// area `a_t`) `∇f_t` is constant and the field is `X_t = n_t × ∇f_t / |∇f_t|` — normalized
+/// to unit length as in the reference code of Ren et al. (faces where `f` is constant get
+/// no field), so the term weighs every descriptor alike whatever its scale. The operator is
 /// integrated against the hat functions, `W[v, w] = Σ_{t ∋ v} a_t/3 · ⟨X_t, ∇φ_w^t⟩`,
 /// turned into pointwise values by the barycentric vertex areas `A` and projected like any
-/// function: `Φᵀ M A⁻¹ W Φ`. The field is not normalized. Zero-area faces are skipped.
+/// function: `Φᵀ M A⁻¹ W Φ`. Zero-area faces are skipped.
 pub fn orientation_operator<B: Basis + ?Sized>(
     mesh: &TriMesh,
     basis: &B,
@@ -36,6 +38,10 @@ pub fn orientation_operator<B: Basis + ?Sized>(
     }
     let phi = basis.eigenvectors();
     let phi = phi.slice_axis(Axis(1), (..k).into());
+    let f_scale = f
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let mut integrated = Array2::<f64>::zeros((n, k));
     let mut areas = vec![0.0; n];
     let mut s = vec![0.0; k];
@@ -52,7 +58,11 @@ pub fn orientation_operator<B: Basis + ?Sized>(
         let hat: [Vector3<f64>; 3] =
             std::array::from_fn(|c| normal.cross(&(p[(c + 2) % 3] - p[(c + 1) % 3])) / double_area);
         let grad_f: Vector3<f64> = (0..3).map(|c| hat[c] * f[idx[c]]).sum();
-        let field = normal.cross(&grad_f);
+        let length = grad_f.norm();
+        if length <= f64::EPSILON * f_scale {
+            continue;
+        }
+        let field = normal.cross(&(grad_f / length));
         let weights = hat.map(|h| field.dot(&h));
         s.iter_mut().for_each(|x| *x = 0.0);
         for c in 0..3 {

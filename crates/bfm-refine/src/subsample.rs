@@ -38,6 +38,41 @@ impl Subsample {
     }
 }
 
+impl Subsample {
+    /// `count` Euclidean farthest-point samples on each mesh (first sample: vertex 0), in
+    /// `O(count · n)`: a much cheaper spread of samples than the geodesic one, enough for
+    /// the least-squares fits of the refinement (which only need the samples to cover the
+    /// surface).
+    pub fn euclidean_farthest_point(mesh_m: &TriMesh, mesh_n: &TriMesh, count: usize) -> Self {
+        Self {
+            m: euclidean_farthest_points(mesh_m, count),
+            n: euclidean_farthest_points(mesh_n, count),
+        }
+    }
+}
+
+/// Greedy farthest-point sampling by straight-line distance.
+fn euclidean_farthest_points(mesh: &TriMesh, count: usize) -> Vec<usize> {
+    let points = mesh.vertices();
+    let count = count.min(points.len());
+    let mut nearest = vec![f64::INFINITY; points.len()];
+    let mut samples = Vec::with_capacity(count);
+    let mut next = 0;
+    while samples.len() < count {
+        samples.push(next);
+        let p = points[next];
+        let mut farthest = (0, -1.0);
+        for (v, (q, d)) in points.iter().zip(nearest.iter_mut()).enumerate() {
+            *d = d.min((q - p).norm_squared());
+            if *d > farthest.1 {
+                farthest = (v, *d);
+            }
+        }
+        next = farthest.0;
+    }
+    samples
+}
+
 /// The nearest orthonormal map `U I Vᵀ` of `C = U Σ Vᵀ` (Procrustes).
 pub(crate) fn orthogonalize(c: ArrayView2<'_, f64>) -> Result<Array2<f64>, RefineError> {
     let (u, _, vt) = c

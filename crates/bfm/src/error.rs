@@ -23,6 +23,12 @@ pub enum CliError {
     /// A distance solver failed.
     #[error(transparent)]
     Geodesic(#[from] bfm::geodesic::GeodesicError),
+    /// The matching pipeline failed.
+    #[error(transparent)]
+    Pipeline(#[from] bfm::pipeline::PipelineError),
+    /// Evaluation failed (the message names the file or shape).
+    #[error(transparent)]
+    Eval(#[from] bfm::eval::EvalError),
     /// An argument is out of range or inconsistent with the input.
     #[error("{0}")]
     Invalid(String),

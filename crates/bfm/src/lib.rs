@@ -13,11 +13,14 @@
 
 pub use bfm_assign as assign;
 pub use bfm_descriptors as descriptors;
+pub use bfm_eval as eval;
 pub use bfm_fmap as fmap;
 pub use bfm_geodesic as geodesic;
 pub use bfm_io as io;
 pub use bfm_laplace as laplace;
 pub use bfm_mesh as mesh;
+pub use bfm_pipeline as pipeline;
 pub use bfm_refine as refine;
+pub use bfm_render as render;
 pub use bfm_shapes as shapes;
 pub use bfm_spectral as spectral;

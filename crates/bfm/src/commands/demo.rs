@@ -1,14 +1,23 @@
-//! `bfm demo`: the built-in example — two poses of the articulated figure and their
-//! ground-truth map.
+//! `bfm demo`: the built-in example, end to end — two poses of the articulated figure,
+//! matched by the full pipeline, scored against their built-in ground truth, and shown
+//! side by side with colors carried through the map.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use bfm::io::{write_map, write_mesh};
+use bfm::eval::{score_map, GeodesicRows, Shape};
+use bfm::io::{write_map, write_mesh, write_ply, PlyEncoding};
 use bfm::mesh::TriMesh;
+use bfm::pipeline::match_shapes;
+use bfm::render::{position_colors, render_side_by_side, transfer_colors, RenderOptions};
 
+use super::create_dir;
 use super::info::describe;
+use super::pipeline_args::{PipelineArgs, StageSpinner};
 use crate::error::CliError;
+
+/// Every how many vertices of A a ground-truth point is scored.
+const SCORE_STRIDE: usize = 5;
 
 /// Arguments of `bfm demo`.
 #[derive(Debug, clap::Args)]
@@ -20,30 +29,88 @@ pub struct Args {
     #[arg(long, default_value_t = 5000)]
     vertices: usize,
     /// Seed of the poses and of the meshing.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    #[arg(long, default_value = "1")]
+    pose_seed: u64,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
 }
 
-/// Generates the pose pair, writes it, and prints its statistics.
+/// Generates the pose pair, matches it, scores and renders the result.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
-    let pair = bfm::shapes::pose_pair(args.vertices, args.seed)?;
+    let pair = bfm::shapes::pose_pair(args.vertices, args.pose_seed)?;
     let generated = start.elapsed().as_secs_f64();
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Invalid(format!("cannot create {}: {e}", args.out.display())))?;
-    for (name, mesh) in [("figure_a", pair.a.mesh()), ("figure_b", pair.b.mesh())] {
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    create_dir(&args.out)?;
+    for (name, mesh) in [("figure_a", a), ("figure_b", b)] {
         let files = write_shape(&args.out, name, mesh)?;
         println!("{name}: {}", files.join(", "));
         print!("{}", describe(mesh, &mesh.report()));
     }
-    let gt = args.out.join("figure_a_figure_b.gt.map");
-    write_map(&gt, &pair.a_to_b)?;
-    println!(
-        "ground truth (vertex of figure_b for each vertex of figure_a, 0-based): {}",
-        gt.display()
-    );
+    let gt_file = args.out.join("figure_a_figure_b.gt.map");
+    write_map(&gt_file, &pair.a_to_b)?;
     println!("generated both poses and the ground truth in {generated:.2} s");
+
+    let options = args.pipeline.options()?;
+    let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))?;
+    let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+    let map_file = args.out.join("figure_a_figure_b.map");
+    write_map(&map_file, &map)?;
+
+    let t = Instant::now();
+    let score = score_against(a, b, &pair.a_to_b, &map)?;
+    let scoring = t.elapsed().as_secs_f64();
+
+    let colors_b = position_colors(b);
+    let colors_a = transfer_colors(&colors_b, &map)
+        .map_err(|e| CliError::Invalid(format!("coloring: {e}")))?;
+    let ply_a = args.out.join("figure_a_colored.ply");
+    let ply_b = args.out.join("figure_b_colored.ply");
+    write_ply(&ply_a, a, Some(&colors_a), PlyEncoding::BinaryLittleEndian)?;
+    write_ply(&ply_b, b, Some(&colors_b), PlyEncoding::BinaryLittleEndian)?;
+    let png = args.out.join("figure_a_figure_b.png");
+    render_side_by_side(
+        &[(a, &colors_a[..]), (b, &colors_b[..])],
+        800,
+        800,
+        &RenderOptions::default(),
+    )
+    .and_then(|image| image.write_png(&png))
+    .map_err(|e| CliError::Invalid(format!("rendering: {e}")))?;
+
+    println!("matched figure_a → figure_b:");
+    for (stage, seconds) in &result.timings.stages {
+        println!("  {:<12} {seconds:>7.2} s", stage.name());
+    }
+    println!(
+        "  mean geodesic error / sqrt(area) against the built-in ground truth: {:.4} \
+         ({} points, scored in {scoring:.2} s)",
+        score.0, score.1
+    );
+    println!("  many-to-one vertices: {}", result.many_to_one);
+    println!("files in {}:", args.out.display());
+    for file in [&map_file, &gt_file, &ply_a, &ply_b, &png] {
+        println!("  {}", file.display());
+    }
+    println!("total {:.2} s", start.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// Mean geodesic error (÷ √area of B) of `map` on every `SCORE_STRIDE`-th vertex of A,
+/// with the number of scored points.
+fn score_against(
+    a: &TriMesh,
+    b: &TriMesh,
+    truth: &[u32],
+    map: &[u32],
+) -> Result<(f64, usize), CliError> {
+    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(SCORE_STRIDE).collect();
+    let images: Vec<u32> = template.iter().map(|&v| truth[v as usize]).collect();
+    let source = Shape::new("figure_a", a.clone(), template, None)?;
+    let target = Shape::new("figure_b", b.clone(), images, None)?;
+    let rows = GeodesicRows::compute("figure_b", b, &target.ground_truth_vertices())?;
+    let score = score_map(&source, &target, &rows, map, "demo map")?;
+    Ok((score.direct.mean, score.n_points))
 }
 
 /// Writes `mesh` as OFF and PLY under `dir/name.*`; returns the written paths.

@@ -1,9 +1,11 @@
 //! Subcommands of the `bfm` tool, one module each.
 
 mod demo;
+mod eval;
 mod geodesic;
 mod info;
-mod options;
+mod match_shapes;
+mod pipeline_args;
 mod spectrum;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +32,11 @@ enum Command {
     Spectrum(spectrum::Args),
     /// Geodesic distances from one vertex (text) or between all vertices (.npy).
     Geodesic(geodesic::Args),
+    /// Match shape A to shape B fully automatically and write the point map A → B.
+    Match(match_shapes::Args),
+    /// Run the pipeline (or score external maps) on a benchmark's test pairs: geodesic
+    /// errors, matching rates, maps, CSV/JSON and an MR-curve plot.
+    Eval(eval::Args),
 }
 
 /// Runs the parsed command line.
@@ -39,5 +46,13 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Demo(args) => demo::run(&args),
         Command::Spectrum(args) => spectrum::run(&args),
         Command::Geodesic(args) => geodesic::run(&args),
+        Command::Match(args) => match_shapes::run(&args),
+        Command::Eval(args) => eval::run(&args),
     }
+}
+
+/// Creates `dir` and its parents, with an error naming it.
+fn create_dir(dir: &std::path::Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Invalid(format!("cannot create {}: {e}", dir.display())))
 }

@@ -6,8 +6,8 @@ use std::time::Instant;
 use bfm::io::{write_npy, DenseMatrix, NpyDtype};
 use bfm::spectral::{orthonormality_error, relative_residual, Basis, Eigensolver};
 
-use super::options::LaplacianKind;
 use crate::error::CliError;
+use bfm::pipeline::LaplacianKind;
 
 /// Arguments of `bfm spectrum`.
 #[derive(Debug, clap::Args)]
@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long)]
     k: usize,
     /// Discretization of the Laplace–Beltrami operator.
-    #[arg(long, value_enum, default_value_t = LaplacianKind::Ancws)]
+    #[arg(long, default_value_t = LaplacianKind::Ancws)]
     laplacian: LaplacianKind,
     /// Write the n×k eigenvectors (rows = vertices) as .npy (f64).
     #[arg(long)]

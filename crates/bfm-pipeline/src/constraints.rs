@@ -1,0 +1,107 @@
+//! The corresponding functions of a pair: descriptors, matched keypoints and regions,
+//! user landmarks — normalized column by column.
+
+use bfm_descriptors::{
+    detect_keypoints, detect_regions, match_keypoints, match_regions, ConstraintSet,
+    DescriptorKind, Hks, KeypointParams, MatchParams, RegionParams, ShapeContext, Wks,
+};
+use bfm_spectral::{Basis, SpectralBasis};
+use ndarray::{Array2, Axis};
+
+use crate::error::PipelineError;
+use crate::options::MatchOptions;
+use crate::shape::PreparedShape;
+
+/// What the automatic matching found, for reports.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ConstraintSummary {
+    /// Columns per family, in order (`wks`, `hks`, `keypoints`, `regions`, `landmarks`).
+    pub columns: Vec<(&'static str, usize)>,
+    /// Matched keypoints `(vertex of A, vertex of B)`.
+    pub keypoints: Vec<(usize, usize)>,
+    /// Number of matched regions.
+    pub regions: usize,
+}
+
+/// The constraint functions of `options` on both shapes, each column scaled to unit
+/// L²(mass) norm on its shape so that every family weighs alike.
+pub fn build_constraints(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    options: &MatchOptions,
+) -> Result<(ConstraintSet, ConstraintSummary), PipelineError> {
+    let ca = ShapeContext::new(a.mesh, &a.basis)?.with_geodesic(&a.geodesic)?;
+    let cb = ShapeContext::new(b.mesh, &b.basis)?.with_geodesic(&b.geodesic)?;
+    let mut set = ConstraintSet::new(a.mesh.n_vertices(), b.mesh.n_vertices());
+    let mut summary = ConstraintSummary::default();
+    let mut record = |set: &ConstraintSet, name: &'static str, before: usize| {
+        summary.columns.push((name, set.len() - before));
+    };
+    for &kind in &options.descriptors {
+        let before = set.len();
+        match kind {
+            DescriptorKind::Wks => {
+                let mut wks = ConstraintSet::new(set.a.nrows(), set.b.nrows());
+                wks.add_descriptor(&Wks::default(), &ca, &cb)?;
+                let keep: Vec<usize> = (0..wks.len()).step_by(options.wks_stride.max(1)).collect();
+                set.push(
+                    wks.a.select(Axis(1), &keep),
+                    wks.b.select(Axis(1), &keep),
+                    keep.iter().map(|&c| wks.names[c].clone()).collect(),
+                )?;
+            }
+            DescriptorKind::Hks => set.add_descriptor(&Hks::default(), &ca, &cb)?,
+            DescriptorKind::Keypoints => {
+                let params = KeypointParams::default();
+                let (ka, kb) = (
+                    detect_keypoints(&ca, &params)?,
+                    detect_keypoints(&cb, &params)?,
+                );
+                let matching = match_keypoints(&ca, &ka, &cb, &kb, &MatchParams::default())?;
+                let pairs = matching.vertex_pairs(&ka.vertices(), &kb.vertices());
+                set.add_landmarks(&ca, &cb, &pairs, options.landmark_sigma)?;
+                summary.keypoints = pairs;
+            }
+            DescriptorKind::Regions => {
+                let params = RegionParams::default();
+                let (ra, rb) = (detect_regions(&ca, &params)?, detect_regions(&cb, &params)?);
+                let matching = match_regions(&ca, &ra, &cb, &rb, &MatchParams::default())?;
+                set.add_regions((&ca, &ra), (&cb, &rb), &matching, params.smoothing)?;
+                summary.regions = matching.pairs.len();
+            }
+        }
+        record(&set, kind.name(), before);
+    }
+    if !options.landmarks.is_empty() {
+        let before = set.len();
+        set.add_landmarks(&ca, &cb, &options.landmarks, options.landmark_sigma)?;
+        record(&set, "landmarks", before);
+    }
+    if set.is_empty() {
+        return Err(PipelineError::InvalidOption(
+            "no constraint functions: give at least one descriptor or landmark".into(),
+        ));
+    }
+    normalize_columns(&mut set.a, &a.basis);
+    normalize_columns(&mut set.b, &b.basis);
+    Ok((set, summary))
+}
+
+/// Scales every column to unit `√(fᵀ M f)`; columns that vanish stay zero.
+fn normalize_columns(f: &mut Array2<f64>, basis: &SpectralBasis) {
+    let mass = basis.mass();
+    let mut weighted = vec![0.0; f.nrows()];
+    for mut column in f.axis_iter_mut(Axis(1)) {
+        let values = column.to_vec();
+        mass.apply(&values, &mut weighted);
+        let norm = values
+            .iter()
+            .zip(&weighted)
+            .map(|(x, y)| x * y)
+            .sum::<f64>()
+            .sqrt();
+        if norm > 0.0 && norm.is_finite() {
+            column.mapv_inplace(|x| x / norm);
+        }
+    }
+}

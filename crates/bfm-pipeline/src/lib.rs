@@ -1,0 +1,53 @@
+//! # bfm-pipeline
+//!
+//! The end-to-end matcher of bfm, fully automatic: for two meshes A and B,
+//!
+//! 1. **spectra** — the chosen Laplace–Beltrami discretization and its first `k_basis`
+//!    eigenpairs on both shapes (in parallel), plus a fast-marching solver;
+//! 2. **descriptors** — the constraint functions ([`build_constraints`]): WKS (every
+//!    `wks_stride`-th energy), HKS, geodesic distance functions of automatically matched
+//!    persistence keypoints, indicators of matched salient regions, user landmarks; each
+//!    column scaled to unit L² norm;
+//! 3. **functional map** — `k_fmap × k_fmap`, from descriptor preservation, Laplacian
+//!    commutativity, descriptor commutativity and the orientation-preserving term
+//!    ([`solve_fmap`]);
+//! 4. **point map** — balanced, nearest-neighbour or exact recovery;
+//! 5. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
+//!
+//! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
+//! chosen by measurement on the benchmarks (docs/results.md). The output map goes from A
+//! to B: `map[v]` is the vertex of B for vertex `v` of A.
+//!
+//! ```
+//! use bfm_pipeline::{match_shapes, MatchOptions, Silent, Stage};
+//!
+//! let pair = bfm_shapes::pose_pair(1000, 1)?;
+//! let (a, b) = (pair.a.mesh(), pair.b.mesh());
+//! let options = MatchOptions { k_basis: 40, k_fmap: 20, ..Default::default() };
+//! let result = match_shapes(a, b, &options, &mut Silent)?;
+//! assert_eq!(result.map.len(), a.n_vertices());
+//! assert!(result.map.iter().all(|&v| v < b.n_vertices()));
+//! assert!(result.timings.seconds(Stage::Spectra) > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod constraints;
+mod error;
+mod matcher;
+mod options;
+mod pointmap;
+mod progress;
+mod shape;
+mod solve;
+
+pub use constraints::{build_constraints, ConstraintSummary};
+pub use error::PipelineError;
+pub use matcher::{match_prepared, match_shapes, MatchResult};
+pub use options::{
+    parse_descriptor_list, EnergyWeights, LaplacianKind, MatchOptions, RecoveryKind, RefineKind,
+    UnknownChoice,
+};
+pub use pointmap::{point_map, recovery, refine};
+pub use progress::{Progress, Silent, Stage, Timings};
+pub use shape::PreparedShape;
+pub use solve::solve_fmap;

@@ -1,0 +1,238 @@
+//! Every choice of the pipeline, with the defaults chosen by measurement
+//! (docs/results.md).
+
+use std::fmt;
+use std::str::FromStr;
+
+use bfm_descriptors::DescriptorKind;
+use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay};
+use bfm_mesh::VertexAreaKind;
+
+/// A value that is not one of a choice's names.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} {value:?}: expected one of {expected}")]
+pub struct UnknownChoice {
+    /// Which choice (`laplacian`, `recovery`, ...).
+    pub what: &'static str,
+    /// The rejected value.
+    pub value: String,
+    /// The accepted names, comma-separated.
+    pub expected: String,
+}
+
+/// Implements `name()`, `Display` and `FromStr` (case-insensitive) for a choice enum.
+macro_rules! named_choice {
+    ($ty:ident, $what:literal, { $($variant:ident => $name:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every value, in documentation order.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+
+            /// The name used on command lines.
+            pub fn name(self) -> &'static str {
+                match self { $($ty::$variant => $name),+ }
+            }
+        }
+
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl FromStr for $ty {
+            type Err = UnknownChoice;
+
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                Self::ALL
+                    .iter()
+                    .copied()
+                    .find(|v| v.name().eq_ignore_ascii_case(s.trim()))
+                    .ok_or_else(|| UnknownChoice {
+                        what: $what,
+                        value: s.to_string(),
+                        expected: Self::ALL.iter().map(|v| v.name()).collect::<Vec<_>>().join(", "),
+                    })
+            }
+        }
+    };
+}
+
+/// Laplace–Beltrami discretization.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LaplacianKind {
+    /// Cotangent weights, identity mass (the paper's CWS: W φ = λ φ).
+    Cws,
+    /// Cotangent weights, lumped mixed-Voronoi mass (the paper's ANCWS: W φ = λ A φ).
+    Ancws,
+    /// Cotangent weights on the intrinsic Delaunay triangulation, lumped mass.
+    Intrinsic,
+}
+
+named_choice!(LaplacianKind, "laplacian", { Cws => "cws", Ancws => "ancws", Intrinsic => "intrinsic" });
+
+impl LaplacianKind {
+    /// The discretization this choice names.
+    pub fn discretization(self) -> Box<dyn Discretization> {
+        let areas = VertexAreaKind::MixedVoronoi;
+        match self {
+            LaplacianKind::Cws => Box::new(Cotangent),
+            LaplacianKind::Ancws => Box::new(AreaNormalizedCotangent { areas }),
+            LaplacianKind::Intrinsic => Box::new(IntrinsicDelaunay { areas }),
+        }
+    }
+}
+
+/// How a point map is recovered from a functional map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RecoveryKind {
+    /// The paper's balanced maps (both directions, many-to-one penalty).
+    Balanced,
+    /// Nearest neighbour in the spectral embedding.
+    Nn,
+    /// Exact linear assignment (Jonker–Volgenant).
+    Exact,
+}
+
+named_choice!(RecoveryKind, "recovery", { Balanced => "balanced", Nn => "nn", Exact => "exact" });
+
+/// Refinement of the initial functional map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RefineKind {
+    /// Keep the initial map.
+    None,
+    /// Spectral ICP at the initial size.
+    Icp,
+    /// ZoomOut from the initial size to the size of the bases.
+    Zoomout,
+}
+
+named_choice!(RefineKind, "refinement", { None => "none", Icp => "icp", Zoomout => "zoomout" });
+
+/// Weights of the functional-map energy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyWeights {
+    /// Descriptor preservation `‖CA − B‖²`.
+    pub descriptors: f64,
+    /// Laplacian commutativity `‖CΛ_M − Λ_N C‖²` (eigenvalues scaled by the largest).
+    pub laplacian: f64,
+    /// Descriptor commutativity (Nogneng & Ovsjanikov 2017).
+    pub commutativity: f64,
+    /// Orientation-preserving term (Ren et al. 2018), used when
+    /// [`MatchOptions::orientation`] is on.
+    pub orientation: f64,
+}
+
+impl Default for EnergyWeights {
+    fn default() -> Self {
+        Self {
+            descriptors: 1.0,
+            laplacian: 1e-2,
+            commutativity: 1e-1,
+            orientation: 1e-1,
+        }
+    }
+}
+
+/// Every option of [`crate::match_shapes`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatchOptions {
+    /// Discretization of both shapes.
+    pub laplacian: LaplacianKind,
+    /// Eigenpairs computed per shape (the final size of ZoomOut).
+    pub k_basis: usize,
+    /// Size of the initial functional map (`k_fmap × k_fmap`).
+    pub k_fmap: usize,
+    /// Descriptor families used as constraints.
+    pub descriptors: Vec<DescriptorKind>,
+    /// WKS energies kept as constraints: every `wks_stride`-th of the 100.
+    pub wks_stride: usize,
+    /// User-given landmark pairs `(vertex of A, vertex of B)`, added as geodesic distance
+    /// functions.
+    pub landmarks: Vec<(usize, usize)>,
+    /// Width of the Gaussian distance functions of keypoints and landmarks, relative to
+    /// `√area`.
+    pub landmark_sigma: f64,
+    /// Energy weights.
+    pub weights: EnergyWeights,
+    /// Whether the orientation-preserving term is used.
+    pub orientation: bool,
+    /// Point-map recovery (initial map and refinement steps).
+    pub recovery: RecoveryKind,
+    /// Refinement.
+    pub refine: RefineKind,
+    /// Functions added per ZoomOut iteration.
+    pub zoomout_step: usize,
+    /// ZoomOut and ICP iterate on this many Euclidean farthest-point samples per shape
+    /// (`None`: on all vertices); the final point map is always on all vertices.
+    pub refine_samples: Option<usize>,
+    /// Seed of every randomized step (the eigensolver's start block).
+    pub seed: u64,
+}
+
+impl Default for MatchOptions {
+    fn default() -> Self {
+        Self {
+            laplacian: LaplacianKind::Ancws,
+            k_basis: 100,
+            k_fmap: 30,
+            descriptors: vec![DescriptorKind::Wks],
+            wks_stride: 5,
+            landmarks: Vec::new(),
+            landmark_sigma: 0.1,
+            weights: EnergyWeights::default(),
+            orientation: true,
+            recovery: RecoveryKind::Nn,
+            refine: RefineKind::Zoomout,
+            zoomout_step: 1,
+            refine_samples: Some(1000),
+            seed: 0,
+        }
+    }
+}
+
+/// Parses a comma-separated descriptor list (`hks,wks,keypoints,regions`).
+pub fn parse_descriptor_list(list: &str) -> Result<Vec<DescriptorKind>, UnknownChoice> {
+    let mut kinds = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let kind = item.parse::<DescriptorKind>().map_err(|_| UnknownChoice {
+            what: "descriptor",
+            value: item.to_string(),
+            expected: DescriptorKind::ALL.map(|k| k.name()).join(", "),
+        })?;
+        if !kinds.contains(&kind) {
+            kinds.push(kind);
+        }
+    }
+    Ok(kinds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn choices_round_trip_through_their_names() {
+        for &k in LaplacianKind::ALL {
+            assert_eq!(k.to_string().parse::<LaplacianKind>(), Ok(k));
+        }
+        for &k in RecoveryKind::ALL {
+            assert_eq!(k.to_string().parse::<RecoveryKind>(), Ok(k));
+        }
+        for &k in RefineKind::ALL {
+            assert_eq!(k.to_string().parse::<RefineKind>(), Ok(k));
+        }
+        assert_eq!("ANCWS".parse::<LaplacianKind>(), Ok(LaplacianKind::Ancws));
+        let e = "hungarian".parse::<RecoveryKind>().unwrap_err();
+        assert!(e.to_string().contains("balanced, nn, exact"), "{e}");
+    }
+
+    #[test]
+    fn descriptor_lists_parse_and_deduplicate() {
+        assert_eq!(
+            parse_descriptor_list("wks, hks,wks").unwrap(),
+            vec![DescriptorKind::Wks, DescriptorKind::Hks]
+        );
+        assert!(parse_descriptor_list("wks,sift").is_err());
+        assert!(parse_descriptor_list("").unwrap().is_empty());
+    }
+}

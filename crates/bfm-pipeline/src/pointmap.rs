@@ -1,0 +1,71 @@
+//! Point maps from functional maps: the recovery method and the refinement.
+
+use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
+use bfm_refine::{Icp, Subsample, ZoomOut};
+use bfm_spectral::Basis;
+use ndarray::{s, Array2, ArrayView2};
+
+use crate::error::PipelineError;
+use crate::options::{MatchOptions, RecoveryKind, RefineKind};
+use crate::shape::PreparedShape;
+
+/// The recovery method a choice names.
+pub fn recovery(kind: RecoveryKind) -> Box<dyn PointMapRecovery> {
+    match kind {
+        RecoveryKind::Balanced => Box::new(Balanced::default()),
+        RecoveryKind::Nn => Box::new(NearestNeighbor::default()),
+        RecoveryKind::Exact => Box::new(ExactAssignment::default()),
+    }
+}
+
+/// The point map A → B of `c` (`k × k`, coefficients on B to coefficients on A).
+pub fn point_map(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    c: ArrayView2<'_, f64>,
+    method: &dyn PointMapRecovery,
+) -> Result<Vec<usize>, PipelineError> {
+    let (k_a, k_b) = c.dim();
+    let phi_b = b.basis.eigenvectors();
+    let phi_a = a.basis.eigenvectors();
+    Ok(method.recover(phi_b.slice(s![.., ..k_b]), phi_a.slice(s![.., ..k_a]), c)?)
+}
+
+/// Refines `c` as `options.refine` says; returns the refined map and its point map A → B.
+///
+/// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
+/// step, and the only one cheap enough to run once per added function); `method` recovers
+/// the final point map from the refined functional map.
+pub fn refine(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    c: ArrayView2<'_, f64>,
+    options: &MatchOptions,
+    method: &dyn PointMapRecovery,
+) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
+    let step = NearestNeighbor::default();
+    let subsample = options
+        .refine_samples
+        .filter(|&count| count < a.mesh.n_vertices().max(b.mesh.n_vertices()))
+        .map(|count| Subsample::euclidean_farthest_point(b.mesh, a.mesh, count));
+    let refined = match options.refine {
+        RefineKind::None => return Ok((c.to_owned(), point_map(a, b, c, method)?)),
+        RefineKind::Icp => Icp {
+            subsample,
+            ..Icp::default()
+        }
+        .refine(&b.basis, &a.basis, c, &step)?,
+        RefineKind::Zoomout => ZoomOut {
+            k_final: options.k_basis,
+            step: options.zoomout_step,
+            subsample,
+        }
+        .refine(&b.basis, &a.basis, c, &step)?,
+    };
+    let map = if method.name() == step.name() {
+        refined.t
+    } else {
+        point_map(a, b, refined.c.view(), method)?
+    };
+    Ok((refined.c, map))
+}

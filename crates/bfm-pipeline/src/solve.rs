@@ -1,0 +1,69 @@
+//! The initial functional map from the constraint functions.
+
+use bfm_descriptors::ConstraintSet;
+use bfm_fmap::{
+    multiplication_operator, orientation_operator, DescriptorPreservation, EigenvalueScaling,
+    FmapProblem, LaplacianCommutativity, LbfgsOptions, OperatorCommutativity,
+};
+use ndarray::{Array2, Axis};
+
+use crate::error::PipelineError;
+use crate::options::MatchOptions;
+use crate::shape::PreparedShape;
+
+/// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
+/// form of the point map A → B), minimizing the weighted energy of `options`:
+/// descriptor preservation, Laplacian commutativity, descriptor commutativity of every
+/// constraint column, and (when on) the orientation-preserving term of every column.
+pub fn solve_fmap(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+) -> Result<Array2<f64>, PipelineError> {
+    let k = options.k_fmap;
+    let w = options.weights;
+    // N = A (the shape whose vertices are mapped), M = B.
+    let mut problem = FmapProblem::new(k, k);
+    problem.add(
+        w.descriptors,
+        DescriptorPreservation::from_descriptors(
+            &b.basis,
+            &a.basis,
+            constraints.b.view(),
+            constraints.a.view(),
+            k,
+            k,
+        )?,
+    )?;
+    if w.laplacian > 0.0 {
+        problem.add(
+            w.laplacian,
+            LaplacianCommutativity::from_bases(
+                &b.basis,
+                &a.basis,
+                k,
+                k,
+                EigenvalueScaling::MaxEigenvalue,
+            )?,
+        )?;
+    }
+    let columns = constraints
+        .a
+        .axis_iter(Axis(1))
+        .zip(constraints.b.axis_iter(Axis(1)));
+    for (fa, fb) in columns {
+        if w.commutativity > 0.0 {
+            let x = multiplication_operator(&b.basis, fb, k)?;
+            let y = multiplication_operator(&a.basis, fa, k)?;
+            problem.add(w.commutativity, OperatorCommutativity::new(x, y)?)?;
+        }
+        if options.orientation && w.orientation > 0.0 {
+            let x = orientation_operator(b.mesh, &b.basis, fb, k)?;
+            let y = orientation_operator(a.mesh, &a.basis, fa, k)?;
+            problem.add(w.orientation, OperatorCommutativity::new(x, y)?)?;
+        }
+    }
+    let (c, _) = problem.solve(&LbfgsOptions::default())?;
+    Ok(c)
+}

@@ -1,0 +1,184 @@
+//! `bfm eval --dataset DIR --out DIR`: runs the pipeline (or scores external maps) on a
+//! benchmark's test pairs and reports geodesic errors and matching rates.
+
+use std::path::PathBuf;
+
+use bfm::eval::{
+    discover_map_folders, load_pair_shapes, plot_mr_curves, score_map, score_map_folders,
+    summary_table, write_csv, write_json, Dataset, GeodesicCache, IndexBase, Pair, PairRecord,
+    PairSelection,
+};
+use bfm::io::write_map;
+use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
+
+use super::create_dir;
+use super::pipeline_args::PipelineArgs;
+use crate::error::CliError;
+
+/// Arguments of `bfm eval`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Dataset folder (test_pairs.txt, vtx_5k/*.off, vtx_5k/corres/*.vts).
+    #[arg(long)]
+    dataset: PathBuf,
+    /// Pairs to run: all, every:N or first:N.
+    #[arg(long, default_value = "all")]
+    pairs: PairSelection,
+    /// Methods to run, comma-separated: bfm (the pipeline as configured by the options
+    /// below), bfm-init (no refinement), bfm-noorient (no orientation term), bfm-balanced,
+    /// bfm-exact (other recoveries), bfm-paper (the paper's BFM alone: all four descriptor
+    /// families, balanced recovery, no orientation term, no refinement).
+    #[arg(long, default_value = "bfm")]
+    methods: String,
+    /// Output folder: maps/METHOD/A_B.map, pairs.csv, pairs.json, mr.png.
+    #[arg(long)]
+    out: PathBuf,
+    /// Score the .map files of this folder (DIR/A_B.map or DIR/METHOD/A_B.map) instead of
+    /// running the pipeline.
+    #[arg(long)]
+    maps: Option<PathBuf>,
+    /// First vertex index of the files given with --maps (0 or 1).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u8).range(0..=1))]
+    base: u8,
+    /// Geodesic cache folder (default: ~/.cache/bfm/geodesics/DATASET).
+    #[arg(long)]
+    cache: Option<PathBuf>,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+}
+
+/// Runs the evaluation and writes its reports.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let dataset = Dataset::open(&args.dataset)?;
+    let pairs = args.pairs.apply(dataset.pairs());
+    if pairs.is_empty() {
+        return Err(CliError::Invalid(format!(
+            "--pairs {} selects no pair of {}",
+            args.pairs,
+            args.dataset.display()
+        )));
+    }
+    create_dir(&args.out)?;
+    let cache_dir = args
+        .cache
+        .clone()
+        .unwrap_or_else(|| default_cache(&dataset));
+    let mut cache = GeodesicCache::new(&cache_dir)?;
+    eprintln!(
+        "bfm eval: {} pairs of {} (geodesic cache: {})",
+        pairs.len(),
+        dataset.name(),
+        cache_dir.display()
+    );
+    let records = match &args.maps {
+        Some(maps) => {
+            let folders = discover_map_folders(maps)?;
+            let base = if args.base == 1 {
+                IndexBase::One
+            } else {
+                IndexBase::Zero
+            };
+            score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
+        }
+        None => run_methods(args, &dataset, &pairs, &mut cache)?,
+    };
+    write_csv(args.out.join("pairs.csv"), &records)?;
+    write_json(args.out.join("pairs.json"), &records)?;
+    let title = format!("{}: {} pairs", dataset.name(), pairs.len());
+    plot_mr_curves(args.out.join("mr.png"), &title, &records)?;
+    print!("{}", summary_table(&records));
+    println!("wrote {}/pairs.csv, pairs.json, mr.png", args.out.display());
+    Ok(())
+}
+
+/// Runs every method of `--methods` on every pair and scores the maps.
+fn run_methods(
+    args: &Args,
+    dataset: &Dataset,
+    pairs: &[Pair],
+    cache: &mut GeodesicCache,
+) -> Result<Vec<PairRecord>, CliError> {
+    let base = args.pipeline.options()?;
+    let methods: Vec<(String, MatchOptions)> = args
+        .methods
+        .split(',')
+        .map(str::trim)
+        .filter(|m| !m.is_empty())
+        .map(|m| Ok((m.to_string(), preset(m, &base)?)))
+        .collect::<Result<_, CliError>>()?;
+    if methods.is_empty() {
+        return Err(CliError::Invalid("--methods names no method".into()));
+    }
+    let shapes = load_pair_shapes(dataset, pairs)?;
+    let mut records = Vec::new();
+    for (name, options) in &methods {
+        let dir = args.out.join("maps").join(name);
+        create_dir(&dir)?;
+        for pair in pairs {
+            let (a, b) = (&shapes[&pair.a], &shapes[&pair.b]);
+            let result = match_shapes(&a.mesh, &b.mesh, options, &mut Silent)
+                .map_err(|e| CliError::Invalid(format!("{} → {} ({name}): {e}", pair.a, pair.b)))?;
+            let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+            let file = dir.join(pair.map_file_name());
+            write_map(&file, &map)?;
+            let rows = cache.rows(b)?;
+            let record = PairRecord {
+                method: name.clone(),
+                pair: pair.clone(),
+                score: score_map(a, b, rows, &map, &file.display().to_string())?,
+                seconds: result
+                    .timings
+                    .stages
+                    .iter()
+                    .map(|(stage, s)| (stage.name().to_string(), *s))
+                    .collect(),
+            };
+            report_pair(&record);
+            records.push(record);
+        }
+    }
+    Ok(records)
+}
+
+/// The options of a named method, derived from the configured pipeline.
+fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
+    let mut o = base.clone();
+    match name {
+        "bfm" => {}
+        "bfm-init" => o.refine = RefineKind::None,
+        "bfm-noorient" => o.orientation = false,
+        "bfm-balanced" => o.recovery = RecoveryKind::Balanced,
+        "bfm-exact" => o.recovery = RecoveryKind::Exact,
+        "bfm-paper" => {
+            o.descriptors = bfm::descriptors::DescriptorKind::ALL.to_vec();
+            o.recovery = RecoveryKind::Balanced;
+            o.orientation = false;
+            o.refine = RefineKind::None;
+        }
+        other => {
+            return Err(CliError::Invalid(format!(
+                "unknown method {other:?}: expected bfm, bfm-init, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
+            )))
+        }
+    }
+    Ok(o)
+}
+
+/// One progress line per scored pair on stderr.
+fn report_pair(record: &PairRecord) {
+    let seconds = record
+        .total_seconds()
+        .map_or_else(String::new, |s| format!(" in {s:.2} s"));
+    eprintln!(
+        "  {:<14} {} → {}: direct {:.4}{}",
+        record.method, record.pair.a, record.pair.b, record.score.direct.mean, seconds
+    );
+}
+
+fn default_cache(dataset: &Dataset) -> PathBuf {
+    let home = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .unwrap_or_else(std::env::temp_dir);
+    home.join("bfm").join("geodesics").join(dataset.name())
+}

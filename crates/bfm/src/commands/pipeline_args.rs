@@ -1,0 +1,114 @@
+//! The pipeline options shared by `bfm match`, `bfm eval` and `bfm demo`, and the
+//! progress display on stderr.
+
+use std::time::Duration;
+
+use bfm::pipeline::{
+    parse_descriptor_list, LaplacianKind, MatchOptions, Progress, RecoveryKind, RefineKind, Stage,
+};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::error::CliError;
+
+/// `on` / `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    /// Enabled.
+    On,
+    /// Disabled.
+    Off,
+}
+
+/// Every stage choice of the matching pipeline (defaults: docs/results.md).
+#[derive(Debug, Clone, clap::Args)]
+pub struct PipelineArgs {
+    /// Eigenpairs per shape (the final size of ZoomOut).
+    #[arg(long, default_value_t = MatchOptions::default().k_basis)]
+    pub k: usize,
+    /// Size of the initial functional map.
+    #[arg(long, default_value_t = MatchOptions::default().k_fmap)]
+    pub k_fmap: usize,
+    /// Laplace–Beltrami discretization: cws, ancws or intrinsic.
+    #[arg(long, default_value_t = MatchOptions::default().laplacian)]
+    pub laplacian: LaplacianKind,
+    /// Constraint families, comma-separated: hks, wks, keypoints, regions.
+    #[arg(long, default_value_t = default_descriptors())]
+    pub descriptors: String,
+    /// Point-map recovery: balanced, nn or exact.
+    #[arg(long, default_value_t = MatchOptions::default().recovery)]
+    pub recovery: RecoveryKind,
+    /// Refinement: none, icp or zoomout.
+    #[arg(long, default_value_t = MatchOptions::default().refine)]
+    pub refine: RefineKind,
+    /// Orientation-preserving term (Ren et al. 2018).
+    #[arg(long, value_enum, default_value_t = Switch::On)]
+    pub orientation: Switch,
+    /// Seed of the randomized steps (results are deterministic for a fixed seed).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+fn default_descriptors() -> String {
+    MatchOptions::default()
+        .descriptors
+        .iter()
+        .map(|k| k.name())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+impl PipelineArgs {
+    /// The library options these arguments name.
+    pub fn options(&self) -> Result<MatchOptions, CliError> {
+        let descriptors = parse_descriptor_list(&self.descriptors)
+            .map_err(|e| CliError::Invalid(format!("--descriptors: {e}")))?;
+        Ok(MatchOptions {
+            k_basis: self.k,
+            k_fmap: self.k_fmap,
+            laplacian: self.laplacian,
+            descriptors,
+            recovery: self.recovery,
+            refine: self.refine,
+            orientation: self.orientation == Switch::On,
+            seed: self.seed,
+            ..MatchOptions::default()
+        })
+    }
+}
+
+/// A spinner on stderr per stage, then one line with its time; nothing when quiet.
+pub struct StageSpinner {
+    bar: Option<ProgressBar>,
+    quiet: bool,
+}
+
+impl StageSpinner {
+    /// A display that prints (unless `quiet`).
+    pub fn new(quiet: bool) -> Self {
+        Self { bar: None, quiet }
+    }
+}
+
+impl Progress for StageSpinner {
+    fn started(&mut self, stage: Stage) {
+        if self.quiet {
+            return;
+        }
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {msg} {elapsed}").expect("valid template"),
+        );
+        bar.set_message(stage.name());
+        bar.enable_steady_tick(Duration::from_millis(100));
+        self.bar = Some(bar);
+    }
+
+    fn finished(&mut self, stage: Stage, seconds: f64) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+        if !self.quiet {
+            eprintln!("  {:<12} {seconds:>7.2} s", stage.name());
+        }
+    }
+}
