@@ -138,7 +138,7 @@ fn recovery_on_the_posed_pair_from_the_ground_truth() {
     );
     let (m_nn, m_bal) = (many_to_one(&nn), many_to_one(&balanced));
     println!(
-        "nn: error {e_nn:.4}, many-to-one {m_nn}; balanced: error {e_bal:.4}, many-to-one {m_bal}"
+        "nn: error {e_nn:.5}, many-to-one {m_nn}; balanced: error {e_bal:.5}, many-to-one {m_bal}"
     );
     assert!(m_bal < m_nn);
     assert!(e_bal <= e_nn);

@@ -137,6 +137,51 @@ fn distances_are_nearly_symmetric() {
     }
 }
 
+/// A jittered grid (obtuse triangles) lifted onto the paraboloid z = x² + 3y², stretched
+/// `stretch` times along x (long slivers).
+fn curved_jittered(stretch: f64) -> TriMesh {
+    let g = jittered_grid(40, 0.3, 7);
+    let vertices = g
+        .vertices()
+        .iter()
+        .map(|p| {
+            let (x, y) = (stretch * p.x, p.y);
+            Point3::new(x, y, x * x + 3.0 * y * y)
+        })
+        .collect();
+    TriMesh::new(vertices, g.faces().to_vec()).unwrap()
+}
+
+#[test]
+fn fast_marching_never_undercuts_the_straight_line() {
+    // a geodesic is never shorter than the chord; unfolding obtuse corners over several
+    // faces once produced virtual edges whose point-source updates fed underestimates into
+    // each other, down to 64 % of the chord on these meshes (in 36 and 69 of the 100 rows)
+    for stretch in [1.0, 4.0] {
+        let mesh = curved_jittered(stretch);
+        let n = mesh.n_vertices();
+        let picks: Vec<usize> = (0..100).map(|k| k * n / 100).collect();
+        let sources: Vec<Source> = picks.iter().map(|&v| Source::vertex(v)).collect();
+        for rule in [UpdateRule::PointSource, UpdateRule::PlanarFront] {
+            let options = FastMarchingOptions {
+                update: rule,
+                ..Default::default()
+            };
+            let fmm = FastMarching::with_options(&mesh.intrinsic(), options).unwrap();
+            let rows = distance_rows(&fmm, &sources, DEFAULT_MEMORY_LIMIT).unwrap();
+            let p = mesh.vertices();
+            let mut worst = f64::INFINITY;
+            for (k, &i) in picks.iter().enumerate() {
+                for j in (0..n).filter(|&j| j != i) {
+                    worst = worst.min(rows.get(k, j) as f64 / (p[i] - p[j]).norm());
+                }
+            }
+            println!("stretch {stretch} {rule:?}: min distance / chord {worst:.6}");
+            assert!(worst > 1.0 - 1e-6, "stretch {stretch} {rule:?}: {worst}");
+        }
+    }
+}
+
 #[test]
 fn multiple_sources_give_the_minimum() {
     let mesh = jittered_grid(24, 0.3, 2);

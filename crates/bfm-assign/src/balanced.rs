@@ -35,7 +35,7 @@ pub struct Balanced {
 impl Default for Balanced {
     fn default() -> Self {
         Self {
-            beta: 1.0,
+            beta: 0.05,
             max_iterations: 30,
             rcond: 1e-10,
             search: Search::Auto,

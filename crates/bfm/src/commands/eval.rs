@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use bfm::eval::{
     discover_map_folders, load_pair_shapes, plot_mr_curves, score_map, score_map_folders,
-    summary_table, write_csv, write_json, Dataset, GeodesicCache, IndexBase, Pair, PairRecord,
-    PairSelection,
+    summarize, summary_table, write_csv, write_json, Dataset, GeodesicCache, IndexBase, Pair,
+    PairRecord, PairSelection,
 };
 use bfm::io::write_map;
 use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
@@ -43,6 +43,10 @@ pub struct Args {
     /// Geodesic cache folder (default: ~/.cache/bfm/geodesics/DATASET).
     #[arg(long)]
     cache: Option<PathBuf>,
+    /// Fail (non-zero exit) when a method's mean direct error exceeds this value
+    /// (regression check).
+    #[arg(long)]
+    max_mean_error: Option<f64>,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
@@ -88,6 +92,26 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     plot_mr_curves(args.out.join("mr.png"), &title, &records)?;
     print!("{}", summary_table(&records));
     println!("wrote {}/pairs.csv, pairs.json, mr.png", args.out.display());
+    match args.max_mean_error {
+        Some(limit) => check_regression(&records, limit),
+        None => Ok(()),
+    }
+}
+
+/// Fails when some method's mean direct error is above `limit`.
+fn check_regression(records: &[PairRecord], limit: f64) -> Result<(), CliError> {
+    for summary in summarize(records) {
+        if !(summary.mean_direct <= limit) {
+            return Err(CliError::Invalid(format!(
+                "regression: {} has mean direct error {:.4} over {} pairs, above the limit {limit}",
+                summary.method, summary.mean_direct, summary.pairs
+            )));
+        }
+        println!(
+            "regression check: {} mean direct error {:.4} <= {limit}",
+            summary.method, summary.mean_direct
+        );
+    }
     Ok(())
 }
 

@@ -1,6 +1,7 @@
 //! Subcommands of the `bfm` tool, one module each.
 
 mod demo;
+mod descriptors;
 mod eval;
 mod geodesic;
 mod info;
@@ -34,6 +35,8 @@ enum Command {
     Geodesic(geodesic::Args),
     /// Match shape A to shape B fully automatically and write the point map A → B.
     Match(match_shapes::Args),
+    /// One descriptor family of a mesh (HKS, WKS, keypoints, salient regions).
+    Descriptors(descriptors::Args),
     /// Run the pipeline (or score external maps) on a benchmark's test pairs: geodesic
     /// errors, matching rates, maps, CSV/JSON and an MR-curve plot.
     Eval(eval::Args),
@@ -47,6 +50,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Spectrum(args) => spectrum::run(&args),
         Command::Geodesic(args) => geodesic::run(&args),
         Command::Match(args) => match_shapes::run(&args),
+        Command::Descriptors(args) => descriptors::run(&args),
         Command::Eval(args) => eval::run(&args),
     }
 }
@@ -55,4 +59,15 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
 fn create_dir(dir: &std::path::Path) -> Result<(), CliError> {
     std::fs::create_dir_all(dir)
         .map_err(|e| CliError::Invalid(format!("cannot create {}: {e}", dir.display())))
+}
+
+/// Writes an `n × d` array as a 2-D f64 .npy file.
+fn write_array(
+    path: &std::path::Path,
+    values: bfm::descriptors::ndarray::ArrayView2<'_, f64>,
+) -> Result<(), CliError> {
+    let data = values.iter().copied().collect();
+    let matrix = bfm::io::DenseMatrix::from_row_major(values.nrows(), values.ncols(), data)?;
+    bfm::io::write_npy(path, &matrix, bfm::io::NpyDtype::F64)?;
+    Ok(())
 }

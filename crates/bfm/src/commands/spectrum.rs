@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm::io::{write_npy, DenseMatrix, NpyDtype};
 use bfm::spectral::{orthonormality_error, relative_residual, Basis, Eigensolver};
 
+use super::write_array;
 use crate::error::CliError;
 use bfm::pipeline::LaplacianKind;
 
@@ -60,10 +60,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     println!("  seconds: read {read:.3}, assemble {assemble:.3}, eigensolve {solve:.3}");
     if let Some(path) = &args.out {
-        let vectors = basis.eigenvectors();
-        let data = vectors.iter().copied().collect();
-        let matrix = DenseMatrix::from_row_major(vectors.nrows(), vectors.ncols(), data)?;
-        write_npy(path, &matrix, NpyDtype::F64)?;
+        write_array(path, basis.eigenvectors())?;
         println!("  eigenvectors written to {}", path.display());
     }
     Ok(())

@@ -1,0 +1,76 @@
+//! `bfm descriptors MESH --kind hks|wks|keypoints|regions --out FILE`: one descriptor
+//! family of a mesh, as .npy (rows = vertices) or, for keypoints, as text.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use bfm::descriptors::{compute, detect_keypoints, DescriptorKind, DescriptorParams, ShapeContext};
+use bfm::geodesic::FastMarching;
+use bfm::pipeline::LaplacianKind;
+use bfm::spectral::{Eigensolver, ShiftInvertLanczos};
+
+use super::write_array;
+use crate::error::CliError;
+
+/// Arguments of `bfm descriptors`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Mesh file (.off, .ply or .obj).
+    mesh: PathBuf,
+    /// Family: hks, wks, keypoints (text: vertex, persistence, value per line) or regions
+    /// (indicator functions of the salient regions, one column each).
+    #[arg(long)]
+    kind: DescriptorKind,
+    /// Output file (.npy for hks, wks and regions; text for keypoints).
+    #[arg(long)]
+    out: PathBuf,
+    /// Eigenpairs of the Laplace–Beltrami basis the descriptors are computed from.
+    #[arg(long, default_value_t = 100)]
+    k: usize,
+    /// Discretization of the Laplace–Beltrami operator.
+    #[arg(long, default_value_t = LaplacianKind::Ancws)]
+    laplacian: LaplacianKind,
+}
+
+/// Computes the family and writes it.
+pub fn run(args: &Args) -> Result<(), CliError> {
+    let start = Instant::now();
+    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    let operator = args.laplacian.discretization().assemble(&mesh)?;
+    let basis = ShiftInvertLanczos::default().solve(&operator, args.k)?;
+    let fmm = FastMarching::from_mesh(&mesh)?;
+    let context = ShapeContext::new(&mesh, &basis)
+        .and_then(|c| c.with_geodesic(&fmm))
+        .map_err(|e| CliError::Invalid(format!("{}: {e}", args.mesh.display())))?;
+    let params = DescriptorParams::default();
+    let described = |e| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
+    let summary = match args.kind {
+        DescriptorKind::Keypoints => {
+            let list = detect_keypoints(&context, &params.keypoints).map_err(described)?;
+            std::fs::write(&args.out, list.to_string())
+                .map_err(|e| CliError::Invalid(format!("{}: {e}", args.out.display())))?;
+            format!(
+                "{} keypoints (vertex, persistence, value per line)",
+                list.len()
+            )
+        }
+        kind => {
+            let values = compute(kind, &context, &params).map_err(described)?;
+            write_array(&args.out, values.view())?;
+            format!(
+                "{} × {} matrix (rows = vertices)",
+                values.nrows(),
+                values.ncols()
+            )
+        }
+    };
+    println!(
+        "{}: {} {} written to {} in {:.2} s",
+        args.mesh.display(),
+        args.kind,
+        summary,
+        args.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

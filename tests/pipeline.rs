@@ -1,0 +1,105 @@
+//! The end-to-end matcher on the built-in pose pair: accuracy against the built-in ground
+//! truth, determinism, and clear errors for impossible options.
+
+use bfm_eval::{score_map, GeodesicRows, Shape};
+use bfm_pipeline::{
+    match_shapes, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent, Stage,
+};
+use bfm_shapes::pose_pair;
+
+/// Mean geodesic error / √area(B) of `map` on every 4th vertex of A.
+fn error(pair: &bfm_shapes::PosePair, map: &[usize]) -> f64 {
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(4).collect();
+    let images: Vec<u32> = template.iter().map(|&v| pair.a_to_b[v as usize]).collect();
+    let source = Shape::new("a", a.clone(), template, None).unwrap();
+    let target = Shape::new("b", b.clone(), images, None).unwrap();
+    let rows = GeodesicRows::compute("b", b, &target.ground_truth_vertices()).unwrap();
+    let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
+    score_map(&source, &target, &rows, &map, "test")
+        .unwrap()
+        .direct
+        .mean
+}
+
+fn small() -> MatchOptions {
+    MatchOptions {
+        k_basis: 60,
+        k_fmap: 20,
+        ..MatchOptions::default()
+    }
+}
+
+#[test]
+fn default_pipeline_matches_the_pose_pair_and_zoomout_helps() {
+    let pair = pose_pair(2000, 1).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let result = match_shapes(a, b, &small(), &mut Silent).unwrap();
+    assert_eq!(result.map.len(), a.n_vertices());
+    let (initial, refined) = (error(&pair, &result.initial_map), error(&pair, &result.map));
+    // Measured: initial ≈ 0.03, refined ≈ 0.015 (a symmetric flip would be ≈ 0.3).
+    assert!(refined < 0.04, "refined error {refined}");
+    assert!(refined <= initial + 1e-9, "ZoomOut {initial} → {refined}");
+    for stage in Stage::ALL {
+        assert!(result.timings.seconds(stage) > 0.0, "{stage} not timed");
+    }
+}
+
+#[test]
+fn every_recovery_and_refinement_runs_and_results_are_deterministic() {
+    let pair = pose_pair(1000, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let base = MatchOptions {
+        k_basis: 40,
+        k_fmap: 15,
+        ..MatchOptions::default()
+    };
+    let first = match_shapes(a, b, &base, &mut Silent).unwrap();
+    let again = match_shapes(a, b, &base, &mut Silent).unwrap();
+    assert_eq!(first.map, again.map);
+    for recovery in [RecoveryKind::Balanced, RecoveryKind::Exact] {
+        for refine in [RefineKind::None, RefineKind::Icp] {
+            let options = MatchOptions {
+                recovery,
+                refine,
+                ..base.clone()
+            };
+            let r = match_shapes(a, b, &options, &mut Silent).unwrap();
+            assert!(r.map.iter().all(|&v| v < b.n_vertices()));
+            if recovery == RecoveryKind::Exact && a.n_vertices() <= b.n_vertices() {
+                assert_eq!(r.many_to_one, 0, "exact assignment is injective");
+            }
+        }
+    }
+}
+
+#[test]
+fn impossible_options_are_clear_errors() {
+    let pair = pose_pair(1000, 3).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let cases = [
+        MatchOptions {
+            k_fmap: 50,
+            k_basis: 40,
+            ..MatchOptions::default()
+        },
+        MatchOptions {
+            k_basis: 5000,
+            ..MatchOptions::default()
+        },
+        MatchOptions {
+            descriptors: Vec::new(),
+            ..small()
+        },
+        MatchOptions {
+            landmarks: vec![(0, 99_999)],
+            ..small()
+        },
+    ];
+    for options in cases {
+        match match_shapes(a, b, &options, &mut Silent) {
+            Err(PipelineError::InvalidOption(message)) => assert!(!message.is_empty()),
+            other => panic!("expected an invalid-option error, got {other:?}"),
+        }
+    }
+}
