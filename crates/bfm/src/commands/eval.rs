@@ -101,7 +101,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// Fails when some method's mean direct error is above `limit`.
 fn check_regression(records: &[PairRecord], limit: f64) -> Result<(), CliError> {
     for summary in summarize(records) {
-        if !(summary.mean_direct <= limit) {
+        if summary.mean_direct.is_nan() || summary.mean_direct > limit {
             return Err(CliError::Invalid(format!(
                 "regression: {} has mean direct error {:.4} over {} pairs, above the limit {limit}",
                 summary.method, summary.mean_direct, summary.pairs
