@@ -1,11 +1,15 @@
 //! Geodesic benchmark: fast marching (both update rules), Dijkstra and the heat method on an
-//! OFF mesh and its midpoint subdivisions, plus the full distance matrix.
+//! OFF mesh and its midpoint subdivisions, plus the full distance matrix of the first mesh.
 //!
 //! Writes the meshes and distance fields (raw little-endian) to an output directory for
 //! `bench/geodesic_compare.sh`, which times potpourri3d on the same sources and compares.
+//! Per-source times are the best of [`REPEATS`] passes over the sources on one thread, as
+//! wall-clock and as the thread's CPU time (Linux's `schedstat`, which may count in
+//! scheduler ticks: use enough sources; other processes on a loaded machine inflate the
+//! wall-clock more than the CPU time); the matrix time is the best of [`REPEATS`] runs.
 //!
 //! ```sh
-//! cargo run --release -p bfm-geodesic --example geodesic_bench -- MESH.off OUT_DIR [LEVELS] [SOURCES]
+//! cargo run --release -p bfm-geodesic --example geodesic_bench -- MESH.off OUT_DIR [LEVELS] [SOURCES] [MATRIX=1|0]
 //! ```
 
 use std::error::Error;
@@ -55,28 +59,71 @@ fn write_raw(path: &Path, bytes: impl Iterator<Item = u8>) -> Result<(), Box<dyn
     Ok(())
 }
 
-/// Solves from each source on one thread; returns seconds per source and the fields.
-fn time_solves<S: DistanceSolver>(solver: &S, sources: &[usize]) -> (f64, Vec<f64>) {
+/// Timed passes: per-source times and the full matrix are the best of this many.
+const REPEATS: usize = 3;
+
+/// CPU time of the calling thread in seconds (`None` where `/proc` does not report it).
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
+/// Per-source seconds of the best pass, wall-clock and CPU (NaN when unavailable).
+#[derive(Debug, Clone, Copy)]
+struct PerSource {
+    wall: f64,
+    cpu: f64,
+}
+
+/// Solves from each source on one thread, [`REPEATS`] times; returns the best per-source
+/// times and the fields.
+fn time_solves<S: DistanceSolver>(
+    solver: &S,
+    sources: &[usize],
+) -> Result<(PerSource, Vec<f64>), Box<dyn Error>> {
     let n = solver.n_vertices();
     let mut workspace = solver.workspace();
     let mut all = vec![0.0; sources.len() * n];
-    let start = Instant::now();
-    for (row, &v) in all.chunks_mut(n).zip(sources) {
-        solver
-            .solve_into(&mut workspace, &[Source::vertex(v)], row)
-            .expect("valid source");
+    let mut best = PerSource {
+        wall: f64::INFINITY,
+        cpu: f64::INFINITY,
+    };
+    for _ in 0..REPEATS {
+        let (start, cpu0) = (Instant::now(), thread_cpu_seconds());
+        for (row, &v) in all.chunks_mut(n).zip(sources) {
+            solver.solve_into(&mut workspace, &[Source::vertex(v)], row)?;
+        }
+        let k = sources.len() as f64;
+        best.wall = best.wall.min(start.elapsed().as_secs_f64() / k);
+        let cpu = match (cpu0, thread_cpu_seconds()) {
+            (Some(a), Some(b)) => (b - a) / k,
+            _ => f64::NAN,
+        };
+        best.cpu = best.cpu.min(cpu);
     }
-    (start.elapsed().as_secs_f64() / sources.len() as f64, all)
+    Ok((best, all))
+}
+
+/// `name_per_source=… name_cpu_per_source=…` for the summary line.
+fn per_source_fields(name: &str, t: PerSource) -> String {
+    format!(
+        " {name}_per_source={:.6} {name}_cpu_per_source={:.6}",
+        t.wall, t.cpu
+    )
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().collect();
     if args.len() < 3 {
-        return Err("usage: geodesic_bench MESH.off OUT_DIR [LEVELS=1] [SOURCES=100]".into());
+        return Err(
+            "usage: geodesic_bench MESH.off OUT_DIR [LEVELS=1] [SOURCES=100] [MATRIX=1|0]".into(),
+        );
     }
     let out = Path::new(&args[2]);
     let levels: usize = args.get(3).map_or(Ok(1), |s| s.parse())?;
     let n_sources: usize = args.get(4).map_or(Ok(100), |s| s.parse())?;
+    let with_matrix = args.get(5).map_or(true, |s| s != "0");
     fs::create_dir_all(out)?;
     let mut mesh = read_off(Path::new(&args[1]))?;
     let threads = rayon::current_num_threads();
@@ -122,20 +169,27 @@ fn main() -> Result<(), Box<dyn Error>> {
             };
             let fmm = FastMarching::with_options(&intrinsic, options)?;
             let build = t0.elapsed().as_secs_f64();
-            let (per_source, d) = time_solves(&fmm, &sources);
+            let (per_source, d) = time_solves(&fmm, &sources)?;
             write_raw(
                 &out.join(format!("{tag}_{name}.bin")),
                 d.into_iter().flat_map(f64::to_le_bytes),
             )?;
             let stats = fmm.unfold_stats();
             line += &format!(
-                " {name}_build={build:.6} {name}_per_source={per_source:.6} obtuse={} unfolded={}",
-                stats.obtuse, stats.unfolded
+                " {name}_build={build:.6}{} obtuse={} unfolded={}",
+                per_source_fields(name, per_source),
+                stats.obtuse,
+                stats.unfolded
             );
-            if rule == UpdateRule::PointSource && level == 0 {
-                let t0 = Instant::now();
-                let all = distance_matrix(&fmm, DEFAULT_MEMORY_LIMIT)?;
-                let secs = t0.elapsed().as_secs_f64();
+            if rule == UpdateRule::PointSource && level == 0 && with_matrix {
+                let mut secs = f64::INFINITY;
+                let mut all = None;
+                for _ in 0..REPEATS {
+                    let t0 = Instant::now();
+                    all = Some(distance_matrix(&fmm, DEFAULT_MEMORY_LIMIT)?);
+                    secs = secs.min(t0.elapsed().as_secs_f64());
+                }
+                let all = all.ok_or("no matrix run")?;
                 let asym = (0..n)
                     .step_by(7)
                     .flat_map(|i| (0..i).step_by(5).map(move |j| (i, j)))
@@ -152,17 +206,23 @@ fn main() -> Result<(), Box<dyn Error>> {
         let t0 = Instant::now();
         let dijkstra = Dijkstra::new(&intrinsic)?;
         let build = t0.elapsed().as_secs_f64();
-        let (per_source, _) = time_solves(&dijkstra, &sources);
-        line += &format!(" dijkstra_build={build:.6} dijkstra_per_source={per_source:.6}");
+        let (per_source, _) = time_solves(&dijkstra, &sources)?;
+        line += &format!(
+            " dijkstra_build={build:.6}{}",
+            per_source_fields("dijkstra", per_source)
+        );
         let t0 = Instant::now();
         let heat = HeatMethod::new(&intrinsic)?;
         let build = t0.elapsed().as_secs_f64();
-        let (per_source, d) = time_solves(&heat, &sources);
+        let (per_source, d) = time_solves(&heat, &sources)?;
         write_raw(
             &out.join(format!("{tag}_heat.bin")),
             d.into_iter().flat_map(f64::to_le_bytes),
         )?;
-        line += &format!(" heat_build={build:.6} heat_per_source={per_source:.6}");
+        line += &format!(
+            " heat_build={build:.6}{}",
+            per_source_fields("heat", per_source)
+        );
         println!("{line}");
         summary += &line;
         summary.push('\n');

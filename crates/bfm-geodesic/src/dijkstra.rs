@@ -78,7 +78,7 @@ impl DistanceSolver for Dijkstra {
     ) -> Result<(), GeodesicError> {
         check_output(dist, self.n_vertices())?;
         front.start(&self.mesh, sources, dist)?;
-        while let Some((u, du)) = front.pop(dist) {
+        while let Some((u, du)) = front.pop() {
             let origin = front.origin(u);
             let range = self.offsets[u as usize] as usize..self.offsets[u as usize + 1] as usize;
             for &(v, len) in &self.neighbors[range] {

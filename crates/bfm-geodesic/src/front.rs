@@ -1,21 +1,18 @@
-//! The propagating front shared by label-setting solvers (fast marching, Dijkstra): a binary
-//! heap with lazy deletion and the set of accepted vertices.
-
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+//! The propagating front shared by label-setting solvers (fast marching, Dijkstra): an
+//! indexed heap of the vertices in the front and the set of accepted vertices.
 
 use bfm_mesh::IntrinsicMesh;
 
 use crate::error::GeodesicError;
+use crate::heap::IndexedHeap;
 use crate::source::{for_each_seed, Source};
 
 /// Reusable state of a front propagation (the workspace of [`crate::FastMarching`] and
 /// [`crate::Dijkstra`]): the heap and the accepted flags.
 #[derive(Debug, Clone)]
 pub struct FrontWorkspace {
-    /// `(distance bits, vertex)`: for non-negative floats the bit patterns order like the
-    /// values, so the heap compares integers.
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// The front: each vertex at most once, keyed by its current distance.
+    heap: IndexedHeap,
     accepted: Vec<bool>,
     /// Index of the source each vertex's current distance comes from.
     origin: Vec<u32>,
@@ -25,7 +22,7 @@ impl FrontWorkspace {
     /// An empty front over `n` vertices.
     pub(crate) fn new(n: usize) -> Self {
         Self {
-            heap: BinaryHeap::with_capacity(n),
+            heap: IndexedHeap::new(n),
             accepted: vec![false; n],
             origin: vec![0; n],
         }
@@ -48,7 +45,7 @@ impl FrontWorkspace {
                 if d < dist[v as usize] {
                     dist[v as usize] = d;
                     origin[v as usize] = k;
-                    heap.push(Reverse((d.to_bits(), v)));
+                    heap.push_or_decrease(v, d);
                 }
             }
             k += 1;
@@ -60,10 +57,17 @@ impl FrontWorkspace {
     #[inline]
     pub(crate) fn relax(&mut self, dist: &mut [f64], v: u32, d: f64, origin: u32) {
         if d < dist[v as usize] {
-            dist[v as usize] = d;
-            self.origin[v as usize] = origin;
-            self.heap.push(Reverse((d.to_bits(), v)));
+            self.improve(dist, v, d, origin);
         }
+    }
+
+    /// Lowers the distance of the front vertex `v` to `d` (below `dist[v]`), coming from
+    /// source `origin`.
+    #[inline]
+    pub(crate) fn improve(&mut self, dist: &mut [f64], v: u32, d: f64, origin: u32) {
+        dist[v as usize] = d;
+        self.origin[v as usize] = origin;
+        self.heap.push_or_decrease(v, d);
     }
 
     /// The source the current distance of `v` comes from.
@@ -77,9 +81,7 @@ impl FrontWorkspace {
     #[inline]
     pub(crate) fn reopen(&mut self, dist: &mut [f64], v: u32, d: f64, origin: u32) {
         self.accepted[v as usize] = false;
-        dist[v as usize] = d;
-        self.origin[v as usize] = origin;
-        self.heap.push(Reverse((d.to_bits(), v)));
+        self.improve(dist, v, d, origin);
     }
 
     /// Whether `v` has been accepted (its distance is final).
@@ -88,16 +90,11 @@ impl FrontWorkspace {
         self.accepted[v as usize]
     }
 
-    /// Accepts and returns the closest vertex not yet accepted, skipping stale heap entries.
+    /// Accepts and returns the closest vertex of the front with its distance.
     #[inline]
-    pub(crate) fn pop(&mut self, dist: &[f64]) -> Option<(u32, f64)> {
-        while let Some(Reverse((bits, v))) = self.heap.pop() {
-            let d = f64::from_bits(bits);
-            if !self.accepted[v as usize] && d == dist[v as usize] {
-                self.accepted[v as usize] = true;
-                return Some((v, d));
-            }
-        }
-        None
+    pub(crate) fn pop(&mut self) -> Option<(u32, f64)> {
+        let (v, d) = self.heap.pop()?;
+        self.accepted[v as usize] = true;
+        Some((v, d))
     }
 }

@@ -47,17 +47,20 @@ mod dijkstra;
 mod error;
 mod fmm;
 mod front;
+mod heap;
 mod heat;
 mod layout;
 mod matrix;
 mod sampling;
 mod solver;
 mod source;
+mod stencil;
 mod unfold;
+mod update;
 
 pub use dijkstra::Dijkstra;
 pub use error::GeodesicError;
-pub use fmm::{FastMarching, FastMarchingOptions, UnfoldStats, UpdateRule};
+pub use fmm::{FastMarching, FastMarchingOptions, UpdateRule};
 pub use front::FrontWorkspace;
 pub use heat::{HeatMethod, HeatOptions, HeatWorkspace};
 pub use matrix::{
@@ -66,3 +69,4 @@ pub use matrix::{
 pub use sampling::farthest_point_sampling;
 pub use solver::DistanceSolver;
 pub use source::{Source, SourcePoint};
+pub use stencil::UnfoldStats;

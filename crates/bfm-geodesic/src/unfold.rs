@@ -3,21 +3,27 @@
 //!
 //! For an obtuse corner `T` of a face `T U V`, the *acute section* is the cone of directions
 //! `d` from `T` with `d·(U − T) ≥ 0` and `d·(V − T) ≥ 0`; it lies inside the angle `U T V`.
-//! Unfolding the faces beyond the edge `U V` into the plane of `T U V`, one face at a time
-//! along the strip crossed by the section, finds the first mesh vertex `X` inside it. The
-//! updates `T ← (U, X)` and `T ← (X, V)` then have non-obtuse angles at `T`, so the upwind
-//! condition of fast marching holds.
+//! The face across the edge `U V` is unfolded into the plane of `T U V`; if its far corner
+//! `X` falls inside the section, the updates `T ← (U, X)` and `T ← (X, V)` have non-obtuse
+//! angles at `T`, so the upwind condition of fast marching holds.
+//!
+//! Kimmel and Sethian continue the unfolding face after face along the strip crossed by the
+//! section until a vertex falls inside it. We stop after the first face: on the TOSCA
+//! meshes (60 % obtuse triangles, some long slivers) the longer walks gave virtual edges
+//! several times the local edge length, whose two supports' distances arrive along
+//! different routes; the point-source update through them then placed the source wrongly
+//! and, with label correction, underestimates fed back into each other (distances below
+//! the Euclidean distance in 3583 of the 25 million entries of cat0's matrix with up to 16
+//! faces, up to 61 % below; none with one face, at +0.04 % mean error against exact
+//! geodesics). See `docs/geodesic.md`, "Robustness".
 
 use bfm_mesh::{Edges, IntrinsicMesh};
 
-use crate::layout::{cross, dot, place_apex, sub, P2};
+use crate::layout::{dot, place_apex, sub, P2};
 
-/// How many faces the walk may unfold before giving up.
-const MAX_UNFOLD_STEPS: usize = 16;
-
-/// For the obtuse corner `t` of face `f`, laid out at `p`, the split vertex and its unfolded
-/// position in the frame of `p`; `None` if the walk meets a boundary or non-manifold edge,
-/// comes back to the corner, or takes more than [`MAX_UNFOLD_STEPS`] faces.
+/// For the obtuse corner `t` of face `f`, laid out at `p`, the far corner of the face across
+/// the opposite edge and its unfolded position in the frame of `p`, if it lies in the acute
+/// section; `None` if it does not, or the edge is a boundary or non-manifold.
 pub(crate) fn split_vertex(
     mesh: &IntrinsicMesh,
     edges: &Edges,
@@ -26,47 +32,21 @@ pub(crate) fn split_vertex(
     p: &[P2; 3],
 ) -> Option<(u32, P2)> {
     let faces = mesh.faces();
-    let apex = faces[f][t];
-    let pt = p[t];
-    let u_dir = sub(p[(t + 1) % 3], pt);
-    let v_dir = sub(p[(t + 2) % 3], pt);
-    // `a` is the end of the crossed edge on the U side of the section, `b` on the V side.
-    let (mut a, mut pa) = (faces[f][(t + 1) % 3], p[(t + 1) % 3]);
-    let (mut b, mut pb) = (faces[f][(t + 2) % 3], p[(t + 2) % 3]);
-    let mut behind = pt; // apex of the last unfolded face, on the near side of edge a–b
-    let mut face = f;
-    let mut edge = edges.face_edges()[f][t] as usize;
-    for _ in 0..MAX_UNFOLD_STEPS {
-        let (g, xc) = face_across(edges, edge, face)?;
-        let gf = faces[g];
-        let x = gf[xc];
-        let ia = gf.iter().position(|&w| w == a)?;
-        let ib = gf.iter().position(|&w| w == b)?;
-        if x == apex {
-            return None;
-        }
-        let side = -cross(sub(pb, pa), sub(behind, pa));
-        let lengths = mesh.lengths()[g];
-        // the edge a–x is opposite b's corner, b–x opposite a's.
-        let px = place_apex(pa, pb, lengths[ib], lengths[ia], side)?;
-        let d = sub(px, pt);
-        let (du, dv) = (dot(d, u_dir), dot(d, v_dir));
-        if du >= 0.0 && dv >= 0.0 {
-            return Some((x, px));
-        }
-        if du < 0.0 {
-            // x lies beyond the section on the V side: the section leaves through a–x.
-            behind = pb;
-            (b, pb) = (x, px);
-            edge = edges.face_edges()[g][ib] as usize;
-        } else {
-            behind = pa;
-            (a, pa) = (x, px);
-            edge = edges.face_edges()[g][ia] as usize;
-        }
-        face = g;
+    let (u, v) = ((t + 1) % 3, (t + 2) % 3);
+    let (g, xc) = face_across(edges, edges.face_edges()[f][t] as usize, f)?;
+    let gf = faces[g];
+    let x = gf[xc];
+    if x == faces[f][t] {
+        return None;
     }
-    None
+    let iu = gf.iter().position(|&w| w == faces[f][u])?;
+    let iv = gf.iter().position(|&w| w == faces[f][v])?;
+    // the edge u–x is opposite v's corner in g, v–x opposite u's; x goes on the side of u–v
+    // away from t (the layout is counter-clockwise, so t is on the left of u → v)
+    let lengths = mesh.lengths()[g];
+    let px = place_apex(p[u], p[v], lengths[iv], lengths[iu], -1.0)?;
+    let d = sub(px, p[t]);
+    (dot(d, sub(p[u], p[t])) >= 0.0 && dot(d, sub(p[v], p[t])) >= 0.0).then_some((x, px))
 }
 
 /// The face across `edge` from `face` and its corner opposite the edge, if the edge is
@@ -117,7 +97,7 @@ mod tests {
         assert_eq!(x, 3);
         // unfolded distance from the obtuse corner to vertex 3 is 1.2
         assert!((norm(sub(px, p[0])) - 1.2).abs() < 1e-12);
-        // the same corner has no split vertex when the strip ends at the boundary
+        // the same corner has no split vertex when the edge is a boundary
         let single = IntrinsicMesh::new(3, vec![[0, 1, 2]], vec![m.lengths()[0]]).unwrap();
         let e1 = Edges::new(single.faces());
         assert!(split_vertex(&single, &e1, 0, 0, &p).is_none());

@@ -5,6 +5,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use bfm_descriptors::DescriptorKind;
+use bfm_fmap::LbfgsOptions;
 use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay};
 use bfm_mesh::VertexAreaKind;
 
@@ -156,6 +157,9 @@ pub struct MatchOptions {
     pub weights: EnergyWeights,
     /// Whether the orientation-preserving term is used.
     pub orientation: bool,
+    /// Stopping rule of the functional-map L-BFGS (relative tolerances; the refinement
+    /// follows, so the initial map needs no more than a few digits).
+    pub fmap_solver: LbfgsOptions,
     /// Point-map recovery (initial map and refinement steps).
     pub recovery: RecoveryKind,
     /// Refinement.
@@ -181,6 +185,11 @@ impl Default for MatchOptions {
             landmark_sigma: 0.1,
             weights: EnergyWeights::default(),
             orientation: true,
+            fmap_solver: LbfgsOptions {
+                gradient_tolerance: 1e-4,
+                value_tolerance: 1e-8,
+                ..LbfgsOptions::default()
+            },
             recovery: RecoveryKind::Nn,
             refine: RefineKind::Zoomout,
             zoomout_step: 1,

@@ -3,7 +3,7 @@
 use bfm_descriptors::ConstraintSet;
 use bfm_fmap::{
     multiplication_operator, orientation_operator, DescriptorPreservation, EigenvalueScaling,
-    FmapProblem, LaplacianCommutativity, LbfgsOptions, OperatorCommutativity,
+    FmapProblem, LaplacianCommutativity, OperatorCommutativity,
 };
 use ndarray::{Array2, Axis};
 
@@ -64,6 +64,6 @@ pub fn solve_fmap(
             problem.add(w.orientation, OperatorCommutativity::new(x, y)?)?;
         }
     }
-    let (c, _) = problem.solve(&LbfgsOptions::default())?;
+    let (c, _) = problem.solve(&options.fmap_solver)?;
     Ok(c)
 }
