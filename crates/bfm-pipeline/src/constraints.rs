@@ -34,9 +34,6 @@ pub fn build_constraints(
     let cb = ShapeContext::new(b.mesh, &b.basis)?.with_geodesic(&b.geodesic)?;
     let mut set = ConstraintSet::new(a.mesh.n_vertices(), b.mesh.n_vertices());
     let mut summary = ConstraintSummary::default();
-    let mut record = |set: &ConstraintSet, name: &'static str, before: usize| {
-        summary.columns.push((name, set.len() - before));
-    };
     for &kind in &options.descriptors {
         let before = set.len();
         match kind {
@@ -70,12 +67,12 @@ pub fn build_constraints(
                 summary.regions = matching.pairs.len();
             }
         }
-        record(&set, kind.name(), before);
+        summary.columns.push((kind.name(), set.len() - before));
     }
     if !options.landmarks.is_empty() {
         let before = set.len();
         set.add_landmarks(&ca, &cb, &options.landmarks, options.landmark_sigma)?;
-        record(&set, "landmarks", before);
+        summary.columns.push(("landmarks", set.len() - before));
     }
     if set.is_empty() {
         return Err(PipelineError::InvalidOption(

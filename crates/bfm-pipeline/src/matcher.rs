@@ -77,7 +77,7 @@ pub fn match_prepared(
         point_map(a, b, c.view(), method.as_ref())
     })?;
     let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-        refine(a, b, c.view(), options, method.as_ref())
+        refine(a, b, c.view(), &initial_map, options, method.as_ref())
     })?;
     Ok(MatchResult {
         many_to_one: many_to_one(&map),

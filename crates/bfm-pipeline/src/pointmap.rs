@@ -32,6 +32,7 @@ pub fn point_map(
 }
 
 /// Refines `c` as `options.refine` says; returns the refined map and its point map A → B.
+/// `initial` is the point map of `c` by `method` (returned as is when nothing is refined).
 ///
 /// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
 /// step, and the only one cheap enough to run once per added function); `method` recovers
@@ -40,27 +41,31 @@ pub fn refine(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     c: ArrayView2<'_, f64>,
+    initial: &[usize],
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
+    if options.refine == RefineKind::None {
+        return Ok((c.to_owned(), initial.to_vec()));
+    }
     let step = NearestNeighbor::default();
     let subsample = options
         .refine_samples
         .filter(|&count| count < a.mesh.n_vertices().max(b.mesh.n_vertices()))
         .map(|count| Subsample::euclidean_farthest_point(b.mesh, a.mesh, count));
-    let refined = match options.refine {
-        RefineKind::None => return Ok((c.to_owned(), point_map(a, b, c, method)?)),
-        RefineKind::Icp => Icp {
+    let refined = if options.refine == RefineKind::Icp {
+        Icp {
             subsample,
             ..Icp::default()
         }
-        .refine(&b.basis, &a.basis, c, &step)?,
-        RefineKind::Zoomout => ZoomOut {
+        .refine(&b.basis, &a.basis, c, &step)?
+    } else {
+        ZoomOut {
             k_final: options.k_basis,
             step: options.zoomout_step,
             subsample,
         }
-        .refine(&b.basis, &a.basis, c, &step)?,
+        .refine(&b.basis, &a.basis, c, &step)?
     };
     let map = if method.name() == step.name() {
         refined.t

@@ -36,9 +36,7 @@ impl Subsample {
             n: sample(mesh_n)?,
         })
     }
-}
 
-impl Subsample {
     /// `count` Euclidean farthest-point samples on each mesh (first sample: vertex 0), in
     /// `O(count · n)`: a much cheaper spread of samples than the geodesic one, enough for
     /// the least-squares fits of the refinement (which only need the samples to cover the
