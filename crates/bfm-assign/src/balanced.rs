@@ -10,13 +10,14 @@ use crate::search::{nearest_rows, Search};
 
 /// Balanced recovery. With `P: N → M`, `Q: M → N` (as point maps) it minimizes
 ///
-/// `E(P, Q) = Σ_i ‖(Φ_M Cᵀ)[P(i)] − Φ_N[i]‖² + Σ_j ‖(Φ_N C⁺ᵀ)[Q(j)] − Φ_M[j]‖²
+/// `E(P, Q) = Σ_i ‖(Φ_M Cᵀ)[P(i)] − Φ_N[i]‖² + Σ_j ‖(Φ_N C_Qᵀ)[Q(j)] − Φ_M[j]‖²
 ///          + β (Σ_i ‖Φ_N[Q(P(i))] − Φ_N[i]‖² + Σ_j ‖Φ_M[P(Q(j))] − Φ_M[j]‖²)`,
 ///
-/// i.e. `‖PΦ_M Cᵀ − Φ_N‖² + ‖QΦ_N C⁺ᵀ − Φ_M‖² + β(‖PQΦ_N − Φ_N‖² + ‖QPΦ_M − Φ_M‖²)` with
-/// `P`, `Q` as pull-back matrices — the paper's energy with each fit term in the
-/// orientation of the nearest-neighbour step ([`crate::NearestNeighbor`]; equal to
-/// `‖PΦ_M − Φ_N C‖²` for orthogonal `C`) — by exact block-coordinate descent from the two
+/// i.e. `‖PΦ_M Cᵀ − Φ_N‖² + ‖QΦ_N C_Qᵀ − Φ_M‖² + β(‖PQΦ_N − Φ_N‖² + ‖QPΦ_M − Φ_M‖²)` with
+/// `P`, `Q` as pull-back matrices and `C_Q` the reverse functional map ([`ReverseMap`]:
+/// `Cᵀ` by default, `C⁺` as the paper writes it) — the paper's energy with each fit term in
+/// the orientation of the nearest-neighbour step ([`crate::NearestNeighbor`]; both equal
+/// the paper's `‖PΦ_M − Φ_N C‖² + ‖QΦ_N − Φ_M C⁺‖²` for orthogonal `C`) — by exact block-coordinate descent from the two
 /// plain nearest-neighbour maps: with `Q` fixed, `E` separates over the vertices `i` of N
 /// and each `P(i)` is an exact nearest neighbour in a stacked embedding (then the same for
 /// `Q`), until no point changes or `max_iterations` rounds. `E` never increases.
@@ -26,19 +27,37 @@ pub struct Balanced {
     pub beta: f64,
     /// Bound on the alternating rounds (one round updates `P` then `Q`).
     pub max_iterations: usize,
-    /// Singular values of `C` below `rcond · σ_max` are dropped from `C⁺`.
+    /// Singular values of `C` below `rcond · σ_max` are dropped from `C⁺`
+    /// ([`ReverseMap::PseudoInverse`] only).
     pub rcond: f64,
     /// Search strategy of the nearest-neighbour steps.
     pub search: Search,
+    /// The functional map of `Q` (N → M on functions) used in its fit term.
+    pub reverse: ReverseMap,
+}
+
+/// The functional map `C_Q` (coefficients on N to coefficients on M) that `Q`'s fit term
+/// `‖QΦ_N C_Qᵀ − Φ_M‖²` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReverseMap {
+    /// `C_Q = C⁺`, the Moore–Penrose pseudo-inverse (the paper's choice). A least-squares
+    /// `C` has small singular values in its high frequencies, which `C⁺` amplifies: on
+    /// TOSCA cats with the ground-truth `C` it makes `Q`, and through the cycle terms `P`,
+    /// worse than nearest neighbour (docs/algorithm.md).
+    PseudoInverse,
+    /// `C_Q = Cᵀ`, the inverse of an orthogonal `C` (area-preserving maps between
+    /// orthonormal bases) without the amplification: the default.
+    Transpose,
 }
 
 impl Default for Balanced {
     fn default() -> Self {
         Self {
-            beta: 0.05,
+            beta: 1.0,
             max_iterations: 30,
             rcond: 1e-10,
             search: Search::Auto,
+            reverse: ReverseMap::Transpose,
         }
     }
 }
@@ -87,7 +106,10 @@ impl Balanced {
             )));
         }
         let fit_p = target_embedding(phi_m, phi_n, c)?;
-        let fit_q = phi_n.dot(&pseudo_inverse(c, self.rcond)?.t());
+        let fit_q = match self.reverse {
+            ReverseMap::PseudoInverse => phi_n.dot(&pseudo_inverse(c, self.rcond)?.t()),
+            ReverseMap::Transpose => phi_n.dot(&c),
+        };
         let side_p = Side {
             fit: fit_p.view(),
             queries: phi_n,

@@ -8,8 +8,9 @@ use crate::lsap::assign_rows;
 use crate::recovery::{target_embedding, PointMapRecovery};
 use crate::search::{nearest_rows, Search};
 
-/// Default bound on the dense cost matrix: 25·10⁶ entries (200 MB of `f64`, e.g. 5000 × 5000).
-pub const DEFAULT_MAX_ENTRIES: usize = 25_000_000;
+/// Default bound on the dense cost matrix: 64·10⁶ entries (512 MB of `f64`, e.g. 8000 × 8000;
+/// the benchmark shapes have 5000–5002 vertices).
+pub const DEFAULT_MAX_ENTRIES: usize = 64_000_000;
 
 /// The injective point map minimizing `Σ_i ‖Φ_M[T(i)] − (Φ_N C)[i]‖²` over a dense cost
 /// matrix (linear assignment by shortest augmenting paths).

@@ -43,7 +43,7 @@ mod search;
 #[cfg(test)]
 mod tests;
 
-pub use balanced::{Balanced, BalancedMaps};
+pub use balanced::{Balanced, BalancedMaps, ReverseMap};
 pub use error::AssignError;
 pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
 pub use kdtree::KdTree;

@@ -102,8 +102,17 @@ mod tests {
     #[test]
     fn optimal_on_small_problems() {
         let mut state = 7u64;
-        for (rows, cols) in [(1, 1), (3, 3), (5, 5), (4, 6), (6, 7), (2, 5)] {
-            for _ in 0..5 {
+        for (rows, cols) in [
+            (1, 1),
+            (3, 3),
+            (5, 5),
+            (4, 6),
+            (6, 7),
+            (2, 5),
+            (7, 7),
+            (3, 8),
+        ] {
+            for _ in 0..20 {
                 let cost: Vec<f64> = (0..rows * cols)
                     .map(|_| {
                         state = state

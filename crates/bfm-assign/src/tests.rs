@@ -144,24 +144,27 @@ fn balanced_energy_never_increases_and_reduces_collisions() {
     let phi_m = noise(7, (n, k));
     let phi_n = noise(8, (n + 20, k));
     let c = Array2::eye(k) + noise(9, (k, k)) * 0.2;
-    let maps = Balanced {
-        beta: 1.0,
-        ..Balanced::default()
-    }
-    .solve(phi_m.view(), phi_n.view(), c.view())
-    .unwrap();
-    assert!(
-        maps.energies
-            .windows(2)
-            .all(|w| w[1] <= w[0] * (1.0 + 1e-12)),
-        "{:?}",
-        maps.energies
-    );
-    assert!(maps.energies.len() >= 2);
     let nn = NearestNeighbor::default()
         .recover(phi_m.view(), phi_n.view(), c.view())
         .unwrap();
-    assert!(many_to_one(&maps.p) < many_to_one(&nn));
+    for reverse in [ReverseMap::Transpose, ReverseMap::PseudoInverse] {
+        let maps = Balanced {
+            beta: 1.0,
+            reverse,
+            ..Balanced::default()
+        }
+        .solve(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+        assert!(
+            maps.energies
+                .windows(2)
+                .all(|w| w[1] <= w[0] * (1.0 + 1e-12)),
+            "{reverse:?}: {:?}",
+            maps.energies
+        );
+        assert!(maps.energies.len() >= 2);
+        assert!(many_to_one(&maps.p) < many_to_one(&nn), "{reverse:?}");
+    }
     // β = 0 is nearest neighbour.
     let zero = Balanced {
         beta: 0.0,

@@ -90,7 +90,7 @@ pub use dataset::{read_pairs, Dataset, Pair, Shape, CORRES_DIR, MESH_DIR, PAIRS_
 pub use error::EvalError;
 pub use evaluate::{load_pair_shapes, score_map_folders};
 pub use maps::{discover_map_folders, MapFolder};
-pub use plot::{plot_mr_curves, PLOT_SIZE};
+pub use plot::{plot_mr_curves, Curve, LegendCorner, LinePlot, PLOT_SIZE};
 pub use record::{method_names, stage_names, PairRecord};
 pub use report::{csv_string, json_string, write_csv, write_json};
 pub use rows::{mesh_key, GeodesicRows};

@@ -4,8 +4,8 @@ mod common;
 
 use bfm_eval::{
     csv_string, discover_map_folders, json_string, plot_mr_curves, score_map_folders,
-    summary_table, write_csv, write_json, Dataset, EvalError, GeodesicCache, IndexBase, MapFolder,
-    Pair, PairRecord, PairSelection, PLOT_SIZE,
+    summary_table, write_csv, write_json, Curve, Dataset, EvalError, GeodesicCache, IndexBase,
+    LegendCorner, LinePlot, MapFolder, Pair, PairRecord, PairSelection, PLOT_SIZE,
 };
 use common::{grid_shape, mirror, temp_dir, write_dataset};
 
@@ -274,4 +274,32 @@ fn reports_are_written(dir: &std::path::Path, mut records: Vec<PairRecord>) {
     ));
     let err = write_csv(dir.join("no/such/dir/r.csv"), &records).unwrap_err();
     assert!(err.to_string().contains("r.csv"), "{err}");
+}
+
+#[test]
+fn line_plot_writes_a_png_and_refuses_bad_ranges() {
+    let dir = temp_dir("line_plot");
+    let mut plot = LinePlot {
+        title: "AVE against k".into(),
+        x_desc: "k".into(),
+        y_desc: "AVE".into(),
+        x_range: (0.0, 300.0),
+        y_range: (0.0, 0.1),
+        curves: vec![Curve {
+            label: "nn".into(),
+            points: vec![(10.0, 0.08), (100.0, 0.03), (300.0, 0.02)],
+        }],
+        legend: LegendCorner::UpperRight,
+    };
+    let png = dir.join("lines.png");
+    plot.write_png(&png).unwrap();
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    plot.y_range = (0.1, 0.1);
+    let err = plot.write_png(&png).unwrap_err();
+    assert!(err.to_string().contains("lines.png"), "{err}");
+    plot.curves.clear();
+    assert!(matches!(
+        plot.write_png(&png).unwrap_err(),
+        EvalError::Empty(_)
+    ));
 }

@@ -59,7 +59,7 @@ macro_rules! named_choice {
 }
 
 /// Laplace–Beltrami discretization.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum LaplacianKind {
     /// Cotangent weights, identity mass (the paper's CWS: W φ = λ φ).
     Cws,
@@ -84,7 +84,7 @@ impl LaplacianKind {
 }
 
 /// How a point map is recovered from a functional map.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum RecoveryKind {
     /// The paper's balanced maps (both directions, many-to-one penalty).
     Balanced,
@@ -109,7 +109,8 @@ pub enum RefineKind {
 
 named_choice!(RefineKind, "refinement", { None => "none", Icp => "icp", Zoomout => "zoomout" });
 
-/// Weights of the functional-map energy.
+/// Weights of the functional-map energy (defaults chosen on TOSCA and FAUST: docs/results.md,
+/// "Energy weights").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyWeights {
     /// Descriptor preservation `‖CA − B‖²`.
@@ -127,8 +128,8 @@ impl Default for EnergyWeights {
     fn default() -> Self {
         Self {
             descriptors: 1.0,
-            laplacian: 1e-2,
-            commutativity: 1e-1,
+            laplacian: 1e-1,
+            commutativity: 1.0,
             orientation: 1e-1,
         }
     }

@@ -1,9 +1,11 @@
 //! Benchmark half of `bench/spectral_compare`: reads a stiffness W and a diagonal mass M
 //! written by the workspace example `spectral_export`, computes the k smallest eigenpairs with
-//! [`ShiftInvertLanczos`] and prints one JSON line: seconds, residuals, peak memory.
+//! [`ShiftInvertLanczos`] and prints one JSON line: seconds, residuals, peak memory, and the
+//! per-phase breakdown of [`bfm_spectral::SolveStats`].
 //!
 //! ```text
-//! cargo run --release -p bfm-spectral --example spectral_solve -- DIR [k] [block] [krylov]
+//! cargo run --release -p bfm-spectral --example spectral_solve -- DIR [k] [block] [krylov] \
+//!     [--threads T] [--tolerance X]
 //! cargo run --release -p bfm-spectral --example spectral_solve -- DIR --factorizations
 //! ```
 //! `--factorizations` instead times faer's sparse Cholesky (AMD) against nalgebra-sparse's
@@ -14,7 +16,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use bfm_laplace::{LaplaceOperator, Mass};
-use bfm_spectral::{orthonormality_error, relative_residual, Eigensolver, ShiftInvertLanczos};
+use bfm_spectral::{orthonormality_error, relative_residual, ShiftInvertLanczos};
 use nalgebra_sparse::{CscMatrix, CsrMatrix};
 
 fn read_u64s(bytes: &[u8]) -> Vec<usize> {
@@ -105,11 +107,49 @@ fn compare_factorizations(op: &LaplaceOperator, sigma: f64) {
     );
 }
 
+/// `‖Wφ − λMφ‖ / ‖λMφ‖` of every eigenpair, one line each.
+fn print_per_pair_residuals(op: &LaplaceOperator, basis: &bfm_spectral::SpectralBasis) {
+    use bfm_spectral::Basis;
+    let Mass::Diagonal(d) = &op.mass else {
+        unreachable!("the exporter writes a diagonal mass")
+    };
+    let phi = basis.eigenvectors();
+    for (i, &lambda) in basis.eigenvalues().iter().enumerate() {
+        let col = phi.column(i);
+        let (mut diff, mut reference) = (0.0, 0.0);
+        for (r, row) in op.stiffness.row_iter().enumerate() {
+            let w: f64 = row
+                .col_indices()
+                .iter()
+                .zip(row.values())
+                .map(|(&c, &v)| v * col[c])
+                .sum();
+            let m = lambda * d[r] * col[r];
+            diff += (w - m) * (w - m);
+            reference += m * m;
+        }
+        println!("{i} {lambda:.9e} {:.3e}", (diff / reference).sqrt());
+    }
+}
+
+/// `--name value` options after the positional arguments.
+fn option<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
+    let i = args.iter().position(|a| a == name)?;
+    let value = args
+        .get(i + 1)
+        .unwrap_or_else(|| panic!("{name} needs a value"));
+    Some(
+        value
+            .parse()
+            .unwrap_or_else(|_| panic!("bad {name} {value}")),
+    )
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let dir = Path::new(
         args.first()
-            .expect("usage: spectral_solve DIR [k] [block] [krylov]"),
+            .expect("usage: spectral_solve DIR [k] [block] [krylov] [--threads T] [--tolerance X]"),
     );
     let op = read_operator(dir);
     let mut solver = ShiftInvertLanczos::default();
@@ -117,26 +157,58 @@ fn main() {
         compare_factorizations(&op, solver.sigma(&op).expect("sigma"));
         return;
     }
-    let k: usize = args.get(1).map_or(100, |s| s.parse().expect("k"));
-    if let Some(b) = args.get(2) {
+    let positional: Vec<&String> = args.iter().take_while(|a| !a.starts_with("--")).collect();
+    let k: usize = positional.get(1).map_or(100, |s| s.parse().expect("k"));
+    if let Some(b) = positional.get(2) {
         solver.block_size = b.parse().expect("block size");
     }
-    if let Some(m) = args.get(3) {
+    if let Some(m) = positional.get(3) {
         solver.krylov_dim = Some(m.parse().expect("Krylov dimension"));
     }
+    if let Some(t) = option(&args, "--threads") {
+        solver.threads = t;
+    }
+    if let Some(t) = option(&args, "--tolerance") {
+        solver.tolerance = t;
+    }
+    if args.iter().any(|a| a == "--per-pair") {
+        let (basis, _) = solver.solve_with_stats(&op, k).expect("eigensolver");
+        print_per_pair_residuals(&op, &basis);
+        return;
+    }
     let t = Instant::now();
-    let basis = solver.solve(&op, k).expect("eigensolver");
+    let (basis, stats) = solver.solve_with_stats(&op, k).expect("eigensolver");
     let seconds = t.elapsed().as_secs_f64();
     let peak = peak_rss_mib();
+    let rounds: Vec<String> = stats
+        .rounds
+        .iter()
+        .map(|(j, c)| format!("[{j}, {c}]"))
+        .collect();
     println!(
-        "{{\"n\": {}, \"k\": {k}, \"block\": {}, \"seconds\": {seconds:.4}, \"residual\": {:.3e}, \
-         \"orthonormality\": {:.3e}, \"peak_rss_mib\": {peak:.1}, \"lambda_1\": {:.6e}, \
-         \"lambda_k\": {:.6e}}}",
+        "{{\"n\": {}, \"k\": {k}, \"block\": {}, \"threads\": {}, \"seconds\": {seconds:.4}, \
+         \"residual\": {:.3e}, \"orthonormality\": {:.3e}, \"peak_rss_mib\": {peak:.1}, \
+         \"lambda_1\": {:.6e}, \"lambda_k\": {:.6e}, \"factor_s\": {:.4}, \"supernodal\": {}, \
+         \"factor_len\": {}, \"apply_s\": {:.4}, \"orthogonalize_s\": {:.4}, \
+         \"rayleigh_ritz_s\": {:.4}, \"rotate_s\": {:.4}, \"refine_s\": {:.4}, \"block_steps\": {}, \
+         \"projection_passes\": {}, \"rounds\": [{}]}}",
         op.n(),
         solver.block_size,
+        solver.threads,
         relative_residual(&op, &basis),
         orthonormality_error(&basis),
         bfm_spectral::Basis::eigenvalues(&basis)[1],
         bfm_spectral::Basis::eigenvalues(&basis)[k - 1],
+        stats.factor.as_secs_f64(),
+        stats.supernodal,
+        stats.factor_len,
+        stats.apply.as_secs_f64(),
+        stats.orthogonalize.as_secs_f64(),
+        stats.rayleigh_ritz.as_secs_f64(),
+        stats.rotate.as_secs_f64(),
+        stats.refine.as_secs_f64(),
+        stats.block_steps,
+        stats.projection_passes,
+        rounds.join(", "),
     );
 }

@@ -1,41 +1,104 @@
 //! The shifted operator `W − σM` and its sparse Cholesky factorization (faer, AMD ordering,
 //! supernodal or simplicial as faer decides by the fill).
 
+use std::cell::RefCell;
+
 use bfm_laplace::{LaplaceOperator, Mass};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Llt;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymbolicCholeskyRaw, SymmetricOrdering,
+};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 
 use crate::error::SpectralError;
 
 /// A Cholesky factorization `L Lᵀ = P (W − σM) Pᵀ` ready for repeated block solves.
+///
+/// Built on faer's low-level API so that the parallelism is chosen by the caller (faer's
+/// high-level `Llt` always uses the process-global setting) and the solve workspace is
+/// allocated once, not per solve.
 pub(crate) struct ShiftedCholesky {
-    llt: Llt<usize, f64>,
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    par: Par,
+    /// Solve workspace, sized for `workspace_cols` right-hand sides.
+    workspace: RefCell<(usize, MemBuffer)>,
 }
 
 impl ShiftedCholesky {
-    /// Factors `W − σM`. Fails when it is not positive definite.
-    pub(crate) fn new(operator: &LaplaceOperator, sigma: f64) -> Result<Self, SpectralError> {
+    /// Factors `W − σM` with parallelism `par`. Fails when it is not positive definite.
+    pub(crate) fn new(
+        operator: &LaplaceOperator,
+        sigma: f64,
+        par: Par,
+    ) -> Result<Self, SpectralError> {
         let upper = shifted_upper(operator, sigma);
-        let llt = Llt::try_new_with_symbolic(
-            faer::sparse::linalg::solvers::SymbolicLlt::try_new(upper.symbolic(), Side::Upper)
-                .map_err(|e| SpectralError::Factorization(format!("{e:?}")))?,
-            upper.as_ref(),
+        let symbolic = factorize_symbolic_cholesky(
+            upper.symbolic(),
             Side::Upper,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
         )
-        .map_err(|e| {
-            SpectralError::Factorization(format!(
-                "W − σM with σ = {sigma:e} is not positive definite ({e}): W must be positive \
-                 semi-definite and σ below its spectrum"
-            ))
-        })?;
-        Ok(Self { llt })
+        .map_err(|e| SpectralError::Factorization(format!("symbolic analysis: {e:?}")))?;
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut scratch = MemBuffer::try_new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+        )
+        .map_err(|e| SpectralError::Factorization(format!("workspace: {e:?}")))?;
+        symbolic
+            .factorize_numeric_llt(
+                &mut values,
+                upper.as_ref(),
+                Side::Upper,
+                LltRegularization::default(),
+                par,
+                MemStack::new(&mut scratch),
+                Default::default(),
+            )
+            .map_err(|e| {
+                SpectralError::Factorization(format!(
+                    "W − σM with σ = {sigma:e} is not positive definite ({e}): W must be \
+                     positive semi-definite and σ below its spectrum"
+                ))
+            })?;
+        Ok(Self {
+            symbolic,
+            values,
+            par,
+            workspace: RefCell::new((0, MemBuffer::new(faer::dyn_stack::StackReq::EMPTY))),
+        })
+    }
+
+    /// Whether faer chose the supernodal (rather than simplicial) factorization.
+    pub(crate) fn is_supernodal(&self) -> bool {
+        matches!(self.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
+    /// Number of stored values of the factor L.
+    pub(crate) fn factor_len(&self) -> usize {
+        self.values.len()
     }
 
     /// Overwrites every column `b` of `rhs` with `(W − σM)⁻¹ b`.
     pub(crate) fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
-        self.llt.solve_in_place(rhs);
+        let mut workspace = self.workspace.borrow_mut();
+        let (cols, buffer) = &mut *workspace;
+        if *cols < rhs.ncols() {
+            *buffer = MemBuffer::new(
+                self.symbolic
+                    .solve_in_place_scratch::<f64>(rhs.ncols(), self.par),
+            );
+            *cols = rhs.ncols();
+        }
+        LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            self.par,
+            MemStack::new(buffer),
+        );
     }
 }
 
@@ -115,7 +178,7 @@ mod tests {
             stiffness: CsrMatrix::from(&coo),
             mass: Mass::Diagonal(vec![1.0, 2.0, 3.0]),
         };
-        let chol = ShiftedCholesky::new(&operator, -0.5).unwrap();
+        let chol = ShiftedCholesky::new(&operator, -0.5, Par::Seq).unwrap();
         let x = [1.0, -2.0, 0.5];
         // b = (W + 0.5 M) x
         let a = [[1.5, -1.0, 0.0], [-1.0, 3.0, -1.0], [0.0, -1.0, 2.5]];
@@ -126,7 +189,7 @@ mod tests {
         }
         // σ above the lowest eigenvalue 0: W − σM is indefinite
         assert!(matches!(
-            ShiftedCholesky::new(&operator, 0.5),
+            ShiftedCholesky::new(&operator, 0.5, Par::Seq),
             Err(SpectralError::Factorization(_))
         ));
     }

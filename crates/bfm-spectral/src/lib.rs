@@ -42,10 +42,15 @@ mod basis;
 mod dense;
 mod error;
 mod factor;
+mod krylov_schur;
 mod lanczos;
 mod mass;
+mod orthogonalize;
+mod refine;
 mod residual;
+mod shift_invert;
 mod solver;
+mod stats;
 
 pub use basis::{fix_signs, Basis, SpectralBasis};
 pub use dense::DenseSolver;
@@ -53,5 +58,6 @@ pub use error::SpectralError;
 pub use lanczos::{Shift, ShiftInvertLanczos};
 pub use residual::{orthonormality_error, relative_residual, subspace_sine};
 pub use solver::Eigensolver;
+pub use stats::SolveStats;
 #[cfg(test)]
 mod tests;

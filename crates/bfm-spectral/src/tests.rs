@@ -256,3 +256,69 @@ fn small_problems_fall_back_to_dense_and_errors_are_clear() {
         Err(SpectralError::Factorization(_))
     ));
 }
+
+#[test]
+fn stats_account_for_the_solve_and_threads_do_not_change_the_result() {
+    // 40 × 40 grid: many clustered eigenvalues, several restarts at k = 60.
+    let (r, c) = (40, 40);
+    let n = r * c;
+    let op = LaplaceOperator {
+        stiffness: graph_laplacian(n, &grid(r, c)),
+        mass: random_mass(n),
+    };
+    let k = 60;
+    let (basis, stats) = ShiftInvertLanczos::default()
+        .solve_with_stats(&op, k)
+        .unwrap();
+    assert!(!stats.dense);
+    assert!(stats.factor_len >= n);
+    assert!(stats.block_steps > 0 && stats.projection_passes >= stats.block_steps);
+    let &(_, last_converged) = stats.rounds.last().unwrap();
+    assert!(last_converged >= k);
+    assert!(stats.rounds[..stats.rounds.len() - 1]
+        .iter()
+        .all(|&(_, c)| c < k));
+    let phases = stats.factor + stats.apply + stats.orthogonalize + stats.rayleigh_ritz;
+    assert!(phases + stats.rotate + stats.refine <= stats.total);
+    assert!(relative_residual(&op, &basis) < 1e-11);
+    assert!(orthonormality_error(&basis) < 1e-13);
+
+    let two = ShiftInvertLanczos {
+        threads: 2,
+        ..Default::default()
+    }
+    .solve(&op, k)
+    .unwrap();
+    let top = basis.eigenvalues()[k - 1];
+    for (a, b) in basis.eigenvalues().iter().zip(two.eigenvalues()) {
+        assert!((a - b).abs() < 1e-11 * top, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn sparse_mass_takes_the_unfused_projection_path() {
+    // The same problem with its diagonal mass stored as a sparse matrix: identical spectrum.
+    let n = 300;
+    let op = LaplaceOperator {
+        stiffness: graph_laplacian(n, &grid(20, 15)),
+        mass: random_mass(n),
+    };
+    let Mass::Diagonal(d) = &op.mass else {
+        unreachable!()
+    };
+    let mut coo = CooMatrix::new(n, n);
+    for (i, &v) in d.iter().enumerate() {
+        coo.push(i, i, v);
+    }
+    let sparse = LaplaceOperator {
+        stiffness: op.stiffness.clone(),
+        mass: Mass::Sparse(CsrMatrix::from(&coo)),
+    };
+    let a = ShiftInvertLanczos::default().solve(&op, 30).unwrap();
+    let b = ShiftInvertLanczos::default().solve(&sparse, 30).unwrap();
+    let top = a.eigenvalues()[29];
+    for (x, y) in a.eigenvalues().iter().zip(b.eigenvalues()) {
+        assert!((x - y).abs() < 1e-11 * top, "{x} vs {y}");
+    }
+    assert!(relative_residual(&sparse, &b) < 1e-11);
+}

@@ -4,7 +4,8 @@
 use std::time::Duration;
 
 use bfm::pipeline::{
-    parse_descriptor_list, LaplacianKind, MatchOptions, Progress, RecoveryKind, RefineKind, Stage,
+    parse_descriptor_list, EnergyWeights, LaplacianKind, MatchOptions, Progress, RecoveryKind,
+    RefineKind, Stage,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -46,6 +47,18 @@ pub struct PipelineArgs {
     /// Seed of the randomized steps (results are deterministic for a fixed seed).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Weight of the descriptor-preservation term.
+    #[arg(long, default_value_t = EnergyWeights::default().descriptors)]
+    pub w_descr: f64,
+    /// Weight of the Laplacian-commutativity term.
+    #[arg(long, default_value_t = EnergyWeights::default().laplacian)]
+    pub w_lap: f64,
+    /// Weight of the descriptor-commutativity term.
+    #[arg(long, default_value_t = EnergyWeights::default().commutativity)]
+    pub w_dcomm: f64,
+    /// Weight of the orientation-preserving term (with `--orientation on`).
+    #[arg(long, default_value_t = EnergyWeights::default().orientation)]
+    pub w_orient: f64,
 }
 
 fn default_descriptors() -> String {
@@ -71,7 +84,30 @@ impl PipelineArgs {
             refine: self.refine,
             orientation: self.orientation == Switch::On,
             seed: self.seed,
+            weights: self.weights()?,
             ..MatchOptions::default()
+        })
+    }
+}
+
+impl PipelineArgs {
+    fn weights(&self) -> Result<EnergyWeights, CliError> {
+        let named = [
+            ("--w-descr", self.w_descr),
+            ("--w-lap", self.w_lap),
+            ("--w-dcomm", self.w_dcomm),
+            ("--w-orient", self.w_orient),
+        ];
+        if let Some((flag, w)) = named.iter().find(|(_, w)| !(w.is_finite() && *w >= 0.0)) {
+            return Err(CliError::Invalid(format!(
+                "{flag}: a weight must be finite and non-negative, got {w}"
+            )));
+        }
+        Ok(EnergyWeights {
+            descriptors: self.w_descr,
+            laplacian: self.w_lap,
+            commutativity: self.w_dcomm,
+            orientation: self.w_orient,
         })
     }
 }
