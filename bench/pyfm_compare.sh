@@ -19,19 +19,9 @@ root="$(dirname "$here")"
 dataset="$(cd "${1:-/work/shared/data/TOSCA_Isometric}" && pwd)"
 pairs="${2:-every:10}"
 out="$here/out/pyfm"
-venv="$here/.venv"
-cache="${BFM_GEODESIC_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/bfm/geodesics/$(basename "$dataset")}"
-threads="${PYFM_THREADS:-1}"
 configs="${PYFM_CONFIGS:-readme}"
 
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-"$venv/bin/python" -c "import pyFM" 2>/dev/null || "$venv/bin/pip" install --quiet pyfmaps
-py() {
-  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS="$threads" \
-    OMP_NUM_THREADS="$threads" "$venv/bin/python" "$@"
-}
+. "$here/pyfm_env.sh"
 
 cd "$root"
 cargo build --release --quiet -p bfm --bin bfm

@@ -18,19 +18,9 @@ root="$(dirname "$here")"
 dataset="$(cd "${1:-/work/shared/data/TOSCA_Isometric}" && pwd)"
 pairs=("${2:-cat0}:${3:-cat1}" "${@:4}")
 out="$here/out/zoomout"
-venv="$here/.venv"
-cache="${BFM_GEODESIC_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/bfm/geodesics/$(basename "$dataset")}"
-threads="${PYFM_THREADS:-1}"
 export ZOOMOUT_REPEAT="${ZOOMOUT_REPEAT:-3}"
 
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-"$venv/bin/python" -c "import pyFM" 2>/dev/null || "$venv/bin/pip" install --quiet pyfmaps
-py() {
-  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS="$threads" \
-    OMP_NUM_THREADS="$threads" "$venv/bin/python" "$@"
-}
+. "$here/pyfm_env.sh"
 
 cd "$root"
 cargo build --release --quiet -p bfm --bin bfm
