@@ -11,9 +11,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use bfm_assign::{nearest_rows, Balanced, NearestNeighbor, PointMapRecovery, Search};
+use bfm_assign::{nearest_rows, NearestNeighbor, PointMapRecovery, Search};
 use bfm_fmap::fmap_from_correspondences;
-use bfm_fmap::ndarray::{s, Array2};
+use bfm_fmap::ndarray::{s, Array2, Axis};
 use bfm_io::{correspondence, read_mesh, IndexBase, TriMesh};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
 use bfm_refine::{Subsample, ZoomOut};
@@ -80,30 +80,8 @@ fn main() {
     );
     println!("threads: {}", rayon_threads());
 
-    println!(
-        "\nnearest neighbour, {} queries into {} points (ms, best of 3):",
-        mesh_n.n_vertices(),
-        mesh_m.n_vertices()
-    );
-    println!("{:>5} {:>10} {:>12}", "dim", "kd-tree", "brute force");
-    for d in [5, 10, 20, 30, 40, 50, 60, 80, 100] {
-        let c = fit(&basis_m, &basis_n, &vts_m, &vts_n, d);
-        let targets = basis_m.eigenvectors().slice_move(s![.., ..d]);
-        let queries = basis_n.eigenvectors().slice_move(s![.., ..d]).dot(&c);
-        let time = |search: Search| {
-            (0..3)
-                .map(|_| {
-                    let t = Instant::now();
-                    std::hint::black_box(nearest_rows(targets, queries.view(), search));
-                    t.elapsed().as_secs_f64() * 1e3
-                })
-                .fold(f64::INFINITY, f64::min)
-        };
-        println!(
-            "{d:>5} {:>10.1} {:>12.1}",
-            time(Search::KdTree),
-            time(Search::BruteForce)
-        );
+    for rows in [mesh_n.n_vertices().min(mesh_m.n_vertices()), 2000, 1000] {
+        nn_table(&basis_m, &basis_n, &vts_m, &vts_n, rows);
     }
 
     let c0 = fit(&basis_m, &basis_n, &vts_m, &vts_n, k0);
@@ -144,28 +122,60 @@ fn main() {
             search: Search::BruteForce,
         },
     );
-    let t = Instant::now();
-    let sample = Subsample::farthest_point(&mesh_m, &mesh_n, 1000).expect("fps");
-    println!(
-        "farthest-point samples (1000 per shape) in {:.3} s",
-        t.elapsed().as_secs_f64()
-    );
-    run(
-        "zoomout nn on 1000 fps samples",
-        &ZoomOut {
-            subsample: Some(sample.clone()),
-            ..zoom.clone()
-        },
-        &nn,
-    );
-    run(
-        "zoomout balanced on 1000 fps samples",
-        &ZoomOut {
-            subsample: Some(sample),
-            ..zoom.clone()
-        },
-        &Balanced::default(),
-    );
+    for count in [1000, 1500, 2000, 2500] {
+        let t = Instant::now();
+        let sample = Subsample::euclidean_farthest_point(&mesh_m, &mesh_n, count);
+        let sampling = t.elapsed().as_secs_f64();
+        run(
+            &format!("zoomout nn on {count} Euclidean fps samples ({sampling:.3} s sampling)"),
+            &ZoomOut {
+                subsample: Some(sample),
+                ..zoom.clone()
+            },
+            &nn,
+        );
+    }
+}
+
+/// Nearest-neighbour timings by dimension, `rows` queries (evenly spread rows of N) into
+/// `rows` points (evenly spread rows of M).
+fn nn_table(
+    basis_m: &SpectralBasis,
+    basis_n: &SpectralBasis,
+    vts_m: &[usize],
+    vts_n: &[usize],
+    rows: usize,
+) {
+    let spread = |n: usize| -> Vec<usize> { (0..rows).map(|i| i * n / rows).collect() };
+    let (rows_m, rows_n) = (spread(basis_m.n()), spread(basis_n.n()));
+    println!("\nnearest neighbour, {rows} queries into {rows} points (ms, best of 3):");
+    println!("{:>5} {:>10} {:>12}", "dim", "kd-tree", "brute force");
+    for d in [5, 10, 15, 20, 25, 30, 40, 50, 60, 80, 100] {
+        let c = fit(basis_m, basis_n, vts_m, vts_n, d);
+        let targets = basis_m
+            .eigenvectors()
+            .slice_move(s![.., ..d])
+            .select(Axis(0), &rows_m);
+        let queries = basis_n
+            .eigenvectors()
+            .slice_move(s![.., ..d])
+            .select(Axis(0), &rows_n)
+            .dot(&c);
+        let time = |search: Search| {
+            (0..3)
+                .map(|_| {
+                    let t = Instant::now();
+                    std::hint::black_box(nearest_rows(targets.view(), queries.view(), search));
+                    t.elapsed().as_secs_f64() * 1e3
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        println!(
+            "{d:>5} {:>10.1} {:>12.1}",
+            time(Search::KdTree),
+            time(Search::BruteForce)
+        );
+    }
 }
 
 fn rayon_threads() -> usize {

@@ -156,13 +156,7 @@ mod tests {
 
     #[test]
     fn matches_brute_force() {
-        let mut state = 12345u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::tests::uniform(12345);
         for dim in [1, 3, 10] {
             let pts = Array2::from_shape_simple_fn((500, dim), &mut rnd);
             let tree = KdTree::new(pts.view());

@@ -33,6 +33,7 @@
 //! ```
 
 mod balanced;
+mod brute;
 mod error;
 mod exact;
 mod kdtree;

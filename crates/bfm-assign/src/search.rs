@@ -1,18 +1,17 @@
 //! Exact nearest-neighbour search between the rows of two matrices: a kd-tree for small
-//! dimensions, a blocked matrix-product brute force for large ones, both parallel (rayon).
+//! dimensions, a blocked matrix-product brute force (module `brute`) for large ones, both
+//! parallel (rayon).
 
-use ndarray::{s, Array1, ArrayView2, Axis};
+use ndarray::ArrayView2;
 use rayon::prelude::*;
 
+use crate::brute::nearest_rows_brute_force;
 use crate::kdtree::KdTree;
 
-/// Dimension up to which [`Search::Auto`] uses the kd-tree. Provisional: not yet measured
-/// on 5k-vertex pairs; `examples/zoomout_bench.rs` prints both strategies per dimension
-/// to set it (see docs/algorithm.md).
-pub const KD_TREE_MAX_DIM: usize = 48;
-
-/// Queries per block of the brute force (a block of distances is `BLOCK × n` values).
-const BLOCK: usize = 128;
+/// Dimension up to which [`Search::Auto`] uses the kd-tree: the crossover with the
+/// single-precision brute force measured by `examples/zoomout_bench.rs` at 1000, 2000 and
+/// 5000 points (docs/algorithm.md).
+pub const KD_TREE_MAX_DIM: usize = 16;
 
 /// How nearest neighbours are found. Every strategy is exact.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -22,7 +21,8 @@ pub enum Search {
     Auto,
     /// Always the kd-tree.
     KdTree,
-    /// Always the blocked brute force (`‖x‖² − 2 q·x` by matrix products).
+    /// Always the blocked brute force (`‖x‖² − 2 q·x` by single-precision matrix products,
+    /// candidates the rounding cannot separate re-ranked in double precision).
     BruteForce,
 }
 
@@ -49,37 +49,8 @@ pub fn nearest_rows(
             })
             .collect()
     } else {
-        brute_force(targets, queries)
+        nearest_rows_brute_force(targets, queries)
     }
-}
-
-fn brute_force(targets: ArrayView2<'_, f64>, queries: ArrayView2<'_, f64>) -> Vec<usize> {
-    let norms: Array1<f64> = targets.outer_iter().map(|r| r.dot(&r)).collect();
-    let targets_t = targets.t();
-    let n_blocks = queries.nrows().div_ceil(BLOCK);
-    (0..n_blocks)
-        .into_par_iter()
-        .flat_map_iter(|b| {
-            let rows = b * BLOCK..((b + 1) * BLOCK).min(queries.nrows());
-            let block = queries.slice(s![rows, ..]);
-            let products = block.dot(&targets_t);
-            products
-                .axis_iter(Axis(0))
-                .map(|p| argmin(p.iter().zip(&norms).map(|(pq, nx)| nx - 2.0 * pq)))
-                .collect::<Vec<_>>()
-        })
-        .collect()
-}
-
-/// Index of the smallest value, the first on ties.
-pub(crate) fn argmin(values: impl Iterator<Item = f64>) -> usize {
-    let mut best = (0, f64::INFINITY);
-    for (i, v) in values.enumerate() {
-        if v < best.1 {
-            best = (i, v);
-        }
-    }
-    best.0
 }
 
 #[cfg(test)]
@@ -89,13 +60,7 @@ mod tests {
 
     #[test]
     fn strategies_agree() {
-        let mut state = 99u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::tests::uniform(99);
         for dim in [2, 7, 60] {
             let t = Array2::from_shape_simple_fn((300, dim), &mut rnd);
             let q = Array2::from_shape_simple_fn((257, dim), &mut rnd);
@@ -106,5 +71,36 @@ mod tests {
             let own = nearest_rows(t.view(), t.view(), Search::Auto);
             assert!(own.iter().enumerate().all(|(i, &j)| i == j));
         }
+    }
+
+    /// The single-precision products cannot tell these targets apart (they differ by 1e-9
+    /// relative); the double-precision re-ranking must still find the exact nearest one.
+    #[test]
+    fn brute_force_is_exact_below_single_precision() {
+        let mut rnd = crate::tests::uniform(7);
+        let dim = 40;
+        let base = Array2::from_shape_simple_fn((50, dim), &mut rnd);
+        // Each base row repeated 8 times with tiny perturbations, plus exact duplicates.
+        let mut targets = Array2::zeros((base.nrows() * 10, dim));
+        for (i, row) in base.outer_iter().enumerate() {
+            for copy in 0..10 {
+                let mut r = targets.row_mut(i * 10 + copy);
+                r.assign(&row);
+                if copy < 8 {
+                    r.mapv_inplace(|v| v * (1.0 + 1e-9 * (rnd() - 0.5)));
+                }
+            }
+        }
+        let queries = Array2::from_shape_fn((300, dim), |(i, l)| {
+            base[[i % base.nrows(), l]] * (1.0 + 1e-9 * (rnd() - 0.5))
+        });
+        let naive: Vec<usize> = queries
+            .outer_iter()
+            .map(|q| {
+                crate::brute::nearest_candidate(targets.view(), q, 0..targets.nrows()).unwrap()
+            })
+            .collect();
+        let brute = nearest_rows(targets.view(), queries.view(), Search::BruteForce);
+        assert_eq!(brute, naive);
     }
 }

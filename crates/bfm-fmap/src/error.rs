@@ -31,6 +31,13 @@ pub enum FmapError {
         /// Row of C.
         row: usize,
     },
+    /// The quadratic form of the energy is singular (its minimizer is not unique).
+    #[error("the energy's quadratic form is singular; add descriptors or a Laplacian term")]
+    SingularEnergy,
+    /// A least-squares fit of C whose correspondences do not determine it (too few or
+    /// linearly dependent rows).
+    #[error("least-squares fit of C is rank deficient: {0}")]
+    RankDeficient(String),
     /// The closed form was requested but a term has none.
     #[error("term {0} has no closed form; use the L-BFGS solver")]
     NoClosedForm(usize),

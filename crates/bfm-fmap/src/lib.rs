@@ -20,8 +20,10 @@
 //!   2018).
 //!
 //! With only closed-form terms, each row `c_i` of `C` solves its own `k_M × k_M` system;
-//! otherwise [`FmapProblem::solve`] runs the built-in L-BFGS ([`lbfgs`], strong-Wolfe line
-//! search).
+//! otherwise, every built-in term being quadratic, [`FmapProblem::solve`] factors the whole
+//! energy as one `k_N k_M × k_N k_M` system ([`Quadratic`], up to [`DIRECT_MAX_UNKNOWNS`]
+//! entries of `C`), and runs the built-in L-BFGS ([`lbfgs`], strong-Wolfe line search) for
+//! larger maps or terms that are not quadratic.
 //!
 //! ```
 //! use bfm_fmap::{fmap_from_pointmap, DescriptorPreservation, EigenvalueScaling, FmapProblem,
@@ -58,6 +60,7 @@
 //! # Ok::<(), bfm_fmap::FmapError>(())
 //! ```
 
+mod dense;
 mod energy;
 mod error;
 mod lbfgs;
@@ -69,7 +72,7 @@ mod terms;
 mod tests;
 
 pub use bfm_spectral::Basis;
-pub use energy::{Energy, RowQuadratic};
+pub use energy::{Energy, Quadratic, RowQuadratic};
 pub use error::FmapError;
 pub use lbfgs::{lbfgs, LbfgsOptions, LbfgsReport};
 /// The array crate of the public API (re-exported so users need not match its version).
@@ -78,7 +81,7 @@ pub use orientation::orientation_operator;
 pub use pointmap::{
     check_pointmap, fmap_from_correspondences, fmap_from_pointmap, least_squares_fmap,
 };
-pub use problem::{FmapProblem, SolveMethod};
+pub use problem::{FmapProblem, SolveMethod, DIRECT_MAX_UNKNOWNS};
 pub use terms::{
     multiplication_operator, DescriptorPreservation, EigenvalueScaling, LaplacianCommutativity,
     OperatorCommutativity,

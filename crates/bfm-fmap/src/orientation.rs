@@ -86,8 +86,5 @@ pub fn orientation_operator<B: Basis + ?Sized>(
     for (mut row, a) in integrated.rows_mut().into_iter().zip(&areas) {
         row /= *a;
     }
-    Ok(basis
-        .project(integrated.view())?
-        .slice_axis(Axis(0), (..k).into())
-        .to_owned())
+    Ok(basis.project_first(integrated.view(), k)?)
 }

@@ -2,8 +2,8 @@
 
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2, Axis};
-use ndarray_linalg::Solve;
 
+use crate::dense::spd_solve;
 use crate::error::FmapError;
 
 /// The functional map `C` (`k_n × k_m`) induced by the point map `t: N → M`
@@ -108,15 +108,9 @@ pub fn least_squares_fmap(
     }
     let normal = a.t().dot(&a);
     let rhs = a.t().dot(&b);
-    let mut c = Array2::zeros((k_n, b.ncols()));
-    for (j, column) in rhs.axis_iter(Axis(1)).enumerate() {
-        let x = normal
-            .solve(&column.to_owned())
-            .map_err(|_| FmapError::Singular { row: j })?;
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(FmapError::Singular { row: j });
-        }
-        c.column_mut(j).assign(&x);
-    }
-    Ok(c)
+    spd_solve(normal.view(), rhs.view()).ok_or_else(|| {
+        FmapError::RankDeficient(format!(
+            "the {s} rows on N do not determine {k_n} coefficients"
+        ))
+    })
 }

@@ -1,9 +1,10 @@
-//! A weighted sum of energy terms and its two solvers: the row-wise closed form and L-BFGS.
+//! A weighted sum of energy terms and its three solvers: the row-wise closed form, the direct
+//! solve of the full quadratic form and L-BFGS.
 
-use ndarray::{Array1, Array2, ArrayView2};
-use ndarray_linalg::{FactorizeCInto, SolveC, UPLO};
+use ndarray::{Array2, ArrayView2, Axis};
 
-use crate::energy::{Energy, RowQuadratic};
+use crate::dense::spd_solve;
+use crate::energy::{Energy, Quadratic, RowQuadratic};
 use crate::error::FmapError;
 use crate::lbfgs::{lbfgs, LbfgsOptions, LbfgsReport};
 
@@ -14,11 +15,17 @@ pub struct FmapProblem {
     terms: Vec<(f64, Box<dyn Energy>)>,
 }
 
+/// Largest number of entries of `C` (`k_n k_m`) for which [`FmapProblem::solve`] factors
+/// the full quadratic form (50 × 50: a 2500 × 2500 Cholesky, 50 MB); larger maps use L-BFGS.
+pub const DIRECT_MAX_UNKNOWNS: usize = 2500;
+
 /// Which solver [`FmapProblem::solve`] used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolveMethod {
     /// Every term was row-separable: one `k_m × k_m` linear system per row of C.
     ClosedForm,
+    /// Every term was quadratic: one `k_n k_m × k_n k_m` system for all of C.
+    Direct,
     /// L-BFGS (warm-started from the closed form of the separable terms when it exists).
     Lbfgs(LbfgsReport),
 }
@@ -126,19 +133,61 @@ impl FmapProblem {
         Ok((c, report))
     }
 
-    /// The closed form when every term allows it, L-BFGS otherwise (warm-started from the
-    /// closed form of the separable terms alone when that system is regular).
+    /// The closed-form minimizer of the row-separable terms alone (L-BFGS's start), `None`
+    /// when there is none or its system is singular.
+    pub fn closed_form_of_separable_terms(&self) -> Option<Array2<f64>> {
+        let mut separable = RowQuadratic::zeros(self.k_n, self.k_m);
+        let mut any = false;
+        for (w, t) in &self.terms {
+            if let Some(q) = t.row_quadratic() {
+                separable.add_scaled(*w, &q);
+                any = true;
+            }
+        }
+        any.then(|| solve_rows(&separable).ok()).flatten()
+    }
+
+    /// The whole energy as one quadratic form in the entries of `C`, when every term is
+    /// quadratic (every built-in term is).
+    pub fn quadratic(&self) -> Option<Quadratic> {
+        let mut form = Quadratic::zeros(self.k_n, self.k_m);
+        self.terms
+            .iter()
+            .all(|(w, t)| t.add_quadratic(*w, &mut form))
+            .then_some(form)
+    }
+
+    /// The exact minimizer of a quadratic energy: `H x = b` for the row-major vector `x` of
+    /// `C` (one `k_n k_m × k_n k_m` Cholesky factorization).
+    pub fn direct(&self) -> Result<Array2<f64>, FmapError> {
+        if self.terms.is_empty() {
+            return Err(FmapError::Empty);
+        }
+        let form = self.quadratic().ok_or_else(|| {
+            FmapError::InvalidParameter("the direct solver needs quadratic terms only".into())
+        })?;
+        let x = spd_solve(form.hessian.view(), form.linear.view().insert_axis(Axis(1)))
+            .ok_or(FmapError::SingularEnergy)?;
+        Ok(
+            Array2::from_shape_vec((self.k_n, self.k_m), x.into_raw_vec_and_offset().0)
+                .expect("length k_n·k_m"),
+        )
+    }
+
+    /// The closed form when every term allows it; else the direct solver when every term is
+    /// quadratic and `C` has at most [`DIRECT_MAX_UNKNOWNS`] entries (and the system is
+    /// regular); else L-BFGS (warm-started from the closed form of the separable terms
+    /// alone when that system is regular).
     pub fn solve(&self, options: &LbfgsOptions) -> Result<(Array2<f64>, SolveMethod), FmapError> {
         if self.is_separable() {
             return Ok((self.closed_form()?, SolveMethod::ClosedForm));
         }
-        let mut separable = RowQuadratic::zeros(self.k_n, self.k_m);
-        for (w, t) in &self.terms {
-            if let Some(q) = t.row_quadratic() {
-                separable.add_scaled(*w, &q);
+        if self.k_n * self.k_m <= DIRECT_MAX_UNKNOWNS {
+            if let Ok(c) = self.direct() {
+                return Ok((c, SolveMethod::Direct));
             }
         }
-        let init = solve_rows(&separable).ok();
+        let init = self.closed_form_of_separable_terms();
         let (c, report) = self.lbfgs(init.as_ref().map(|c| c.view()), options)?;
         Ok((c, SolveMethod::Lbfgs(report)))
     }
@@ -154,20 +203,9 @@ fn solve_rows(q: &RowQuadratic) -> Result<Array2<f64>, FmapError> {
         for j in 0..k_m {
             system[[j, j]] += q.diagonal[[i, j]];
         }
-        let singular = FmapError::Singular { row: i };
-        let largest = (0..k_m).fold(0.0f64, |m, j| m.max(system[[j, j]]));
-        let factor = system
-            .factorizec_into(UPLO::Lower)
-            .map_err(|_| singular.clone())?;
-        if (0..k_m).any(|j| factor.factor[[j, j]].powi(2) <= 1e-12 * largest) {
-            return Err(singular);
-        }
-        let rhs: Array1<f64> = q.linear.row(i).to_owned();
-        let row = factor.solvec(&rhs).map_err(|_| singular.clone())?;
-        if row.iter().any(|v| !v.is_finite()) {
-            return Err(singular);
-        }
-        c.row_mut(i).assign(&row);
+        let rhs = q.linear.row(i).insert_axis(Axis(1));
+        let row = spd_solve(system.view(), rhs).ok_or(FmapError::Singular { row: i })?;
+        c.row_mut(i).assign(&row.column(0));
     }
     Ok(c)
 }

@@ -4,7 +4,7 @@
 use bfm_spectral::Basis;
 use ndarray::{Array1, Array2, ArrayView1, ArrayView2, Axis};
 
-use crate::energy::{Energy, RowQuadratic};
+use crate::energy::{Energy, Quadratic, RowQuadratic};
 use crate::error::FmapError;
 
 /// Descriptor preservation `‖C A − B‖²`: `A` (`k_m × d`) and `B` (`k_n × d`) hold, column by
@@ -213,6 +213,26 @@ impl Energy for OperatorCommutativity {
         let r = self.residual(c);
         (r.dot(&self.x.t()) - self.y.t().dot(&r)) * 2.0
     }
+
+    /// With `x = vec(C)` row-major, `vec(C X − Y C) = (I ⊗ Xᵀ − Y ⊗ I) x`, so
+    /// `H = I ⊗ X Xᵀ − Y ⊗ X − Yᵀ ⊗ Xᵀ + Yᵀ Y ⊗ I` and `b = 0`.
+    fn add_quadratic(&self, weight: f64, form: &mut Quadratic) -> bool {
+        let (x, y) = (&self.x, &self.y);
+        let xxt = x.dot(&x.t());
+        let yty = y.t().dot(y);
+        for i in 0..y.nrows() {
+            for p in 0..y.nrows() {
+                let mut block = form.block_mut(i, p);
+                block.scaled_add(-weight * y[[i, p]], x);
+                block.scaled_add(-weight * y[[p, i]], &x.t());
+                block.diag_mut().mapv_inplace(|v| v + weight * yty[[i, p]]);
+                if i == p {
+                    block.scaled_add(weight, &xxt);
+                }
+            }
+        }
+        true
+    }
 }
 
 /// The multiplication operator `g ↦ f·g` of a function `f` (length `n`) in the first `k`
@@ -235,10 +255,7 @@ pub fn multiplication_operator<B: Basis + ?Sized>(
     let phi = phi.slice_axis(Axis(1), (..k).into());
     let f: Array1<f64> = f.to_owned();
     let scaled = &phi * &f.insert_axis(Axis(1));
-    Ok(basis
-        .project(scaled.view())?
-        .slice_axis(Axis(0), (..k).into())
-        .to_owned())
+    Ok(basis.project_first(scaled.view(), k)?)
 }
 
 pub(crate) fn check_k(k: usize, available: usize, what: &str) -> Result<(), FmapError> {

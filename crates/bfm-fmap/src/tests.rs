@@ -123,7 +123,8 @@ fn closed_form_and_lbfgs_agree() {
     // The closed form is a stationary point.
     let g = problem.gradient(closed.view());
     assert!(g.iter().all(|v| v.abs() < 1e-9));
-    // With a non-separable term, solve() takes L-BFGS and reaches a stationary point.
+    // With a non-separable term, solve() takes the direct solver, L-BFGS reaches the same
+    // stationary point.
     problem
         .add(
             0.1,
@@ -131,10 +132,50 @@ fn closed_form_and_lbfgs_agree() {
         )
         .unwrap();
     let (c, method) = problem.solve(&LbfgsOptions::default()).unwrap();
-    assert!(matches!(method, SolveMethod::Lbfgs(ref r) if r.converged));
+    assert_eq!(method, SolveMethod::Direct);
     let g = problem.gradient(c.view());
-    assert!(g.iter().all(|v| v.abs() < 1e-7), "{g}");
+    assert!(g.iter().all(|v| v.abs() < 1e-9), "{g}");
     assert!(problem.value(c.view()) <= problem.value(closed.view()));
+    let (iterated, report) = problem
+        .lbfgs(Some(closed.view()), &LbfgsOptions::default())
+        .unwrap();
+    assert!(report.converged);
+    let g = problem.gradient(iterated.view());
+    assert!(g.iter().all(|v| v.abs() < 1e-7), "{g}");
+    let diff = (&iterated - &c).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(diff < 1e-5, "direct and L-BFGS differ by {diff}");
+}
+
+#[test]
+fn quadratic_forms_reproduce_every_term() {
+    // E(C) − E(0) = xᵀ H x − 2 bᵀ x for every built-in term, k_n ≠ k_m.
+    let (k_n, k_m, d) = (4, 6, 3);
+    let mu: Vec<f64> = (0..k_m).map(|j| j as f64 * 0.7).collect();
+    let nu: Vec<f64> = (0..k_n).map(|i| i as f64 * 0.9 + 0.1).collect();
+    let terms: Vec<Box<dyn Energy>> = vec![
+        Box::new(DescriptorPreservation::new(noise(15, (k_m, d)), noise(16, (k_n, d))).unwrap()),
+        Box::new(LaplacianCommutativity::new(&mu, &nu, EigenvalueScaling::None).unwrap()),
+        Box::new(OperatorCommutativity::new(noise(17, (k_m, k_m)), noise(18, (k_n, k_n))).unwrap()),
+    ];
+    let zero = Array2::zeros((k_n, k_m));
+    for (index, term) in terms.iter().enumerate() {
+        let mut form = Quadratic::zeros(k_n, k_m);
+        assert!(term.add_quadratic(2.0, &mut form));
+        let h = &form.hessian;
+        assert!(
+            (h - &h.t()).iter().all(|v| v.abs() < 1e-12),
+            "term {index}: H not symmetric"
+        );
+        for seed in 20..23 {
+            let c = noise(seed, (k_n, k_m));
+            let expected = 2.0 * (term.value(c.view()) - term.value(zero.view()));
+            let got = form.value(c.view());
+            assert!(
+                (expected - got).abs() < 1e-9 * expected.abs().max(1.0),
+                "term {index}: {expected} vs {got}"
+            );
+        }
+    }
 }
 
 #[test]

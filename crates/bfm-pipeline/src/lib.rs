@@ -44,8 +44,8 @@ pub use constraints::{build_constraints, ConstraintSummary};
 pub use error::PipelineError;
 pub use matcher::{match_prepared, match_shapes, MatchResult};
 pub use options::{
-    parse_descriptor_list, EnergyWeights, LaplacianKind, MatchOptions, RecoveryKind, RefineKind,
-    UnknownChoice,
+    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
+    RecoveryKind, RefineKind, UnknownChoice,
 };
 pub use pointmap::{point_map, recovery, refine};
 pub use progress::{Progress, Silent, Stage, Timings};

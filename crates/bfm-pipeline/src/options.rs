@@ -109,6 +109,18 @@ pub enum RefineKind {
 
 named_choice!(RefineKind, "refinement", { None => "none", Icp => "icp", Zoomout => "zoomout" });
 
+/// How the functional-map energy is minimized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FmapSolverKind {
+    /// The exact minimizer: one Cholesky factorization of the energy's quadratic form
+    /// (`k_fmap² × k_fmap²`; L-BFGS above `bfm_fmap::DIRECT_MAX_UNKNOWNS`).
+    Direct,
+    /// L-BFGS from the closed form of the separable terms, stopped by `fmap_solver`.
+    Lbfgs,
+}
+
+named_choice!(FmapSolverKind, "functional-map solver", { Direct => "direct", Lbfgs => "lbfgs" });
+
 /// Weights of the functional-map energy (defaults chosen on TOSCA and FAUST: docs/results.md,
 /// "Energy weights").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,6 +173,8 @@ pub struct MatchOptions {
     /// Stopping rule of the functional-map L-BFGS (relative tolerances; the refinement
     /// follows, so the initial map needs no more than a few digits).
     pub fmap_solver: LbfgsOptions,
+    /// Minimizer of the functional-map energy.
+    pub fmap_method: FmapSolverKind,
     /// Point-map recovery (initial map and refinement steps).
     pub recovery: RecoveryKind,
     /// Refinement.
@@ -191,10 +205,11 @@ impl Default for MatchOptions {
                 value_tolerance: 1e-8,
                 ..LbfgsOptions::default()
             },
+            fmap_method: FmapSolverKind::Direct,
             recovery: RecoveryKind::Nn,
             refine: RefineKind::Zoomout,
             zoomout_step: 1,
-            refine_samples: Some(1000),
+            refine_samples: Some(2000),
             seed: 0,
         }
     }

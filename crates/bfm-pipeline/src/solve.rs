@@ -8,7 +8,7 @@ use bfm_fmap::{
 use ndarray::{Array2, Axis};
 
 use crate::error::PipelineError;
-use crate::options::MatchOptions;
+use crate::options::{FmapSolverKind, MatchOptions};
 use crate::shape::PreparedShape;
 
 /// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
@@ -64,6 +64,14 @@ pub fn solve_fmap(
             problem.add(w.orientation, OperatorCommutativity::new(x, y)?)?;
         }
     }
-    let (c, _) = problem.solve(&options.fmap_solver)?;
+    let c = match options.fmap_method {
+        FmapSolverKind::Direct => problem.solve(&options.fmap_solver)?.0,
+        FmapSolverKind::Lbfgs => {
+            let init = problem.closed_form_of_separable_terms();
+            problem
+                .lbfgs(init.as_ref().map(|c| c.view()), &options.fmap_solver)?
+                .0
+        }
+    };
     Ok(c)
 }

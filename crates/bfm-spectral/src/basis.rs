@@ -33,6 +33,16 @@ pub trait Basis {
 
     /// Spectral coefficients `Φᵀ M F` of an `n × d` block of functions: a `k × d` matrix.
     fn project(&self, functions: ArrayView2<'_, f64>) -> Result<Array2<f64>, SpectralError> {
+        self.project_first(functions, self.k())
+    }
+
+    /// The coefficients on the first `k` basis functions only (the first `k` rows of
+    /// [`Basis::project`], at `k / self.k()` of its cost).
+    fn project_first(
+        &self,
+        functions: ArrayView2<'_, f64>,
+        k: usize,
+    ) -> Result<Array2<f64>, SpectralError> {
         if functions.nrows() != self.n() {
             return Err(SpectralError::DimensionMismatch(format!(
                 "functions have {} rows, the basis has {} vertices",
@@ -40,8 +50,15 @@ pub trait Basis {
                 self.n()
             )));
         }
+        if k > self.k() {
+            return Err(SpectralError::DimensionMismatch(format!(
+                "{k} coefficients asked of a basis of {} functions",
+                self.k()
+            )));
+        }
         Ok(self
             .eigenvectors()
+            .slice_move(s![.., ..k])
             .t()
             .dot(&mass_times(self.mass(), functions)))
     }
@@ -215,6 +232,9 @@ mod tests {
         assert!((&back - &coeffs).iter().all(|e| e.abs() < 1e-14));
         let single = b.project_function(f.column(1)).unwrap();
         assert!((single[0] + 1.0).abs() < 1e-14 && (single[1] - 4.0).abs() < 1e-14);
+        let first = b.project_first(f.view(), 1).unwrap();
+        assert_eq!(first, back.slice(s![..1, ..]));
+        assert!(b.project_first(f.view(), 3).is_err());
     }
 
     #[test]

@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use bfm::pipeline::{
-    parse_descriptor_list, EnergyWeights, LaplacianKind, MatchOptions, Progress, RecoveryKind,
-    RefineKind, Stage,
+    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions, Progress,
+    RecoveryKind, RefineKind, Stage,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -59,6 +59,12 @@ pub struct PipelineArgs {
     /// Weight of the orientation-preserving term (with `--orientation on`).
     #[arg(long, default_value_t = EnergyWeights::default().orientation)]
     pub w_orient: f64,
+    /// Functional-map solver: direct (exact minimizer) or lbfgs.
+    #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
+    pub fmap_solver: FmapSolverKind,
+    /// Refinement iterates on this many farthest-point samples per shape (0: all vertices).
+    #[arg(long, default_value_t = MatchOptions::default().refine_samples.unwrap_or(0))]
+    pub refine_samples: usize,
 }
 
 fn default_descriptors() -> String {
@@ -85,6 +91,8 @@ impl PipelineArgs {
             orientation: self.orientation == Switch::On,
             seed: self.seed,
             weights: self.weights()?,
+            fmap_method: self.fmap_solver,
+            refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
             ..MatchOptions::default()
         })
     }
