@@ -99,7 +99,7 @@ def run(out, dataset, a, b):
 # default ones (the script checks), so they are scored by those.
 ROWS = [
     (None, "start", "start: nn at k = 30 of the ground-truth C"),
-    ("bfm-zoomout", "bfm-zoomout", "bfm ZoomOut, pipeline default (1000 Euclidean FPS samples)"),
+    ("bfm-zoomout", "bfm-zoomout", "bfm ZoomOut, pipeline default (its Euclidean FPS samples: 2000 per shape)"),
     ("bfm-1thread-zoomout", "bfm-zoomout", "the same, one thread"),
     ("bfm-zoomout-full", "bfm-zoomout-full", "bfm ZoomOut, all vertices"),
     ("bfm-1thread-zoomout-full", "bfm-zoomout-full", "the same, one thread"),

@@ -148,7 +148,7 @@ pub(crate) fn nearest_candidate(
     let mut best: Option<(usize, f64)> = None;
     for j in candidates {
         let dj = distance(j);
-        if best.is_none_or(|(_, d)| dj < d) {
+        if best.map_or(true, |(_, d)| dj < d) {
             best = Some((j, dj));
         }
     }

@@ -12,7 +12,12 @@
 //!    commutativity, descriptor commutativity and the orientation-preserving term
 //!    ([`solve_fmap`]);
 //! 4. **point map** — balanced, nearest-neighbour or exact recovery;
-//! 5. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
+//! 5. **refinement** — none, ICP, or ZoomOut up to `k_basis`;
+//! 6. **orientation check** — the [`orientation_agreement`] of the final map (the
+//!    fraction of A's surface whose triangles keep their orientation on B: ≈ 1 for a
+//!    correct map, ≈ 0 for a left/right flip), reported in [`MatchResult`]; with
+//!    [`MatchOptions::orientation_fallback`], a low score re-solves steps 3–5 with other
+//!    orientation weights and keeps the best-oriented map ([`OrientationFallback`]).
 //!
 //! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
 //! chosen by measurement on the benchmarks (docs/results.md). The output map goes from A
@@ -28,6 +33,7 @@
 //! assert_eq!(result.map.len(), a.n_vertices());
 //! assert!(result.map.iter().all(|&v| v < b.n_vertices()));
 //! assert!(result.timings.seconds(Stage::Spectra) > 0.0);
+//! assert!((0.0..=1.0).contains(&result.orientation_agreement));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -35,6 +41,7 @@ mod constraints;
 mod error;
 mod matcher;
 mod options;
+mod orientation;
 mod pointmap;
 mod progress;
 mod shape;
@@ -45,8 +52,9 @@ pub use error::PipelineError;
 pub use matcher::{match_prepared, match_shapes, MatchResult};
 pub use options::{
     parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    RecoveryKind, RefineKind, UnknownChoice,
+    OrientationFallback, RecoveryKind, RefineKind, UnknownChoice,
 };
+pub use orientation::orientation_agreement;
 pub use pointmap::{point_map, recovery, refine};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;

@@ -1,6 +1,7 @@
 //! The whole pipeline: spectra → constraints → functional map → point map → refinement.
 
 use bfm_assign::many_to_one;
+use bfm_descriptors::ConstraintSet;
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
 use ndarray::Array2;
@@ -8,6 +9,7 @@ use ndarray::Array2;
 use crate::constraints::{build_constraints, ConstraintSummary};
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
+use crate::orientation::orientation_agreement;
 use crate::pointmap::{point_map, recovery, refine};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::shape::PreparedShape;
@@ -24,6 +26,12 @@ pub struct MatchResult {
     pub initial_map: Vec<usize>,
     /// Vertices of A sharing their image with another vertex, in the final map.
     pub many_to_one: usize,
+    /// The [`orientation_agreement`] of the final map: about 1 when it keeps the sides of
+    /// the surface, about 0 when it is left/right flipped.
+    pub orientation_agreement: f64,
+    /// The orientation weight of the solve that gave the final map (the configured one
+    /// unless [`MatchOptions::orientation_fallback`] replaced it; 0 when the term is off).
+    pub orientation_weight: f64,
     /// What the automatic constraint matching found.
     pub constraints: ConstraintSummary,
     /// Seconds per stage.
@@ -69,23 +77,83 @@ pub fn match_prepared(
     let (constraints, summary) = timed(Stage::Descriptors, progress, &mut timings, || {
         build_constraints(a, b, options)
     })?;
-    let c = timed(Stage::FunctionalMap, progress, &mut timings, || {
-        solve_fmap(a, b, &constraints, options)
-    })?;
-    let method = recovery(options.recovery);
-    let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
-        point_map(a, b, c.view(), method.as_ref())
-    })?;
-    let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-        refine(a, b, c.view(), &initial_map, options, method.as_ref())
-    })?;
+    let mut best = solve_and_refine(a, b, &constraints, options, progress, &mut timings)?;
+    if let Some(fallback) = &options.orientation_fallback {
+        if best.agreement < fallback.threshold {
+            for &w in &fallback.weights {
+                let mut candidate_options = options.clone();
+                candidate_options.orientation = true;
+                candidate_options.weights.orientation = w;
+                let candidate = solve_and_refine(
+                    a,
+                    b,
+                    &constraints,
+                    &candidate_options,
+                    progress,
+                    &mut timings,
+                )?;
+                if candidate.agreement > best.agreement + fallback.margin {
+                    best = candidate;
+                }
+            }
+        }
+    }
     Ok(MatchResult {
-        many_to_one: many_to_one(&map),
-        map,
-        fmap,
-        initial_map,
+        many_to_one: many_to_one(&best.map),
+        orientation_agreement: best.agreement,
+        orientation_weight: best.orientation_weight,
+        map: best.map,
+        fmap: best.fmap,
+        initial_map: best.initial_map,
         constraints: summary,
         timings,
+    })
+}
+
+/// The orientation weight `options` solve with (0 when the term is off).
+fn effective_orientation_weight(options: &MatchOptions) -> f64 {
+    if options.orientation {
+        options.weights.orientation
+    } else {
+        0.0
+    }
+}
+
+/// One solve of the functional map, its point map and refinement, scored.
+struct Solution {
+    fmap: Array2<f64>,
+    initial_map: Vec<usize>,
+    map: Vec<usize>,
+    agreement: f64,
+    orientation_weight: f64,
+}
+
+/// Functional map → point map → refinement with `options`, and the final map's
+/// orientation agreement.
+fn solve_and_refine(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+    progress: &mut dyn Progress,
+    timings: &mut Timings,
+) -> Result<Solution, PipelineError> {
+    let c = timed(Stage::FunctionalMap, progress, timings, || {
+        solve_fmap(a, b, constraints, options)
+    })?;
+    let method = recovery(options.recovery);
+    let initial_map = timed(Stage::PointMap, progress, timings, || {
+        point_map(a, b, c.view(), method.as_ref())
+    })?;
+    let (fmap, map) = timed(Stage::Refinement, progress, timings, || {
+        refine(a, b, c.view(), &initial_map, options, method.as_ref())
+    })?;
+    Ok(Solution {
+        agreement: orientation_agreement(a.mesh, b.mesh, &map),
+        fmap,
+        initial_map,
+        map,
+        orientation_weight: effective_orientation_weight(options),
     })
 }
 
@@ -120,6 +188,27 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
     ] {
         if !(value.is_finite() && value >= 0.0) {
             return invalid(format!("{name} weight {value}"));
+        }
+    }
+    if let Some(fallback) = &options.orientation_fallback {
+        if !(0.0..=1.0).contains(&fallback.threshold) {
+            return invalid(format!(
+                "orientation fallback threshold {} outside [0, 1]",
+                fallback.threshold
+            ));
+        }
+        if !(0.0..=1.0).contains(&fallback.margin) {
+            return invalid(format!(
+                "orientation fallback margin {} outside [0, 1]",
+                fallback.margin
+            ));
+        }
+        if let Some(w) = fallback
+            .weights
+            .iter()
+            .find(|w| !(w.is_finite() && **w >= 0.0))
+        {
+            return invalid(format!("orientation fallback weight {w}"));
         }
     }
     for &(i, j) in &options.landmarks {

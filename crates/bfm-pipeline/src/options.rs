@@ -147,6 +147,39 @@ impl Default for EnergyWeights {
     }
 }
 
+/// Re-solving a map that looks left/right flipped.
+///
+/// Intrinsic descriptors cannot tell left from right; the orientation-preserving term is
+/// the only cue, and its weight is a compromise (a large weight rescues some flipped pairs
+/// but spoils others). The fallback keeps the configured weight and checks the final map
+/// instead: when its [`crate::orientation_agreement`] is below `threshold`, the functional
+/// map is solved again (same constraints) with each weight of `weights` in turn (the
+/// orientation term on), refined the same way, and a candidate replaces the kept map when
+/// its agreement exceeds the kept one's by more than `margin`.
+///
+/// The defaults were chosen on 85 TOSCA and 90 FAUST test pairs: correct maps score 0.82–0.97 (the ground truth itself
+/// 0.91–0.97, since a vertex map is not simplicial), maps with flipped parts mostly below
+/// 0.85; a margin of 0.02 is the score's spread between equally good maps of one pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrientationFallback {
+    /// Agreement below which the candidates are tried (in `[0, 1]`).
+    pub threshold: f64,
+    /// Orientation weights of the candidates, tried in order.
+    pub weights: Vec<f64>,
+    /// Agreement a candidate must gain over the kept map to replace it (in `[0, 1]`).
+    pub margin: f64,
+}
+
+impl Default for OrientationFallback {
+    fn default() -> Self {
+        Self {
+            threshold: 0.85,
+            weights: vec![0.3, 1.0],
+            margin: 0.02,
+        }
+    }
+}
+
 /// Every option of [`crate::match_shapes`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchOptions {
@@ -170,6 +203,10 @@ pub struct MatchOptions {
     pub weights: EnergyWeights,
     /// Whether the orientation-preserving term is used.
     pub orientation: bool,
+    /// Re-solve maps whose orientation agreement is low (`None`, the default: never; with
+    /// [`OrientationFallback::default`] the mean error of TOSCA drops by about 14 % while
+    /// FAUST's stays as it is, so it is not on by default).
+    pub orientation_fallback: Option<OrientationFallback>,
     /// Stopping rule of the functional-map L-BFGS (relative tolerances; the refinement
     /// follows, so the initial map needs no more than a few digits).
     pub fmap_solver: LbfgsOptions,
@@ -200,6 +237,7 @@ impl Default for MatchOptions {
             landmark_sigma: 0.1,
             weights: EnergyWeights::default(),
             orientation: true,
+            orientation_fallback: None,
             fmap_solver: LbfgsOptions {
                 gradient_tolerance: 1e-4,
                 value_tolerance: 1e-8,

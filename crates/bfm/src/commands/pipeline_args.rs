@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use bfm::pipeline::{
-    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions, Progress,
-    RecoveryKind, RefineKind, Stage,
+    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
+    OrientationFallback, Progress, RecoveryKind, RefineKind, Stage,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -59,6 +59,10 @@ pub struct PipelineArgs {
     /// Weight of the orientation-preserving term (with `--orientation on`).
     #[arg(long, default_value_t = EnergyWeights::default().orientation)]
     pub w_orient: f64,
+    /// Re-solve maps whose orientation check fails with other orientation weights and keep
+    /// the best-oriented one (off by default: it helps TOSCA, not FAUST; docs/results.md).
+    #[arg(long, value_enum, default_value_t = Switch::Off)]
+    pub orientation_fallback: Switch,
     /// Functional-map solver: direct (exact minimizer) or lbfgs.
     #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
     pub fmap_solver: FmapSolverKind,
@@ -92,6 +96,8 @@ impl PipelineArgs {
             seed: self.seed,
             weights: self.weights()?,
             fmap_method: self.fmap_solver,
+            orientation_fallback: (self.orientation_fallback == Switch::On)
+                .then(OrientationFallback::default),
             refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
             ..MatchOptions::default()
         })
