@@ -13,6 +13,18 @@ fn small() -> MatchOptions {
     }
 }
 
+/// `options` with a fallback to orientation weight 1 below `threshold`, no margin.
+fn with_fallback(options: &MatchOptions, threshold: f64) -> MatchOptions {
+    MatchOptions {
+        orientation_fallback: Some(OrientationFallback {
+            threshold,
+            weights: vec![1.0],
+            margin: 0.0,
+        }),
+        ..options.clone()
+    }
+}
+
 #[test]
 fn results_carry_the_agreement_of_their_map_and_the_fallback_keeps_the_best() {
     let pair = bfm_shapes::pose_pair(1000, 2).unwrap();
@@ -33,26 +45,12 @@ fn results_carry_the_agreement_of_their_map_and_the_fallback_keeps_the_best() {
     );
 
     // Threshold 0: never triggered, the same result.
-    let never = MatchOptions {
-        orientation_fallback: Some(OrientationFallback {
-            threshold: 0.0,
-            weights: vec![1.0],
-            margin: 0.0,
-        }),
-        ..options.clone()
-    };
+    let never = with_fallback(&options, 0.0);
     let same = match_prepared(&pa, &pb, &never, &mut Silent).unwrap();
     assert_eq!(same.map, plain.map);
 
     // Always triggered: the candidate solves with weight 1 and the better-oriented map wins.
-    let always = MatchOptions {
-        orientation_fallback: Some(OrientationFallback {
-            threshold: 1.0,
-            weights: vec![1.0],
-            margin: 0.0,
-        }),
-        ..options.clone()
-    };
+    let always = with_fallback(&options, 1.0);
     let heavy = MatchOptions {
         weights: bfm_pipeline::EnergyWeights {
             orientation: 1.0,
