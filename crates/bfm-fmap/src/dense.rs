@@ -11,9 +11,6 @@ use faer::linalg::triangular_solve::{
 use faer::{Mat, Par};
 use ndarray::{Array2, ArrayView2};
 
-/// Systems at least this large are factored with rayon's threads.
-const PARALLEL_FROM: usize = 512;
-
 /// Solves `S X = R` for a symmetric positive definite `S` (`k × k`, its lower triangle is
 /// read) and `R` (`k × r`) by Cholesky. `None` when `S` is not numerically positive
 /// definite (a squared pivot at or below `1e-12 ·` the largest diagonal entry) or the
@@ -25,11 +22,9 @@ pub(crate) fn spd_solve(
     let k = system.nrows();
     debug_assert_eq!(system.ncols(), k);
     debug_assert_eq!(rhs.nrows(), k);
-    let par = if k >= PARALLEL_FROM {
-        Par::rayon(0)
-    } else {
-        Par::Seq
-    };
+    // Sequential: even the 900 × 900 direct system takes milliseconds, and rayon's
+    // barriers inside the factorization stall when the cores are shared.
+    let par = Par::Seq;
     let largest = (0..k).fold(0.0f64, |m, j| m.max(system[[j, j]]));
     let mut l = Mat::from_fn(k, k, |i, j| system[[i, j]]);
     let mut memory = MemBuffer::new(cholesky_in_place_scratch::<f64>(k, par, Default::default()));
