@@ -60,7 +60,7 @@ impl Quadratic {
         }
     }
 
-    /// The diagonal block of `H` coupling row `i` of `C` with row `p`.
+    /// The `k_m × k_m` block of `H` coupling row `i` of `C` with row `p`.
     pub fn block_mut(&mut self, i: usize, p: usize) -> ndarray::ArrayViewMut2<'_, f64> {
         let k = self.k_m;
         self.hessian

@@ -133,9 +133,19 @@ impl FmapProblem {
         Ok((c, report))
     }
 
+    /// L-BFGS warm-started from the closed form of the separable terms alone (from zeros
+    /// when there is none or its system is singular).
+    pub fn lbfgs_from_separable(
+        &self,
+        options: &LbfgsOptions,
+    ) -> Result<(Array2<f64>, LbfgsReport), FmapError> {
+        let init = self.closed_form_of_separable_terms();
+        self.lbfgs(init.as_ref().map(|c| c.view()), options)
+    }
+
     /// The closed-form minimizer of the row-separable terms alone (L-BFGS's start), `None`
     /// when there is none or its system is singular.
-    pub fn closed_form_of_separable_terms(&self) -> Option<Array2<f64>> {
+    fn closed_form_of_separable_terms(&self) -> Option<Array2<f64>> {
         let mut separable = RowQuadratic::zeros(self.k_n, self.k_m);
         let mut any = false;
         for (w, t) in &self.terms {
@@ -187,8 +197,7 @@ impl FmapProblem {
                 return Ok((c, SolveMethod::Direct));
             }
         }
-        let init = self.closed_form_of_separable_terms();
-        let (c, report) = self.lbfgs(init.as_ref().map(|c| c.view()), options)?;
+        let (c, report) = self.lbfgs_from_separable(options)?;
         Ok((c, SolveMethod::Lbfgs(report)))
     }
 }

@@ -191,17 +191,15 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
         }
     }
     if let Some(fallback) = &options.orientation_fallback {
-        if !(0.0..=1.0).contains(&fallback.threshold) {
-            return invalid(format!(
-                "orientation fallback threshold {} outside [0, 1]",
-                fallback.threshold
-            ));
-        }
-        if !(0.0..=1.0).contains(&fallback.margin) {
-            return invalid(format!(
-                "orientation fallback margin {} outside [0, 1]",
-                fallback.margin
-            ));
+        for (name, value) in [
+            ("threshold", fallback.threshold),
+            ("margin", fallback.margin),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return invalid(format!(
+                    "orientation fallback {name} {value} outside [0, 1]"
+                ));
+            }
         }
         if let Some(w) = fallback
             .weights

@@ -157,9 +157,11 @@ impl Default for EnergyWeights {
 /// orientation term on), refined the same way, and a candidate replaces the kept map when
 /// its agreement exceeds the kept one's by more than `margin`.
 ///
-/// The defaults were chosen on 85 TOSCA and 90 FAUST test pairs: correct maps score 0.82–0.97 (the ground truth itself
-/// 0.91–0.97, since a vertex map is not simplicial), maps with flipped parts mostly below
-/// 0.85; a margin of 0.02 is the score's spread between equally good maps of one pair.
+/// The defaults were chosen on 85 TOSCA and 90 FAUST test pairs (docs/results.md,
+/// "Orientation check and fallback"): the ground truth scores 0.91–0.97 (a vertex map is
+/// not simplicial), the pipeline's correct TOSCA maps 0.74–0.95, and 11 of its 15 maps
+/// below 0.85 are flipped or wrong; a margin of 0.02 is the score's spread between equally
+/// good maps of one pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrientationFallback {
     /// Agreement below which the candidates are tried (in `[0, 1]`).

@@ -66,12 +66,7 @@ pub fn solve_fmap(
     }
     let c = match options.fmap_method {
         FmapSolverKind::Direct => problem.solve(&options.fmap_solver)?.0,
-        FmapSolverKind::Lbfgs => {
-            let init = problem.closed_form_of_separable_terms();
-            problem
-                .lbfgs(init.as_ref().map(|c| c.view()), &options.fmap_solver)?
-                .0
-        }
+        FmapSolverKind::Lbfgs => problem.lbfgs_from_separable(&options.fmap_solver)?.0,
     };
     Ok(c)
 }
