@@ -10,14 +10,15 @@
 //!    column scaled to unit L² norm;
 //! 3. **functional map** — `k_fmap × k_fmap`, from descriptor preservation, Laplacian
 //!    commutativity, descriptor commutativity and the orientation-preserving term
-//!    ([`solve_fmap`]);
-//! 4. **point map** — balanced, nearest-neighbour or exact recovery;
-//! 5. **refinement** — none, ICP, or ZoomOut up to `k_basis`;
-//! 6. **orientation check** — the [`orientation_agreement`] of the final map (the
+//!    ([`fmap_problem`], minimized by [`minimize`]);
+//! 4. **start search** (off by default) — descriptor-free starting maps from the signs of the first
+//!    eigenfunctions ([`sign_starts`]); each start, and the descriptor solve, is refined
+//!    cheaply on a few samples and scored by the [`orientation_agreement`] of its map (the
 //!    fraction of A's surface whose triangles keep their orientation on B: ≈ 1 for a
-//!    correct map, ≈ 0 for a left/right flip), reported in [`MatchResult`]; with
-//!    [`MatchOptions::orientation_fallback`], a low score re-solves steps 3–5 with other
-//!    orientation weights and keeps the best-oriented map ([`OrientationFallback`]).
+//!    correct map, ≈ 0 for a left/right flip) and its energy; [`choose`] keeps one
+//!    ([`StartSearch`]);
+//! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
+//! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
 //! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
 //! chosen by measurement on the benchmarks (docs/results.md). The output map goes from A
@@ -46,16 +47,18 @@ mod pointmap;
 mod progress;
 mod shape;
 mod solve;
+mod starts;
 
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use error::PipelineError;
 pub use matcher::{match_prepared, match_shapes, MatchResult};
 pub use options::{
     parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    OrientationFallback, RecoveryKind, RefineKind, UnknownChoice,
+    RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
 pub use orientation::orientation_agreement;
 pub use pointmap::{point_map, recovery, refine};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
-pub use solve::solve_fmap;
+pub use solve::{fmap_problem, minimize, solve_fmap};
+pub use starts::{choose, screen, sign_starts, CandidateScore, Start, StartOrigin};

@@ -1,7 +1,6 @@
 //! The whole pipeline: spectra → constraints → functional map → point map → refinement.
 
 use bfm_assign::many_to_one;
-use bfm_descriptors::ConstraintSet;
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
 use ndarray::Array2;
@@ -13,7 +12,8 @@ use crate::orientation::orientation_agreement;
 use crate::pointmap::{point_map, recovery, refine};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::shape::PreparedShape;
-use crate::solve::solve_fmap;
+use crate::solve::{fmap_problem, minimize};
+use crate::starts::{choose, screen, sign_starts, CandidateScore, Start, StartOrigin};
 
 /// The result of matching A to B.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,16 +22,19 @@ pub struct MatchResult {
     pub map: Vec<usize>,
     /// The final functional map (coefficients on B to coefficients on A).
     pub fmap: Array2<f64>,
-    /// The point map of the initial functional map, before refinement.
+    /// The point map of the chosen starting map, before refinement.
     pub initial_map: Vec<usize>,
     /// Vertices of A sharing their image with another vertex, in the final map.
     pub many_to_one: usize,
-    /// The [`orientation_agreement`] of the final map: about 1 when it keeps the sides of
-    /// the surface, about 0 when it is left/right flipped.
+    /// The [`orientation_agreement`](crate::orientation_agreement) of the final map: about
+    /// 1 when it keeps the sides of the surface, about 0 when it is left/right flipped.
     pub orientation_agreement: f64,
-    /// The orientation weight of the solve that gave the final map (the configured one
-    /// unless [`MatchOptions::orientation_fallback`] replaced it; 0 when the term is off).
-    pub orientation_weight: f64,
+    /// Where the chosen starting map came from.
+    pub start: StartOrigin,
+    /// The screened candidates when the start search ran, in the order tried (the
+    /// descriptor solve first), with their origins and scores; the chosen one is
+    /// [`MatchResult::start`]. Empty when there was a single start.
+    pub candidates: Vec<(StartOrigin, CandidateScore)>,
     /// What the automatic constraint matching found.
     pub constraints: ConstraintSummary,
     /// Seconds per stage.
@@ -77,83 +80,58 @@ pub fn match_prepared(
     let (constraints, summary) = timed(Stage::Descriptors, progress, &mut timings, || {
         build_constraints(a, b, options)
     })?;
-    let mut best = solve_and_refine(a, b, &constraints, options, progress, &mut timings)?;
-    if let Some(fallback) = &options.orientation_fallback {
-        if best.agreement < fallback.threshold {
-            for &w in &fallback.weights {
-                let mut candidate_options = options.clone();
-                candidate_options.orientation = true;
-                candidate_options.weights.orientation = w;
-                let candidate = solve_and_refine(
-                    a,
-                    b,
-                    &constraints,
-                    &candidate_options,
-                    progress,
-                    &mut timings,
-                )?;
-                if candidate.agreement > best.agreement + fallback.margin {
-                    best = candidate;
-                }
-            }
-        }
-    }
-    Ok(MatchResult {
-        many_to_one: many_to_one(&best.map),
-        orientation_agreement: best.agreement,
-        orientation_weight: best.orientation_weight,
-        map: best.map,
-        fmap: best.fmap,
-        initial_map: best.initial_map,
-        constraints: summary,
-        timings,
-    })
-}
-
-/// The orientation weight `options` solve with (0 when the term is off).
-fn effective_orientation_weight(options: &MatchOptions) -> f64 {
-    if options.orientation {
-        options.weights.orientation
-    } else {
-        0.0
-    }
-}
-
-/// One solve of the functional map, its point map and refinement, scored.
-struct Solution {
-    fmap: Array2<f64>,
-    initial_map: Vec<usize>,
-    map: Vec<usize>,
-    agreement: f64,
-    orientation_weight: f64,
-}
-
-/// Functional map → point map → refinement with `options`, and the final map's
-/// orientation agreement.
-fn solve_and_refine(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
-    constraints: &ConstraintSet,
-    options: &MatchOptions,
-    progress: &mut dyn Progress,
-    timings: &mut Timings,
-) -> Result<Solution, PipelineError> {
-    let c = timed(Stage::FunctionalMap, progress, timings, || {
-        solve_fmap(a, b, constraints, options)
+    let (problem, c) = timed(Stage::FunctionalMap, progress, &mut timings, || {
+        let problem = fmap_problem(a, b, &constraints, options)?;
+        let c = minimize(&problem, options)?;
+        Ok::<_, PipelineError>((problem, c))
     })?;
+    let mut starts = vec![Start {
+        c,
+        origin: StartOrigin::Descriptors,
+    }];
+    if options.start_search.is_on() {
+        starts.extend(timed(Stage::StartSearch, progress, &mut timings, || {
+            sign_starts(a, b, &problem, &options.start_search)
+        })?);
+    }
     let method = recovery(options.recovery);
-    let initial_map = timed(Stage::PointMap, progress, timings, || {
-        point_map(a, b, c.view(), method.as_ref())
+    let (chosen, candidates) = if starts.len() == 1 {
+        (starts.swap_remove(0), Vec::new())
+    } else {
+        let mut candidates = Vec::with_capacity(starts.len());
+        for start in &starts {
+            let (_, score) = timed(Stage::StartSearch, progress, &mut timings, || {
+                screen(a, b, &problem, start, options, method.as_ref())
+            })?;
+            candidates.push((start.origin, score));
+        }
+        let scores: Vec<CandidateScore> = candidates.iter().map(|c| c.1).collect();
+        let index = choose(&scores, options.start_search.orientation_tolerance).unwrap_or(0);
+        (starts.swap_remove(index), candidates)
+    };
+    let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
+        point_map(a, b, chosen.c.view(), method.as_ref())
     })?;
-    let (fmap, map) = timed(Stage::Refinement, progress, timings, || {
-        refine(a, b, c.view(), &initial_map, options, method.as_ref())
+    let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
+        refine(
+            a,
+            b,
+            chosen.c.view(),
+            &initial_map,
+            options,
+            method.as_ref(),
+        )
     })?;
-    Ok(Solution {
-        agreement: orientation_agreement(a.mesh, b.mesh, &map),
+    Ok(MatchResult {
+        many_to_one: many_to_one(&map),
+        orientation_agreement: orientation_agreement(a.mesh, b.mesh, &map),
+        start: chosen.origin,
+        candidates,
+        map,
         fmap,
         initial_map,
-        map,
-        orientation_weight: effective_orientation_weight(options),
+        constraints: summary,
+        timings,
     })
 }
 
@@ -190,24 +168,27 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
             return invalid(format!("{name} weight {value}"));
         }
     }
-    if let Some(fallback) = &options.orientation_fallback {
-        for (name, value) in [
-            ("threshold", fallback.threshold),
-            ("margin", fallback.margin),
-        ] {
-            if !(0.0..=1.0).contains(&value) {
-                return invalid(format!(
-                    "orientation fallback {name} {value} outside [0, 1]"
-                ));
-            }
-        }
-        if let Some(w) = fallback
-            .weights
-            .iter()
-            .find(|w| !(w.is_finite() && **w >= 0.0))
-        {
-            return invalid(format!("orientation fallback weight {w}"));
-        }
+    let search = &options.start_search;
+    if !(0.0..=1.0).contains(&search.orientation_tolerance) {
+        return invalid(format!(
+            "start search orientation tolerance {} outside [0, 1]",
+            search.orientation_tolerance
+        ));
+    }
+    if search.sign_functions > 16 {
+        return invalid(format!(
+            "start search over {} sign functions (2^m starts; at most 16)",
+            search.sign_functions
+        ));
+    }
+    if search.step == 0 {
+        return invalid("the start search's ZoomOut step must be at least 1".into());
+    }
+    if search.is_on() && search.samples < options.k_fmap {
+        return invalid(format!(
+            "start search on {} samples, fewer than k_fmap = {}",
+            search.samples, options.k_fmap
+        ));
     }
     for &(i, j) in &options.landmarks {
         if i >= a.n_vertices() || j >= b.n_vertices() {

@@ -147,37 +147,64 @@ impl Default for EnergyWeights {
     }
 }
 
-/// Re-solving a map that looks left/right flipped.
+/// Starting maps tried besides the descriptor solve ([`crate::sign_starts`]), and the
+/// rule that picks one of them ([`crate::choose`]). Off by default.
 ///
-/// Intrinsic descriptors cannot tell left from right; the orientation-preserving term is
-/// the only cue, and its weight is a compromise (a large weight rescues some flipped pairs
-/// but spoils others). The fallback keeps the configured weight and checks the final map
-/// instead: when its [`crate::orientation_agreement`] is below `threshold`, the functional
-/// map is solved again (same constraints) with each weight of `weights` in turn (the
-/// orientation term on), refined the same way, and a candidate replaces the kept map when
-/// its agreement exceeds the kept one's by more than `margin`.
+/// The descriptor solve leaves part of the benchmark pairs partially flipped (limbs or
+/// sides swapped), because intrinsic descriptors are symmetric and its orientation term is
+/// the only left/right cue. The sign search starts from descriptor-free guesses instead.
+/// Every start is *screened* — refined like the final map but on `samples` points and
+/// `step` functions at a time — and scored by orientation agreement and energy; only the
+/// chosen start gets the full refinement.
 ///
-/// The defaults were chosen on 85 TOSCA and 90 FAUST test pairs (docs/results.md,
-/// "Orientation check and fallback"): the ground truth scores 0.91–0.97 (a vertex map is
-/// not simplicial), the pipeline's correct TOSCA maps 0.74–0.95, and 11 of its 15 maps
-/// below 0.85 are flipped or wrong; a margin of 0.02 is the score's spread between equally
-/// good maps of one pair.
+/// Measured on all test pairs (docs/results.md, "Start search"), with
+/// `sign_functions = 5`: TOSCA's mean error drops 0.0505 → 0.0432 (every class but dog
+/// gains), FAUST's symmetric-aware error 0.0523 → 0.0315, but FAUST's direct error rises
+/// 0.0874 → 0.0961: on humans of different build the search often lands on the
+/// front/back-and-left/right rotation of the correct map, which keeps the orientation and
+/// has the same energy. With the extra screening (≈ 0.4 s a pair), that is why it is
+/// not on by default.
 #[derive(Debug, Clone, PartialEq)]
-pub struct OrientationFallback {
-    /// Agreement below which the candidates are tried (in `[0, 1]`).
-    pub threshold: f64,
-    /// Orientation weights of the candidates, tried in order.
-    pub weights: Vec<f64>,
-    /// Agreement a candidate must gain over the kept map to replace it (in `[0, 1]`).
-    pub margin: f64,
+pub struct StartSearch {
+    /// Eigenfunctions after the constant one whose signs are enumerated (`2^m` starts;
+    /// 0, the default, turns the search off; 5 is the measured setting; at most 16).
+    pub sign_functions: usize,
+    /// Farthest-point samples per shape for the sign starts' upsampling and the
+    /// screening refinement (at least `k_fmap`).
+    pub samples: usize,
+    /// Functions added per ZoomOut iteration of the upsampling and the screening (≥ 1).
+    pub step: usize,
+    /// Sign starts of lowest energy screened beside the descriptor solve.
+    pub kept: usize,
+    /// Screened candidates whose orientation agreement lies within this of the best one
+    /// compete by energy (in `[0, 1]`).
+    pub orientation_tolerance: f64,
 }
 
-impl Default for OrientationFallback {
+impl StartSearch {
+    /// The measured setting: 2^5 sign starts, the best one screened beside the
+    /// descriptor solve.
+    pub fn on() -> Self {
+        Self {
+            sign_functions: 5,
+            ..Self::default()
+        }
+    }
+
+    /// Whether any sign start is tried.
+    pub fn is_on(&self) -> bool {
+        self.sign_functions > 0 && self.kept > 0
+    }
+}
+
+impl Default for StartSearch {
     fn default() -> Self {
         Self {
-            threshold: 0.85,
-            weights: vec![0.3, 1.0],
-            margin: 0.02,
+            sign_functions: 0,
+            samples: 500,
+            step: 2,
+            kept: 1,
+            orientation_tolerance: 0.1,
         }
     }
 }
@@ -205,10 +232,8 @@ pub struct MatchOptions {
     pub weights: EnergyWeights,
     /// Whether the orientation-preserving term is used.
     pub orientation: bool,
-    /// Re-solve maps whose orientation agreement is low (`None`, the default: never; with
-    /// [`OrientationFallback::default`] the mean error of TOSCA drops by about 14 % while
-    /// FAUST's stays as it is, so it is not on by default).
-    pub orientation_fallback: Option<OrientationFallback>,
+    /// Starting maps besides the descriptor solve and the choice among them.
+    pub start_search: StartSearch,
     /// Stopping rule of the functional-map L-BFGS (relative tolerances; the refinement
     /// follows, so the initial map needs no more than a few digits).
     pub fmap_solver: LbfgsOptions,
@@ -239,7 +264,7 @@ impl Default for MatchOptions {
             landmark_sigma: 0.1,
             weights: EnergyWeights::default(),
             orientation: true,
-            orientation_fallback: None,
+            start_search: StartSearch::default(),
             fmap_solver: LbfgsOptions {
                 gradient_tolerance: 1e-4,
                 value_tolerance: 1e-8,
@@ -251,6 +276,19 @@ impl Default for MatchOptions {
             zoomout_step: 1,
             refine_samples: Some(2000),
             seed: 0,
+        }
+    }
+}
+
+impl MatchOptions {
+    /// These options with the refinement of the start search's screening: on
+    /// `start_search.samples` points, `start_search.step` functions at a time (a cheap
+    /// version of the final refinement that only has to tell good starts from bad ones).
+    pub fn screening(&self) -> MatchOptions {
+        MatchOptions {
+            refine_samples: Some(self.start_search.samples),
+            zoomout_step: self.start_search.step,
+            ..self.clone()
         }
     }
 }

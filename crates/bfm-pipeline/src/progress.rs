@@ -12,18 +12,21 @@ pub enum Stage {
     Descriptors,
     /// The initial functional map.
     FunctionalMap,
-    /// The point map of the initial functional map.
+    /// The sign search for other starting maps ([`crate::sign_starts`]).
+    StartSearch,
+    /// The point maps of the starting maps.
     PointMap,
-    /// ICP or ZoomOut (and the final point map).
+    /// ICP or ZoomOut of every starting map (and the final point maps).
     Refinement,
 }
 
 impl Stage {
     /// Every stage, in running order.
-    pub const ALL: [Stage; 5] = [
+    pub const ALL: [Stage; 6] = [
         Stage::Spectra,
         Stage::Descriptors,
         Stage::FunctionalMap,
+        Stage::StartSearch,
         Stage::PointMap,
         Stage::Refinement,
     ];
@@ -34,6 +37,7 @@ impl Stage {
             Stage::Spectra => "spectra",
             Stage::Descriptors => "descriptors",
             Stage::FunctionalMap => "fmap",
+            Stage::StartSearch => "starts",
             Stage::PointMap => "pointmap",
             Stage::Refinement => "refine",
         }

@@ -12,15 +12,38 @@ use crate::options::{FmapSolverKind, MatchOptions};
 use crate::shape::PreparedShape;
 
 /// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
-/// form of the point map A → B), minimizing the weighted energy of `options`:
-/// descriptor preservation, Laplacian commutativity, descriptor commutativity of every
-/// constraint column, and (when on) the orientation-preserving term of every column.
+/// form of the point map A → B) minimizing the energy of [`fmap_problem`].
 pub fn solve_fmap(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<Array2<f64>, PipelineError> {
+    minimize(&fmap_problem(a, b, constraints, options)?, options)
+}
+
+/// The minimizer of `problem` by `options.fmap_method`.
+pub fn minimize(
+    problem: &FmapProblem,
+    options: &MatchOptions,
+) -> Result<Array2<f64>, PipelineError> {
+    let c = match options.fmap_method {
+        FmapSolverKind::Direct => problem.solve(&options.fmap_solver)?.0,
+        FmapSolverKind::Lbfgs => problem.lbfgs_from_separable(&options.fmap_solver)?.0,
+    };
+    Ok(c)
+}
+
+/// The weighted functional-map energy of `options` on `k_fmap × k_fmap` maps (B → A
+/// coefficients): descriptor preservation, Laplacian commutativity, descriptor
+/// commutativity of every constraint column, and (when on) the orientation-preserving
+/// term of every column.
+pub fn fmap_problem(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+) -> Result<FmapProblem, PipelineError> {
     let k = options.k_fmap;
     let w = options.weights;
     // N = A (the shape whose vertices are mapped), M = B.
@@ -64,9 +87,5 @@ pub fn solve_fmap(
             problem.add(w.orientation, OperatorCommutativity::new(x, y)?)?;
         }
     }
-    let c = match options.fmap_method {
-        FmapSolverKind::Direct => problem.solve(&options.fmap_solver)?.0,
-        FmapSolverKind::Lbfgs => problem.lbfgs_from_separable(&options.fmap_solver)?.0,
-    };
-    Ok(c)
+    Ok(problem)
 }

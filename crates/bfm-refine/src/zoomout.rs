@@ -25,7 +25,7 @@ pub struct ZoomOut {
 }
 
 impl ZoomOut {
-    /// Refines `c` up to `k_final × k_final`.
+    /// Refines `c` up to `k_final × k_final`, with the final point map on all vertices.
     pub fn refine<BM, BN, R>(
         &self,
         basis_m: &BM,
@@ -33,6 +33,42 @@ impl ZoomOut {
         c: ArrayView2<'_, f64>,
         recovery: &R,
     ) -> Result<Refined, RefineError>
+    where
+        BM: Basis + ?Sized,
+        BN: Basis + ?Sized,
+        R: PointMapRecovery + ?Sized,
+    {
+        let (c, iterations) = self.iterate(basis_m, basis_n, c, recovery)?;
+        let full = Domain::new(basis_m, basis_n, None)?;
+        let t = full.pointmap(recovery, c.view())?;
+        Ok(Refined { c, t, iterations })
+    }
+
+    /// The `k_final × k_final` map of [`ZoomOut::refine`] without its final point map (the
+    /// iterations only touch the subsample, so this is much cheaper when one is set).
+    pub fn upsample<BM, BN, R>(
+        &self,
+        basis_m: &BM,
+        basis_n: &BN,
+        c: ArrayView2<'_, f64>,
+        recovery: &R,
+    ) -> Result<Array2<f64>, RefineError>
+    where
+        BM: Basis + ?Sized,
+        BN: Basis + ?Sized,
+        R: PointMapRecovery + ?Sized,
+    {
+        Ok(self.iterate(basis_m, basis_n, c, recovery)?.0)
+    }
+
+    /// The iterations: the final map and their count.
+    fn iterate<BM, BN, R>(
+        &self,
+        basis_m: &BM,
+        basis_n: &BN,
+        c: ArrayView2<'_, f64>,
+        recovery: &R,
+    ) -> Result<(Array2<f64>, usize), RefineError>
     where
         BM: Basis + ?Sized,
         BN: Basis + ?Sized,
@@ -63,8 +99,6 @@ impl ZoomOut {
             c = domain.fmap(&t, k_n, k_m)?;
             iterations += 1;
         }
-        let full = Domain::new(basis_m, basis_n, None)?;
-        let t = full.pointmap(recovery, c.view())?;
-        Ok(Refined { c, t, iterations })
+        Ok((c, iterations))
     }
 }

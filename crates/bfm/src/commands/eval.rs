@@ -9,7 +9,7 @@ use bfm::eval::{
     PairRecord, PairSelection,
 };
 use bfm::io::write_map;
-use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
+use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent, Stage, Timings};
 
 use super::create_dir;
 use super::pipeline_args::PipelineArgs;
@@ -25,7 +25,8 @@ pub struct Args {
     #[arg(long, default_value = "all")]
     pairs: PairSelection,
     /// Methods to run, comma-separated: bfm (the pipeline as configured by the options
-    /// below), bfm-init (no refinement), bfm-noorient (no orientation term), bfm-balanced,
+    /// below), bfm-init (the descriptor solve's map: no start search, no refinement),
+    /// bfm-nostarts (no start search), bfm-noorient (no orientation term), bfm-balanced,
     /// bfm-exact (other recoveries), bfm-paper (the paper's BFM alone: all four descriptor
     /// families, balanced recovery, no orientation term, no refinement).
     #[arg(long, default_value = "bfm")]
@@ -150,12 +151,7 @@ fn run_methods(
                 method: name.clone(),
                 pair: pair.clone(),
                 score: score_map(a, b, rows, &map, &file.display().to_string())?,
-                seconds: result
-                    .timings
-                    .stages
-                    .iter()
-                    .map(|(stage, s)| (stage.name().to_string(), *s))
-                    .collect(),
+                seconds: stage_seconds(&result.timings),
             };
             report_pair(&record);
             records.push(record);
@@ -164,12 +160,26 @@ fn run_methods(
     Ok(records)
 }
 
+/// Seconds per stage that ran, in running order (stages that ran several times, once per
+/// starting map, summed).
+fn stage_seconds(timings: &Timings) -> Vec<(String, f64)> {
+    Stage::ALL
+        .iter()
+        .filter(|stage| timings.stages.iter().any(|(s, _)| s == *stage))
+        .map(|&stage| (stage.name().to_string(), timings.seconds(stage)))
+        .collect()
+}
+
 /// The options of a named method, derived from the configured pipeline.
 fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
     let mut o = base.clone();
     match name {
         "bfm" => {}
-        "bfm-init" => o.refine = RefineKind::None,
+        "bfm-init" => {
+            o.refine = RefineKind::None;
+            o.start_search.sign_functions = 0;
+        }
+        "bfm-nostarts" => o.start_search.sign_functions = 0,
         "bfm-noorient" => o.orientation = false,
         "bfm-balanced" => o.recovery = RecoveryKind::Balanced,
         "bfm-exact" => o.recovery = RecoveryKind::Exact,
@@ -178,10 +188,11 @@ fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
             o.recovery = RecoveryKind::Balanced;
             o.orientation = false;
             o.refine = RefineKind::None;
+            o.start_search.sign_functions = 0;
         }
         other => {
             return Err(CliError::Invalid(format!(
-                "unknown method {other:?}: expected bfm, bfm-init, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
+                "unknown method {other:?}: expected bfm, bfm-init, bfm-nostarts, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
             )))
         }
     }

@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use bfm::pipeline::{
-    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    OrientationFallback, Progress, RecoveryKind, RefineKind, Stage,
+    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions, Progress,
+    RecoveryKind, RefineKind, Stage, StartSearch,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -59,16 +59,26 @@ pub struct PipelineArgs {
     /// Weight of the orientation-preserving term (with `--orientation on`).
     #[arg(long, default_value_t = EnergyWeights::default().orientation)]
     pub w_orient: f64,
-    /// Re-solve maps whose orientation check fails with other orientation weights and keep
-    /// the best-oriented one (off by default: it helps TOSCA, not FAUST; docs/results.md).
-    #[arg(long, value_enum, default_value_t = Switch::Off)]
-    pub orientation_fallback: Switch,
+    /// Start search: screen the best of the 2^N sign starts on the first N eigenfunctions
+    /// beside the descriptor solve and refine the better one (0, the default: off; 5 is
+    /// the measured setting: better on TOSCA, worse on FAUST; docs/results.md).
+    #[arg(long, default_value_t = StartSearch::default().sign_functions)]
+    pub sign_functions: usize,
+    /// Farthest-point samples per shape on which the sign starts are upsampled.
+    #[arg(long, default_value_t = StartSearch::default().samples)]
+    pub start_samples: usize,
+    /// Sign starts of lowest energy screened beside the descriptor solve.
+    #[arg(long, default_value_t = StartSearch::default().kept)]
+    pub sign_starts: usize,
     /// Functional-map solver: direct (exact minimizer) or lbfgs.
     #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
     pub fmap_solver: FmapSolverKind,
     /// Refinement iterates on this many farthest-point samples per shape (0: all vertices).
     #[arg(long, default_value_t = MatchOptions::default().refine_samples.unwrap_or(0))]
     pub refine_samples: usize,
+    /// Functions added per ZoomOut iteration.
+    #[arg(long, default_value_t = MatchOptions::default().zoomout_step)]
+    pub zoomout_step: usize,
 }
 
 fn default_descriptors() -> String {
@@ -96,9 +106,14 @@ impl PipelineArgs {
             seed: self.seed,
             weights: self.weights()?,
             fmap_method: self.fmap_solver,
-            orientation_fallback: (self.orientation_fallback == Switch::On)
-                .then(OrientationFallback::default),
+            start_search: StartSearch {
+                sign_functions: self.sign_functions,
+                samples: self.start_samples,
+                kept: self.sign_starts,
+                ..StartSearch::default()
+            },
             refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
+            zoomout_step: self.zoomout_step,
             ..MatchOptions::default()
         })
     }

@@ -1,0 +1,177 @@
+//! The start search: sign starts, the choice among screened candidates, the orientation
+//! score of the chosen map, and clear errors for impossible search options.
+
+use bfm_mesh::TriMesh;
+use bfm_pipeline::{
+    build_constraints, choose, fmap_problem, match_prepared, orientation_agreement, sign_starts,
+    MatchOptions, PipelineError, PreparedShape, Silent, StartOrigin, StartSearch,
+};
+
+fn small() -> MatchOptions {
+    MatchOptions {
+        k_basis: 40,
+        k_fmap: 15,
+        start_search: StartSearch::on(),
+        ..MatchOptions::default()
+    }
+}
+
+/// Runs `check` on the pose pair of `seed`, prepared with [`small`].
+fn on_pose_pair(
+    seed: u64,
+    check: impl FnOnce(&PreparedShape<'_>, &PreparedShape<'_>, &MatchOptions),
+) {
+    let pair = bfm_shapes::pose_pair(1000, seed).unwrap();
+    let options = small();
+    let (pa, pb) = PreparedShape::pair(pair.a.mesh(), pair.b.mesh(), &options).unwrap();
+    check(&pa, &pb, &options);
+}
+
+#[test]
+fn results_report_the_screened_candidates_and_the_chosen_start() {
+    on_pose_pair(2, |pa, pb, options| {
+        let result = match_prepared(pa, pb, options, &mut Silent).unwrap();
+        assert_eq!(
+            result.orientation_agreement,
+            orientation_agreement(pa.mesh, pb.mesh, &result.map)
+        );
+        // A correct map of the pose pair keeps the orientation almost everywhere.
+        assert!(
+            result.orientation_agreement > 0.8,
+            "{}",
+            result.orientation_agreement
+        );
+        // The descriptor solve and the kept sign start were screened; the rule picked one.
+        assert_eq!(result.candidates.len(), 1 + options.start_search.kept);
+        assert_eq!(result.candidates[0].0, StartOrigin::Descriptors);
+        assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
+        let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
+        let index = choose(&scores, options.start_search.orientation_tolerance).unwrap();
+        assert_eq!(result.start, result.candidates[index].0);
+
+        // Without the search: the descriptor solve alone, nothing screened.
+        let off = MatchOptions {
+            start_search: StartSearch::default(),
+            ..options.clone()
+        };
+        assert!(!off.start_search.is_on(), "off by default");
+        let plain = match_prepared(pa, pb, &off, &mut Silent).unwrap();
+        assert_eq!(plain.start, StartOrigin::Descriptors);
+        assert!(plain.candidates.is_empty());
+    });
+}
+
+#[test]
+fn sign_starts_are_square_distinct_and_sorted_by_energy() {
+    on_pose_pair(1, |pa, pb, options| {
+        let (constraints, _) = build_constraints(pa, pb, options).unwrap();
+        let problem = fmap_problem(pa, pb, &constraints, options).unwrap();
+        let search = StartSearch {
+            sign_functions: 4,
+            kept: 16,
+            ..StartSearch::default()
+        };
+        let starts = sign_starts(pa, pb, &problem, &search).unwrap();
+        assert_eq!(starts.len(), 16, "all 2^4 sign choices");
+        let energies: Vec<f64> = starts.iter().map(|s| problem.value(s.c.view())).collect();
+        assert!(energies.windows(2).all(|w| w[0] <= w[1]), "{energies:?}");
+        let mut origins: Vec<u32> = starts
+            .iter()
+            .map(|s| match s.origin {
+                StartOrigin::Signs(bits) => bits,
+                StartOrigin::Descriptors => panic!("a descriptor start among the sign starts"),
+            })
+            .collect();
+        origins.sort_unstable();
+        assert_eq!(origins, (0..16).collect::<Vec<_>>());
+        for start in &starts {
+            assert_eq!(start.c.dim(), (options.k_fmap, options.k_fmap));
+        }
+        let none = StartSearch {
+            sign_functions: 0,
+            ..search
+        };
+        assert!(sign_starts(pa, pb, &problem, &none).unwrap().is_empty());
+    });
+}
+
+#[test]
+fn a_relabelled_copy_is_matched_vertex_for_vertex() {
+    // B is A with its vertices in another order: an exact isometry whose eigenvectors may
+    // come out with other signs, which the sign search enumerates.
+    let pair = bfm_shapes::pose_pair(1000, 3).unwrap();
+    let a = pair.a.mesh();
+    let n = a.n_vertices();
+    let new_index: Vec<usize> = (0..n).map(|v| (v * 7 + 3) % n).collect();
+    let mut vertices = a.vertices().to_vec();
+    for (v, &p) in a.vertices().iter().zip(&new_index) {
+        vertices[p] = *v;
+    }
+    let faces = a
+        .faces()
+        .iter()
+        .map(|f| f.map(|v| new_index[v as usize] as u32))
+        .collect();
+    let b = TriMesh::new(vertices, faces).unwrap();
+    let options = small();
+    let (pa, pb) = PreparedShape::pair(a, &b, &options).unwrap();
+    let result = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
+    let exact = (0..n).filter(|&v| result.map[v] == new_index[v]).count();
+    assert!(
+        exact as f64 >= 0.95 * n as f64,
+        "{exact} of {n} vertices exact"
+    );
+}
+
+#[test]
+fn impossible_search_options_are_rejected() {
+    on_pose_pair(3, |pa, pb, options| {
+        let base = StartSearch::on();
+        let cases = [
+            (
+                StartSearch {
+                    orientation_tolerance: 1.5,
+                    ..base.clone()
+                },
+                "tolerance",
+            ),
+            (
+                StartSearch {
+                    orientation_tolerance: f64::NAN,
+                    ..base.clone()
+                },
+                "tolerance",
+            ),
+            (
+                StartSearch {
+                    step: 0,
+                    ..base.clone()
+                },
+                "step",
+            ),
+            (
+                StartSearch {
+                    sign_functions: 17,
+                    ..base.clone()
+                },
+                "sign functions",
+            ),
+            (
+                StartSearch {
+                    samples: 10,
+                    ..base.clone()
+                },
+                "samples",
+            ),
+        ];
+        for (search, expected) in cases {
+            let bad = MatchOptions {
+                start_search: search,
+                ..options.clone()
+            };
+            let err = match_prepared(pa, pb, &bad, &mut Silent).unwrap_err();
+            assert!(matches!(err, PipelineError::InvalidOption(_)), "{err}");
+            assert!(err.to_string().contains(expected), "{err}");
+        }
+    });
+}

@@ -1,0 +1,171 @@
+//! The start search, candidate by candidate, against the ground truth: every start (the
+//! descriptor solve and the `--kept` lowest-energy sign starts) is screened (refined on the
+//! start search's samples) *and* refined fully; the example prints how good each candidate
+//! is, how good the best of them would be (the oracle), and what the selection rule picks
+//! for several orientation tolerances, from the screened scores as the pipeline does.
+//!
+//! ```text
+//! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
+//!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE]
+//! ```
+//! Pipeline options are the defaults with `StartSearch::on()` (docs/results.md, "Start
+//! search").
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use bfm_assign::NearestNeighbor;
+use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
+use bfm_pipeline::{
+    build_constraints, choose, fmap_problem, minimize, point_map, refine, screen, sign_starts,
+    CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
+};
+use clap::Parser;
+
+#[derive(Parser)]
+struct Args {
+    /// Dataset folder (test_pairs.txt, vtx_5k/).
+    #[arg(long)]
+    dataset: PathBuf,
+    /// Pairs: all, every:N or first:N.
+    #[arg(long, default_value = "every:3")]
+    pairs: PairSelection,
+    /// Sign starts kept beside the descriptor solve.
+    #[arg(long, default_value_t = 3)]
+    kept: usize,
+    /// Geodesic cache folder.
+    #[arg(long)]
+    cache: PathBuf,
+    /// Per pair and candidate: errors and scores, as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+}
+
+/// One candidate of one pair.
+struct Candidate {
+    origin: StartOrigin,
+    screened: CandidateScore,
+    screened_error: f64,
+    full_error: f64,
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    let dataset = Dataset::open(&args.dataset)?;
+    let mut cache = GeodesicCache::new(&args.cache)?;
+    let options = MatchOptions {
+        start_search: StartSearch {
+            kept: args.kept,
+            ..StartSearch::on()
+        },
+        ..MatchOptions::default()
+    };
+    let nn = NearestNeighbor::default();
+    let mut pairs: Vec<(String, Vec<Candidate>)> = Vec::new();
+    for pair in args.pairs.apply(dataset.pairs()) {
+        let (a, b) = (dataset.load_shape(&pair.a)?, dataset.load_shape(&pair.b)?);
+        let rows = cache.rows(&b)?;
+        let (pa, pb) = PreparedShape::pair(&a.mesh, &b.mesh, &options)?;
+        let (constraints, _) = build_constraints(&pa, &pb, &options)?;
+        let problem = fmap_problem(&pa, &pb, &constraints, &options)?;
+        let mut starts = vec![Start {
+            c: minimize(&problem, &options)?,
+            origin: StartOrigin::Descriptors,
+        }];
+        starts.extend(sign_starts(&pa, &pb, &problem, &options.start_search)?);
+        let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
+            let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
+            Ok(score_map(&a, &b, rows, &map, "candidate")?.direct.mean)
+        };
+        let mut candidates = Vec::new();
+        for start in &starts {
+            let (screened, score) = screen(&pa, &pb, &problem, start, &options, &nn)?;
+            let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
+            let (_, full) = refine(&pa, &pb, start.c.view(), &initial, &options, &nn)?;
+            candidates.push(Candidate {
+                origin: start.origin,
+                screened: score,
+                screened_error: error(&screened)?,
+                full_error: error(&full)?,
+            });
+        }
+        let line: Vec<String> = candidates
+            .iter()
+            .map(|c| format!("{:.3}", c.full_error))
+            .collect();
+        eprintln!("{} → {}: {}", pair.a, pair.b, line.join(" "));
+        pairs.push((format!("{},{}", pair.a, pair.b), candidates));
+    }
+    if let Some(path) = &args.csv {
+        write_csv(path, &pairs)?;
+    }
+    report(&pairs, args.kept);
+    Ok(())
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    sum / n as f64
+}
+
+fn report(pairs: &[(String, Vec<Candidate>)], kept: usize) {
+    let count = pairs.iter().map(|p| p.1.len()).min().unwrap_or(0);
+    println!(
+        "{} pairs; candidate 0 = descriptor solve, i > 0 = i-th sign start",
+        pairs.len()
+    );
+    println!("candidate  screened error  full error");
+    for i in 0..count {
+        println!(
+            "{i:>9}  {:>14.4}  {:>10.4}",
+            mean(pairs.iter().map(|p| p.1[i].screened_error)),
+            mean(pairs.iter().map(|p| p.1[i].full_error)),
+        );
+    }
+    println!("sign starts  oracle (best full)  chosen (full error) at tolerance 0 / 0.05 / 0.1 / 0.2 / 1");
+    for k in 0..=kept.min(count.saturating_sub(1)) {
+        let oracle = mean(pairs.iter().map(|p| {
+            p.1[..=k]
+                .iter()
+                .map(|c| c.full_error)
+                .fold(f64::INFINITY, f64::min)
+        }));
+        let chosen: Vec<String> = [0.0, 0.05, 0.1, 0.2, 1.0]
+            .iter()
+            .map(|&tolerance| {
+                let value = mean(pairs.iter().map(|p| {
+                    let scores: Vec<CandidateScore> =
+                        p.1[..=k].iter().map(|c| c.screened).collect();
+                    p.1[choose(&scores, tolerance).unwrap_or(0)].full_error
+                }));
+                format!("{value:.4}")
+            })
+            .collect();
+        println!("{k:>11}  {oracle:>18.4}  {}", chosen.join(" / "));
+    }
+}
+
+fn write_csv(
+    path: &PathBuf,
+    pairs: &[(String, Vec<Candidate>)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut file = std::fs::File::create(path)?;
+    writeln!(
+        file,
+        "pair_a,pair_b,candidate,origin,agreement,energy,screened_error,full_error"
+    )?;
+    for (pair, candidates) in pairs {
+        for (i, c) in candidates.iter().enumerate() {
+            let origin = match c.origin {
+                StartOrigin::Descriptors => "descriptors".to_string(),
+                StartOrigin::Signs(bits) => format!("signs:{bits:05b}"),
+            };
+            writeln!(
+                file,
+                "{pair},{i},{origin},{},{},{},{}",
+                c.screened.agreement, c.screened.energy, c.screened_error, c.full_error
+            )?;
+        }
+    }
+    Ok(())
+}
