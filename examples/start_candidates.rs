@@ -2,14 +2,14 @@
 //! descriptor solve and the `--kept` lowest-energy sign starts) is screened (refined on the
 //! start search's samples) *and* refined fully; the example prints how good each candidate
 //! is, how good the best of them would be (the oracle), and what the selection rule picks
-//! for several orientation tolerances, from the screened scores as the pipeline does.
+//! for several orientation tolerances and minimum overlaps, from the screened scores as
+//! the pipeline does.
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
 //!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE]
 //! ```
-//! Pipeline options are the defaults with `StartSearch::on()` (docs/results.md, "Start
-//! search").
+//! Pipeline options are the defaults (docs/results.md, "Start search").
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let options = MatchOptions {
         start_search: StartSearch {
             kept: args.kept,
-            ..StartSearch::on()
+            ..StartSearch::default()
         },
         ..MatchOptions::default()
     };
@@ -78,8 +78,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(score_map(&a, &b, rows, &map, "candidate")?.direct.mean)
         };
         let mut candidates = Vec::new();
+        let mut reference: Option<Vec<usize>> = None;
         for start in &starts {
-            let (screened, score) = screen(&pa, &pb, &problem, start, &options, &nn)?;
+            let (screened, score) = screen(
+                &pa,
+                &pb,
+                &problem,
+                start,
+                &options,
+                &nn,
+                reference.as_deref(),
+            )?;
             let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
             let (_, full) = refine(&pa, &pb, start.c.view(), &initial, &options, &nn)?;
             candidates.push(Candidate {
@@ -88,6 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 screened_error: error(&screened)?,
                 full_error: error(&full)?,
             });
+            reference.get_or_insert(screened);
         }
         let line: Vec<String> = candidates
             .iter()
@@ -122,7 +132,18 @@ fn report(pairs: &[(String, Vec<Candidate>)], kept: usize) {
             mean(pairs.iter().map(|p| p.1[i].full_error)),
         );
     }
-    println!("sign starts  oracle (best full)  chosen (full error) at tolerance 0 / 0.05 / 0.1 / 0.2 / 1");
+    let chosen = |k: usize, tolerance: f64, min_overlap: f64| {
+        let value = mean(pairs.iter().map(|p| {
+            let scores: Vec<CandidateScore> = p.1[..=k].iter().map(|c| c.screened).collect();
+            p.1[choose(&scores, tolerance, min_overlap).unwrap_or(0)].full_error
+        }));
+        format!("{value:.4}")
+    };
+    let overlaps = [0.0, 0.1, 0.2, 0.3, 0.5];
+    let tolerances = [0.0, 0.05, 0.1, 0.2, 1.0];
+    println!(
+        "sign starts  oracle  chosen at tolerance 0.1, min overlap {overlaps:?}  |  at min overlap 0.2, tolerance {tolerances:?}"
+    );
     for k in 0..=kept.min(count.saturating_sub(1)) {
         let oracle = mean(pairs.iter().map(|p| {
             p.1[..=k]
@@ -130,18 +151,13 @@ fn report(pairs: &[(String, Vec<Candidate>)], kept: usize) {
                 .map(|c| c.full_error)
                 .fold(f64::INFINITY, f64::min)
         }));
-        let chosen: Vec<String> = [0.0, 0.05, 0.1, 0.2, 1.0]
-            .iter()
-            .map(|&tolerance| {
-                let value = mean(pairs.iter().map(|p| {
-                    let scores: Vec<CandidateScore> =
-                        p.1[..=k].iter().map(|c| c.screened).collect();
-                    p.1[choose(&scores, tolerance).unwrap_or(0)].full_error
-                }));
-                format!("{value:.4}")
-            })
-            .collect();
-        println!("{k:>11}  {oracle:>18.4}  {}", chosen.join(" / "));
+        let by_overlap: Vec<String> = overlaps.iter().map(|&o| chosen(k, 0.1, o)).collect();
+        let by_tolerance: Vec<String> = tolerances.iter().map(|&t| chosen(k, t, 0.2)).collect();
+        println!(
+            "{k:>11}  {oracle:.4}  {}  |  {}",
+            by_overlap.join(" "),
+            by_tolerance.join(" ")
+        );
     }
 }
 
@@ -152,7 +168,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,screened_error,full_error"
+        "pair_a,pair_b,candidate,origin,agreement,energy,overlap,screened_error,full_error"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -162,8 +178,12 @@ fn write_csv(
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{}",
-                c.screened.agreement, c.screened.energy, c.screened_error, c.full_error
+                "{pair},{i},{origin},{},{},{},{},{}",
+                c.screened.agreement,
+                c.screened.energy,
+                c.screened.overlap,
+                c.screened_error,
+                c.full_error
             )?;
         }
     }

@@ -40,10 +40,8 @@ fn default_pipeline_matches_the_pose_pair_and_zoomout_helps() {
     // Measured: initial ≈ 0.03, refined ≈ 0.015 (a symmetric flip would be ≈ 0.3).
     assert!(refined < 0.04, "refined error {refined}");
     assert!(refined <= initial + 1e-9, "ZoomOut {initial} → {refined}");
-    // Every stage but the start search, which is off by default.
     for stage in Stage::ALL {
-        let timed = result.timings.seconds(stage) > 0.0;
-        assert_eq!(timed, stage != Stage::StartSearch, "{stage}");
+        assert!(result.timings.seconds(stage) > 0.0, "{stage} not timed");
     }
 }
 

@@ -11,7 +11,7 @@
 //! 3. **functional map** — `k_fmap × k_fmap`, from descriptor preservation, Laplacian
 //!    commutativity, descriptor commutativity and the orientation-preserving term
 //!    ([`fmap_problem`], minimized by [`minimize`]);
-//! 4. **start search** (off by default) — descriptor-free starting maps from the signs of the first
+//! 4. **start search** — descriptor-free starting maps from the signs of the first
 //!    eigenfunctions ([`sign_starts`]); each start, and the descriptor solve, is refined
 //!    cheaply on a few samples and scored by the [`orientation_agreement`] of its map (the
 //!    fraction of A's surface whose triangles keep their orientation on B: ≈ 1 for a
@@ -61,4 +61,4 @@ pub use pointmap::{point_map, recovery, refine};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
-pub use starts::{choose, screen, sign_starts, CandidateScore, Start, StartOrigin};
+pub use starts::{choose, map_overlap, screen, sign_starts, CandidateScore, Start, StartOrigin};

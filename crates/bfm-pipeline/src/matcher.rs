@@ -98,15 +98,26 @@ pub fn match_prepared(
     let (chosen, candidates) = if starts.len() == 1 {
         (starts.swap_remove(0), Vec::new())
     } else {
+        let search = &options.start_search;
         let mut candidates = Vec::with_capacity(starts.len());
+        let mut reference = None;
         for start in &starts {
-            let (_, score) = timed(Stage::StartSearch, progress, &mut timings, || {
-                screen(a, b, &problem, start, options, method.as_ref())
+            let (map, score) = timed(Stage::StartSearch, progress, &mut timings, || {
+                screen(
+                    a,
+                    b,
+                    &problem,
+                    start,
+                    options,
+                    method.as_ref(),
+                    reference.as_deref(),
+                )
             })?;
+            reference.get_or_insert(map);
             candidates.push((start.origin, score));
         }
         let scores: Vec<CandidateScore> = candidates.iter().map(|c| c.1).collect();
-        let index = choose(&scores, options.start_search.orientation_tolerance).unwrap_or(0);
+        let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
         (starts.swap_remove(index), candidates)
     };
     let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
@@ -169,10 +180,18 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
         }
     }
     let search = &options.start_search;
-    if !(0.0..=1.0).contains(&search.orientation_tolerance) {
+    for (name, value) in [
+        ("orientation tolerance", search.orientation_tolerance),
+        ("minimum overlap", search.min_overlap),
+    ] {
+        if !(0.0..=1.0).contains(&value) {
+            return invalid(format!("start search {name} {value} outside [0, 1]"));
+        }
+    }
+    if !(search.overlap_radius > 0.0 && search.overlap_radius <= 1.0) {
         return invalid(format!(
-            "start search orientation tolerance {} outside [0, 1]",
-            search.orientation_tolerance
+            "start search overlap radius {} outside (0, 1]",
+            search.overlap_radius
         ));
     }
     if search.sign_functions > 16 {

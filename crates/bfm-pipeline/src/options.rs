@@ -148,26 +148,22 @@ impl Default for EnergyWeights {
 }
 
 /// Starting maps tried besides the descriptor solve ([`crate::sign_starts`]), and the
-/// rule that picks one of them ([`crate::choose`]). Off by default.
+/// rule that picks one of them ([`crate::choose`]).
 ///
 /// The descriptor solve leaves part of the benchmark pairs partially flipped (limbs or
 /// sides swapped), because intrinsic descriptors are symmetric and its orientation term is
 /// the only left/right cue. The sign search starts from descriptor-free guesses instead.
 /// Every start is *screened* — refined like the final map but on `samples` points and
-/// `step` functions at a time — and scored by orientation agreement and energy; only the
-/// chosen start gets the full refinement.
+/// `step` functions at a time — and scored by orientation agreement, energy and overlap
+/// with the descriptor solve's map; only the chosen start gets the full refinement.
 ///
-/// Measured on all test pairs (docs/results.md, "Start search"), with
-/// `sign_functions = 5`: TOSCA's mean error drops 0.0505 → 0.0432 (every class but dog
-/// gains), FAUST's symmetric-aware error 0.0523 → 0.0315, but FAUST's direct error rises
-/// 0.0874 → 0.0961: on humans of different build the search often lands on the
-/// front/back-and-left/right rotation of the correct map, which keeps the orientation and
-/// has the same energy. With the extra screening (≈ 0.4 s a pair), that is why it is
-/// not on by default.
+/// Measured on all test pairs (docs/results.md, "Start search"): TOSCA's mean error
+/// 0.0505 → 0.0432, FAUST's 0.0874 → 0.0686, for ≈ 0.4 s more per pair
+/// (`sign_functions = 0` turns it off).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartSearch {
     /// Eigenfunctions after the constant one whose signs are enumerated (`2^m` starts;
-    /// 0, the default, turns the search off; 5 is the measured setting; at most 16).
+    /// 0 turns the search off; at most 16).
     pub sign_functions: usize,
     /// Farthest-point samples per shape for the sign starts' upsampling and the
     /// screening refinement (at least `k_fmap`).
@@ -179,14 +175,19 @@ pub struct StartSearch {
     /// Screened candidates whose orientation agreement lies within this of the best one
     /// compete by energy (in `[0, 1]`).
     pub orientation_tolerance: f64,
+    /// Two maps send a vertex to the same place when their images lie within this
+    /// fraction of `√area(B)` ([`crate::map_overlap`]; in `(0, 1]`).
+    pub overlap_radius: f64,
+    /// A sign start competes only if it sends at least this fraction of A to the same
+    /// place as the descriptor solve (in `[0, 1]`).
+    pub min_overlap: f64,
 }
 
 impl StartSearch {
-    /// The measured setting: 2^5 sign starts, the best one screened beside the
-    /// descriptor solve.
-    pub fn on() -> Self {
+    /// No sign starts: the descriptor solve alone.
+    pub fn off() -> Self {
         Self {
-            sign_functions: 5,
+            sign_functions: 0,
             ..Self::default()
         }
     }
@@ -200,11 +201,13 @@ impl StartSearch {
 impl Default for StartSearch {
     fn default() -> Self {
         Self {
-            sign_functions: 0,
+            sign_functions: 5,
             samples: 500,
             step: 2,
             kept: 1,
             orientation_tolerance: 0.1,
+            overlap_radius: 0.1,
+            min_overlap: 0.2,
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use bfm_assign::{NearestNeighbor, PointMapRecovery};
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
+use bfm_mesh::TriMesh;
 use bfm_refine::{Subsample, ZoomOut};
 use bfm_spectral::{Basis, SpectralBasis};
 use ndarray::{Array2, ArrayView1};
@@ -99,7 +100,8 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
 }
 
 /// The screening of `start`: its point map (by `method`) refined with
-/// [`MatchOptions::screening`], and that map's score.
+/// [`MatchOptions::screening`], and that map's score; `reference` is the screened map of
+/// the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
@@ -107,54 +109,70 @@ pub fn screen(
     start: &Start,
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
+    reference: Option<&[usize]>,
 ) -> Result<(Vec<usize>, CandidateScore), PipelineError> {
     let initial = point_map(a, b, start.c.view(), method)?;
     let (_, map) = refine(a, b, start.c.view(), &initial, &options.screening(), method)?;
-    let score = CandidateScore::of_map(a, b, problem, &map)?;
+    let (k_a, k_b) = problem.shape();
+    let c = fmap_from_pointmap(&b.basis, &a.basis, &map, k_a, k_b)?;
+    let overlap = reference.map_or(1.0, |r| {
+        map_overlap(b.mesh, r, &map, options.start_search.overlap_radius)
+    });
+    let score = CandidateScore {
+        agreement: crate::orientation_agreement(a.mesh, b.mesh, &map),
+        energy: problem.value(c.view()),
+        overlap,
+    };
     Ok((map, score))
 }
 
-/// How well a refined candidate scores.
+/// The fraction of A's vertices that the point maps `x` and `y` (A → B) send within
+/// `radius · √area(B)` of each other (straight-line distance on B).
+pub fn map_overlap(b: &TriMesh, x: &[usize], y: &[usize], radius: f64) -> f64 {
+    let points = b.vertices();
+    let limit = radius * b.total_area().sqrt();
+    let close = x
+        .iter()
+        .zip(y)
+        .filter(|&(&i, &j)| (points[i] - points[j]).norm() <= limit)
+        .count();
+    close as f64 / x.len().max(1) as f64
+}
+
+/// How well a screened candidate scores.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CandidateScore {
     /// Its [`crate::orientation_agreement`].
     pub agreement: f64,
     /// The functional-map energy of the `k_fmap × k_fmap` map its point map induces.
     pub energy: f64,
+    /// Its [`map_overlap`] with the descriptor solve's screened map (1 for that solve).
+    pub overlap: f64,
 }
 
-impl CandidateScore {
-    /// Scores the point map `map` (A → B).
-    pub fn of_map(
-        a: &PreparedShape<'_>,
-        b: &PreparedShape<'_>,
-        problem: &FmapProblem,
-        map: &[usize],
-    ) -> Result<Self, PipelineError> {
-        let (k_a, k_b) = problem.shape();
-        let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
-        Ok(Self {
-            agreement: crate::orientation_agreement(a.mesh, b.mesh, map),
-            energy: problem.value(c.view()),
-        })
-    }
-}
-
-/// The index of the chosen candidate: among those whose orientation agreement is within
-/// `tolerance` of the best one, the lowest energy (the first on ties).
+/// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
+/// on less than `min_overlap` of A are out; among the rest, those whose orientation
+/// agreement is within `tolerance` of the best one compete, and the lowest energy wins
+/// (the first on ties). `None` when no candidate is left.
 ///
 /// The energy alone cannot tell a map from its left/right mirror image (intrinsic
-/// descriptors are symmetric and the orientation term is weak), and the agreement alone
-/// is too noisy to rank correct maps, hence the two steps. `None` for no candidates.
-pub fn choose(scores: &[CandidateScore], tolerance: f64) -> Option<usize> {
+/// descriptors are symmetric and the orientation term is weak), and the agreement alone is
+/// too noisy to rank correct maps, hence the two steps. Neither sees a rotation of a
+/// human body (the left/right and front/back mirrors composed: the orientation is kept, the
+/// energy the same), which the sign starts sometimes land on; a start that agrees with
+/// the descriptor solve nowhere is far more often such a rotation than a repair, hence
+/// the overlap.
+pub fn choose(scores: &[CandidateScore], tolerance: f64, min_overlap: f64) -> Option<usize> {
+    let eligible = |s: &CandidateScore| s.overlap >= min_overlap;
     let best = scores
         .iter()
+        .filter(|s| eligible(s))
         .map(|s| s.agreement)
         .fold(f64::NEG_INFINITY, f64::max);
     scores
         .iter()
         .enumerate()
-        .filter(|(_, s)| s.agreement >= best - tolerance)
+        .filter(|(_, s)| eligible(s) && s.agreement >= best - tolerance)
         .min_by(|x, y| x.1.energy.total_cmp(&y.1.energy))
         .map(|(i, _)| i)
 }
@@ -163,19 +181,44 @@ pub fn choose(scores: &[CandidateScore], tolerance: f64) -> Option<usize> {
 mod tests {
     use super::*;
 
-    fn score(agreement: f64, energy: f64) -> CandidateScore {
-        CandidateScore { agreement, energy }
+    fn score(agreement: f64, energy: f64, overlap: f64) -> CandidateScore {
+        CandidateScore {
+            agreement,
+            energy,
+            overlap,
+        }
     }
 
     #[test]
-    fn the_lowest_energy_among_the_well_oriented_wins() {
+    fn the_lowest_energy_among_the_well_oriented_overlapping_wins() {
         // A mirror image with the lowest energy is passed over.
-        let scores = [score(0.95, 3.0), score(0.10, 1.0), score(0.90, 2.0)];
-        assert_eq!(choose(&scores, 0.1), Some(2));
-        assert_eq!(choose(&scores, 0.0), Some(0));
-        assert_eq!(choose(&scores, 1.0), Some(1));
-        assert_eq!(choose(&[], 0.1), None);
+        let scores = [
+            score(0.95, 3.0, 1.0),
+            score(0.10, 1.0, 0.5),
+            score(0.90, 2.0, 0.5),
+        ];
+        assert_eq!(choose(&scores, 0.1, 0.2), Some(2));
+        assert_eq!(choose(&scores, 0.0, 0.2), Some(0));
+        assert_eq!(choose(&scores, 1.0, 0.2), Some(1));
+        // Too little overlap: out, whatever its scores.
+        let rotated = [score(0.50, 3.0, 1.0), score(0.95, 1.0, 0.1)];
+        assert_eq!(choose(&rotated, 0.1, 0.2), Some(0));
+        assert_eq!(choose(&rotated, 0.1, 0.0), Some(1));
+        assert_eq!(choose(&rotated, 0.1, 1.1), None);
+        assert_eq!(choose(&[], 0.1, 0.2), None);
         // Ties keep the first.
-        assert_eq!(choose(&[score(0.9, 1.0), score(0.9, 1.0)], 0.1), Some(0));
+        let tie = [score(0.9, 1.0, 1.0), score(0.9, 1.0, 1.0)];
+        assert_eq!(choose(&tie, 0.1, 0.2), Some(0));
+    }
+
+    #[test]
+    fn overlap_counts_the_vertices_mapped_close_together() {
+        let b = bfm_shapes::grid(3);
+        let x: Vec<usize> = (0..8).collect();
+        let mut y = x.clone();
+        y[0] = 15; // the far corner
+        assert_eq!(map_overlap(&b, &x, &x, 0.01), 1.0);
+        assert_eq!(map_overlap(&b, &x, &y, 0.5), 7.0 / 8.0);
+        assert_eq!(map_overlap(&b, &x, &y, 2.0), 1.0);
     }
 }

@@ -11,7 +11,6 @@ fn small() -> MatchOptions {
     MatchOptions {
         k_basis: 40,
         k_fmap: 15,
-        start_search: StartSearch::on(),
         ..MatchOptions::default()
     }
 }
@@ -46,15 +45,17 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         assert_eq!(result.candidates[0].0, StartOrigin::Descriptors);
         assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
-        let index = choose(&scores, options.start_search.orientation_tolerance).unwrap();
+        let search = &options.start_search;
+        let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap();
+        assert_eq!(result.candidates[0].1.overlap, 1.0);
         assert_eq!(result.start, result.candidates[index].0);
 
         // Without the search: the descriptor solve alone, nothing screened.
         let off = MatchOptions {
-            start_search: StartSearch::default(),
+            start_search: StartSearch::off(),
             ..options.clone()
         };
-        assert!(!off.start_search.is_on(), "off by default");
+        assert!(options.start_search.is_on(), "on by default");
         let plain = match_prepared(pa, pb, &off, &mut Silent).unwrap();
         assert_eq!(plain.start, StartOrigin::Descriptors);
         assert!(plain.candidates.is_empty());
@@ -126,7 +127,7 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
 #[test]
 fn impossible_search_options_are_rejected() {
     on_pose_pair(3, |pa, pb, options| {
-        let base = StartSearch::on();
+        let base = StartSearch::default();
         let cases = [
             (
                 StartSearch {

@@ -60,8 +60,8 @@ pub struct PipelineArgs {
     #[arg(long, default_value_t = EnergyWeights::default().orientation)]
     pub w_orient: f64,
     /// Start search: screen the best of the 2^N sign starts on the first N eigenfunctions
-    /// beside the descriptor solve and refine the better one (0, the default: off; 5 is
-    /// the measured setting: better on TOSCA, worse on FAUST; docs/results.md).
+    /// beside the descriptor solve and refine the better one (0: off, the descriptor
+    /// solve alone, ≈ 0.4 s faster a pair; docs/results.md, "Start search").
     #[arg(long, default_value_t = StartSearch::default().sign_functions)]
     pub sign_functions: usize,
     /// Farthest-point samples per shape on which the sign starts are upsampled.
