@@ -80,16 +80,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut candidates = Vec::new();
         let mut reference: Option<Vec<usize>> = None;
         for start in &starts {
+            let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
             let (screened, score) = screen(
                 &pa,
                 &pb,
                 &problem,
                 start,
+                &initial,
                 &options,
                 &nn,
                 reference.as_deref(),
             )?;
-            let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
             let (_, full) = refine(&pa, &pb, start.c.view(), &initial, &options, &nn)?;
             candidates.push(Candidate {
                 origin: start.origin,

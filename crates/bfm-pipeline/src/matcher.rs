@@ -95,34 +95,38 @@ pub fn match_prepared(
         })?);
     }
     let method = recovery(options.recovery);
-    let (chosen, candidates) = if starts.len() == 1 {
-        (starts.swap_remove(0), Vec::new())
-    } else {
-        let search = &options.start_search;
-        let mut candidates = Vec::with_capacity(starts.len());
+    let mut initial_maps = Vec::with_capacity(starts.len());
+    for start in &starts {
+        initial_maps.push(timed(Stage::PointMap, progress, &mut timings, || {
+            point_map(a, b, start.c.view(), method.as_ref())
+        })?);
+    }
+    let mut candidates = Vec::new();
+    if starts.len() > 1 {
         let mut reference = None;
-        for start in &starts {
+        for (start, initial) in starts.iter().zip(&initial_maps) {
             let (map, score) = timed(Stage::StartSearch, progress, &mut timings, || {
+                let reference = reference.as_deref();
                 screen(
                     a,
                     b,
                     &problem,
                     start,
+                    initial,
                     options,
                     method.as_ref(),
-                    reference.as_deref(),
+                    reference,
                 )
             })?;
             reference.get_or_insert(map);
             candidates.push((start.origin, score));
         }
-        let scores: Vec<CandidateScore> = candidates.iter().map(|c| c.1).collect();
-        let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
-        (starts.swap_remove(index), candidates)
-    };
-    let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
-        point_map(a, b, chosen.c.view(), method.as_ref())
-    })?;
+    }
+    let scores: Vec<CandidateScore> = candidates.iter().map(|c| c.1).collect();
+    let search = &options.start_search;
+    let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
+    let chosen = starts.swap_remove(index);
+    let initial_map = initial_maps.swap_remove(index);
     let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
         refine(
             a,

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, StartSearch};
-use crate::pointmap::{point_map, refine};
+use crate::pointmap::refine;
 use crate::shape::PreparedShape;
 
 /// A starting functional map (`k_fmap × k_fmap`, coefficients on B to coefficients on A)
@@ -99,20 +99,20 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
     }
 }
 
-/// The screening of `start`: its point map (by `method`) refined with
-/// [`MatchOptions::screening`], and that map's score; `reference` is the screened map of
-/// the descriptor solve (`None` when `start` is that solve).
+/// The screening of `start`: its point map `initial` (by `method`, [`crate::point_map`])
+/// refined with [`MatchOptions::screening`], and that map's score; `reference` is the
+/// screened map of the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     problem: &FmapProblem,
     start: &Start,
+    initial: &[usize],
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
     reference: Option<&[usize]>,
 ) -> Result<(Vec<usize>, CandidateScore), PipelineError> {
-    let initial = point_map(a, b, start.c.view(), method)?;
-    let (_, map) = refine(a, b, start.c.view(), &initial, &options.screening(), method)?;
+    let (_, map) = refine(a, b, start.c.view(), initial, &options.screening(), method)?;
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, &map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {
