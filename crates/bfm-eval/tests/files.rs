@@ -302,4 +302,5 @@ fn line_plot_writes_a_png_and_refuses_bad_ranges() {
         plot.write_png(&png).unwrap_err(),
         EvalError::Empty(_)
     ));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
