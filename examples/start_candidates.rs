@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
-    build_constraints, choose, fmap_problem, minimize, point_map, refine, screen, sign_starts,
+    build_constraints, choose, fmap_problem, minimize, point_map, refine_chosen, screen, sign_starts,
     CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
@@ -81,7 +81,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut reference: Option<Vec<usize>> = None;
         for start in &starts {
             let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
-            let (screened, score) = screen(
+            let screened = screen(
                 &pa,
                 &pb,
                 &problem,
@@ -91,14 +91,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &nn,
                 reference.as_deref(),
             )?;
-            let (_, full) = refine(&pa, &pb, start.c.view(), &initial, &options, &nn)?;
+            let (_, full) =
+                refine_chosen(&pa, &pb, start, &initial, Some(&screened), &options, &nn)?;
             candidates.push(Candidate {
                 origin: start.origin,
-                screened: score,
-                screened_error: error(&screened)?,
+                screened: screened.score,
+                screened_error: error(&screened.map)?,
                 full_error: error(&full)?,
             });
-            reference.get_or_insert(screened);
+            reference.get_or_insert(screened.map);
         }
         let line: Vec<String> = candidates
             .iter()

@@ -116,14 +116,20 @@ fn score_and_min(scores: &mut [f32], norms: &[f32]) -> f32 {
 
 /// Appends the indices of the scores at or below `cut`, in increasing order.
 fn collect_below(scores: &[f32], cut: f64, out: &mut Vec<usize>) {
+    // The smallest f32 at or above `cut`: an f32 score is at most `cut` exactly when it is
+    // at most this, so the scan compares in single precision (twice the lanes).
+    let rounded = cut as f32;
+    let cut = if f64::from(rounded) < cut {
+        rounded.next_up()
+    } else {
+        rounded
+    };
     for (k, chunk) in scores.chunks_exact(LANES).enumerate() {
-        let hit = chunk
-            .iter()
-            .fold(false, |hit, &s| hit | (f64::from(s) <= cut));
+        let hit = chunk.iter().fold(false, |hit, &s| hit | (s <= cut));
         if hit {
             out.extend(
                 (0..LANES)
-                    .filter(|&l| f64::from(chunk[l]) <= cut)
+                    .filter(|&l| chunk[l] <= cut)
                     .map(|l| k * LANES + l),
             );
         }

@@ -7,7 +7,7 @@
 //! rows of `Φ_M Cᵀ` (the step of ZoomOut and pyFM's `FM_to_p2p`).
 //!
 //! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
-//!   up to [`KD_TREE_MAX_DIM`] dimensions, a blocked parallel brute force above).
+//!   up to [`kd_tree_max_dim`] dimensions, a blocked parallel brute force above).
 //! - [`ExactAssignment`]: linear assignment (shortest augmenting paths, Jonker–Volgenant
 //!   family) on the dense squared-distance matrix: a bijection when `n_M = n_N`.
 //! - [`Balanced`]: the balanced functional-map recovery (BFM): a pair of maps `N → M`,
@@ -50,4 +50,4 @@ pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
 pub use kdtree::KdTree;
 pub use nn::NearestNeighbor;
 pub use recovery::{many_to_one, PointMapRecovery};
-pub use search::{nearest_rows, Search, KD_TREE_MAX_DIM};
+pub use search::{kd_tree_max_dim, nearest_rows, Search};

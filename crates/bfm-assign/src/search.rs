@@ -8,15 +8,23 @@ use rayon::prelude::*;
 use crate::brute::nearest_rows_brute_force;
 use crate::kdtree::KdTree;
 
-/// Dimension up to which [`Search::Auto`] uses the kd-tree: the crossover with the
-/// single-precision brute force measured by `examples/zoomout_bench.rs` at 1000, 2000 and
-/// 5000 points (docs/algorithm.md).
-pub const KD_TREE_MAX_DIM: usize = 16;
+/// The dimension up to which [`Search::Auto`] uses the kd-tree for `n_targets` points: the
+/// crossover with the single-precision brute force measured by `examples/zoomout_bench.rs`
+/// at 500, 1000, 2000 and 5000 points (docs/algorithm.md). The tree prunes less the fewer
+/// the points, so below about 750 the brute force wins at every dimension.
+pub fn kd_tree_max_dim(n_targets: usize) -> usize {
+    match n_targets {
+        0..750 => 0,
+        750..1500 => 5,
+        1500..4000 => 8,
+        _ => 15,
+    }
+}
 
 /// How nearest neighbours are found. Every strategy is exact.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum Search {
-    /// kd-tree up to [`KD_TREE_MAX_DIM`] dimensions, brute force above.
+    /// kd-tree up to [`kd_tree_max_dim`] dimensions, brute force above.
     #[default]
     Auto,
     /// Always the kd-tree.
@@ -34,7 +42,7 @@ pub fn nearest_rows(
     search: Search,
 ) -> Vec<usize> {
     let use_tree = match search {
-        Search::Auto => targets.ncols() <= KD_TREE_MAX_DIM,
+        Search::Auto => targets.ncols() <= kd_tree_max_dim(targets.nrows()),
         Search::KdTree => true,
         Search::BruteForce => false,
     };

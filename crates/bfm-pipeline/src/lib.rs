@@ -57,8 +57,10 @@ pub use options::{
     RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
 pub use orientation::orientation_agreement;
-pub use pointmap::{point_map, recovery, refine};
+pub use pointmap::{point_map, recovery, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
-pub use starts::{choose, map_overlap, screen, sign_starts, CandidateScore, Start, StartOrigin};
+pub use starts::{
+    choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start, StartOrigin,
+};

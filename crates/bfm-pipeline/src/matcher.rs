@@ -9,11 +9,11 @@ use crate::constraints::{build_constraints, ConstraintSummary};
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
-use crate::pointmap::{point_map, recovery, refine};
+use crate::pointmap::{point_map, recovery, refine_chosen};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
-use crate::starts::{choose, screen, sign_starts, CandidateScore, Start, StartOrigin};
+use crate::starts::{choose, screen, sign_starts, CandidateScore, Screened, Start, StartOrigin};
 
 /// The result of matching A to B.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,19 +95,18 @@ pub fn match_prepared(
         })?);
     }
     let method = recovery(options.recovery);
-    let mut initial_maps = Vec::with_capacity(starts.len());
-    for start in &starts {
-        initial_maps.push(timed(Stage::PointMap, progress, &mut timings, || {
-            point_map(a, b, start.c.view(), method.as_ref())
-        })?);
-    }
-    let mut candidates = Vec::new();
+    let mut initial_maps = timed(Stage::PointMap, progress, &mut timings, || {
+        starts
+            .iter()
+            .map(|start| point_map(a, b, start.c.view(), method.as_ref()))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let mut screened: Vec<Screened> = Vec::new();
     if starts.len() > 1 {
-        let mut reference = None;
-        for (start, initial) in starts.iter().zip(&initial_maps) {
-            let (map, score) = timed(Stage::StartSearch, progress, &mut timings, || {
-                let reference = reference.as_deref();
-                screen(
+        timed(Stage::Screening, progress, &mut timings, || {
+            for (start, initial) in starts.iter().zip(&initial_maps) {
+                let reference = screened.first().map(|s| s.map.as_slice());
+                let candidate = screen(
                     a,
                     b,
                     &problem,
@@ -116,23 +115,25 @@ pub fn match_prepared(
                     options,
                     method.as_ref(),
                     reference,
-                )
-            })?;
-            reference.get_or_insert(map);
-            candidates.push((start.origin, score));
-        }
+                )?;
+                screened.push(candidate);
+            }
+            Ok::<_, PipelineError>(())
+        })?;
     }
-    let scores: Vec<CandidateScore> = candidates.iter().map(|c| c.1).collect();
+    let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
     let search = &options.start_search;
     let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
+    let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
     let chosen = starts.swap_remove(index);
     let initial_map = initial_maps.swap_remove(index);
     let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-        refine(
+        refine_chosen(
             a,
             b,
-            chosen.c.view(),
+            &chosen,
             &initial_map,
+            screened.get(index),
             options,
             method.as_ref(),
         )

@@ -251,6 +251,10 @@ pub struct MatchOptions {
     /// ZoomOut and ICP iterate on this many Euclidean farthest-point samples per shape
     /// (`None`: on all vertices); the final point map is always on all vertices.
     pub refine_samples: Option<usize>,
+    /// With ZoomOut after a start search: the chosen start resumes from its screened map
+    /// and grows only its last `regrow` functions again on the refinement sample
+    /// ([`crate::refine_chosen`]); `None` refines it from `k_fmap` (docs/results.md).
+    pub regrow: Option<usize>,
     /// Seed of every randomized step (the eigensolver's start block).
     pub seed: u64,
 }
@@ -278,6 +282,7 @@ impl Default for MatchOptions {
             refine: RefineKind::Zoomout,
             zoomout_step: 1,
             refine_samples: Some(2000),
+            regrow: None,
             seed: 0,
         }
     }

@@ -1,13 +1,14 @@
 //! Point maps from functional maps: the recovery method and the refinement.
 
 use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
-use bfm_refine::{Icp, Subsample, ZoomOut};
+use bfm_refine::{Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
 
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, RecoveryKind, RefineKind};
-use crate::shape::PreparedShape;
+use crate::shape::{subsample, PreparedShape};
+use crate::starts::{Screened, Start};
 
 /// The recovery method a choice names.
 pub fn recovery(kind: RecoveryKind) -> Box<dyn PointMapRecovery> {
@@ -52,7 +53,7 @@ pub fn refine(
     let subsample = options
         .refine_samples
         .filter(|&count| count < a.mesh.n_vertices().max(b.mesh.n_vertices()))
-        .map(|count| Subsample::euclidean_farthest_point(b.mesh, a.mesh, count));
+        .map(|count| subsample(a, b, count));
     let refined = if options.refine == RefineKind::Icp {
         Icp {
             subsample,
@@ -73,4 +74,29 @@ pub fn refine(
         point_map(a, b, refined.c.view(), method)?
     };
     Ok((refined.c, map))
+}
+
+/// The final refinement of the chosen start (`initial` its point map). With ZoomOut and
+/// `options.regrow = Some(r)`, a screened start resumes from the leading
+/// `(k_basis − r) × (k_basis − r)` block of its screened map (at least `k_fmap`), so that
+/// only the last `r` functions are grown again on the denser refinement sample; otherwise
+/// the start is refined from its own size.
+pub fn refine_chosen(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    start: &Start,
+    initial: &[usize],
+    screened: Option<&Screened>,
+    options: &MatchOptions,
+    method: &dyn PointMapRecovery,
+) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
+    match (screened, options.regrow) {
+        (Some(screened), Some(regrow)) if options.refine == RefineKind::Zoomout => {
+            let (k_rows, k_cols) = screened.c.dim();
+            let k = options.k_basis.saturating_sub(regrow).max(options.k_fmap);
+            let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);
+            refine(a, b, leading, &screened.map, options, method)
+        }
+        _ => refine(a, b, start.c.view(), initial, options, method),
+    }
 }

@@ -16,18 +16,21 @@ pub enum Stage {
     StartSearch,
     /// The point maps of the starting maps.
     PointMap,
-    /// ICP or ZoomOut of every starting map (and the final point maps).
+    /// The screening of the starting maps when there are several ([`crate::screen`]).
+    Screening,
+    /// ICP or ZoomOut of the chosen starting map (and the final point map).
     Refinement,
 }
 
 impl Stage {
     /// Every stage, in running order.
-    pub const ALL: [Stage; 6] = [
+    pub const ALL: [Stage; 7] = [
         Stage::Spectra,
         Stage::Descriptors,
         Stage::FunctionalMap,
         Stage::StartSearch,
         Stage::PointMap,
+        Stage::Screening,
         Stage::Refinement,
     ];
 
@@ -39,6 +42,7 @@ impl Stage {
             Stage::FunctionalMap => "fmap",
             Stage::StartSearch => "starts",
             Stage::PointMap => "pointmap",
+            Stage::Screening => "screening",
             Stage::Refinement => "refine",
         }
     }

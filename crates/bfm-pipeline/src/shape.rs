@@ -2,12 +2,14 @@
 
 use bfm_geodesic::FastMarching;
 use bfm_mesh::TriMesh;
+use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
 
-/// A mesh with its spectral basis (`k_basis` eigenpairs) and fast-marching solver.
+/// A mesh with its spectral basis (`k_basis` eigenpairs), fast-marching solver and
+/// farthest-point samples.
 /// Computing it is the pipeline's main fixed cost; an evaluation over many pairs can
 /// prepare each shape once.
 pub struct PreparedShape<'m> {
@@ -17,6 +19,9 @@ pub struct PreparedShape<'m> {
     pub basis: SpectralBasis,
     /// Geodesic distances (keypoint distance functions and their matching).
     pub geodesic: FastMarching,
+    /// Euclidean farthest-point samples, in order ([`euclidean_farthest_points`]): as many
+    /// as the refinement and the start search of the options use.
+    pub samples: Vec<usize>,
 }
 
 impl<'m> PreparedShape<'m> {
@@ -47,10 +52,15 @@ impl<'m> PreparedShape<'m> {
                     source,
                 })?;
         let geodesic = FastMarching::from_mesh(mesh)?;
+        let count = options
+            .refine_samples
+            .unwrap_or(0)
+            .max(options.start_search.samples);
         Ok(Self {
             mesh,
             basis,
             geodesic,
+            samples: euclidean_farthest_points(mesh, count),
         })
     }
 
@@ -65,5 +75,21 @@ impl<'m> PreparedShape<'m> {
             || PreparedShape::new(b, options, 'B'),
         );
         Ok((pa?, pb?))
+    }
+}
+
+/// `count` farthest-point samples of B (as M) and of A (as N), the refinement's
+/// orientation: prefixes of the prepared samples, computed afresh past them.
+pub(crate) fn subsample(a: &PreparedShape<'_>, b: &PreparedShape<'_>, count: usize) -> Subsample {
+    let first = |shape: &PreparedShape<'_>| {
+        if count <= shape.samples.len() {
+            shape.samples[..count].to_vec()
+        } else {
+            euclidean_farthest_points(shape.mesh, count)
+        }
+    };
+    Subsample {
+        m: first(b),
+        n: first(a),
     }
 }

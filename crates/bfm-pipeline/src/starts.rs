@@ -4,7 +4,7 @@
 use bfm_assign::{NearestNeighbor, PointMapRecovery};
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
 use bfm_mesh::TriMesh;
-use bfm_refine::{Subsample, ZoomOut};
+use bfm_refine::ZoomOut;
 use bfm_spectral::{Basis, SpectralBasis};
 use ndarray::{Array2, ArrayView1};
 use rayon::prelude::*;
@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::refine;
-use crate::shape::PreparedShape;
+use crate::shape::{subsample, PreparedShape};
 
 /// A starting functional map (`k_fmap × k_fmap`, coefficients on B to coefficients on A)
 /// and where it came from.
@@ -56,11 +56,7 @@ pub fn sign_starts(
     let zoomout = ZoomOut {
         k_final: k,
         step: search.step,
-        subsample: Some(Subsample::euclidean_farthest_point(
-            b.mesh,
-            a.mesh,
-            search.samples,
-        )),
+        subsample: Some(subsample(a, b, search.samples)),
     };
     // The constant eigenfunctions may come out with either sign.
     let constant = constant_sign(&a.basis) * constant_sign(&b.basis);
@@ -101,7 +97,7 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
 
 /// The screening of `start`: its point map `initial` (by `method`, [`crate::point_map`])
 /// refined with [`MatchOptions::screening`], and that map's score; `reference` is the
-/// screened map of the descriptor solve (`None` when `start` is that solve).
+/// screened point map of the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
@@ -111,8 +107,8 @@ pub fn screen(
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
     reference: Option<&[usize]>,
-) -> Result<(Vec<usize>, CandidateScore), PipelineError> {
-    let (_, map) = refine(a, b, start.c.view(), initial, &options.screening(), method)?;
+) -> Result<Screened, PipelineError> {
+    let (c_refined, map) = refine(a, b, start.c.view(), initial, &options.screening(), method)?;
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, &map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {
@@ -123,7 +119,22 @@ pub fn screen(
         energy: problem.value(c.view()),
         overlap,
     };
-    Ok((map, score))
+    Ok(Screened {
+        c: c_refined,
+        map,
+        score,
+    })
+}
+
+/// A screened candidate: its refined functional map, point map and score.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Screened {
+    /// The functional map after the screening refinement (`k_basis × k_basis` with ZoomOut).
+    pub c: Array2<f64>,
+    /// Its point map A → B on all vertices.
+    pub map: Vec<usize>,
+    /// Its score.
+    pub score: CandidateScore,
 }
 
 /// The fraction of A's vertices that the point maps `x` and `y` (A → B) send within

@@ -49,7 +49,7 @@ mod zoomout;
 
 pub use error::RefineError;
 pub use icp::Icp;
-pub use subsample::Subsample;
+pub use subsample::{euclidean_farthest_points, Subsample};
 pub use zoomout::ZoomOut;
 
 use ndarray::Array2;

@@ -49,8 +49,10 @@ impl Subsample {
     }
 }
 
-/// Greedy farthest-point sampling by straight-line distance.
-fn euclidean_farthest_points(mesh: &TriMesh, count: usize) -> Vec<usize> {
+/// Greedy farthest-point sampling by straight-line distance, from vertex 0: `count`
+/// vertices (at most all), each the farthest from those before it. The order is nested:
+/// the first `c` of `count` samples are the `c` samples.
+pub fn euclidean_farthest_points(mesh: &TriMesh, count: usize) -> Vec<usize> {
     let points = mesh.vertices();
     let count = count.min(points.len());
     let mut nearest = vec![f64::INFINITY; points.len()];

@@ -79,6 +79,33 @@ pub struct PipelineArgs {
     /// Functions added per ZoomOut iteration.
     #[arg(long, default_value_t = MatchOptions::default().zoomout_step)]
     pub zoomout_step: usize,
+    /// After a start search, the final ZoomOut resumes from the chosen start's screened map
+    /// and grows only its last N functions again ("off": from k_fmap).
+    #[arg(long, default_value_t = Regrow(MatchOptions::default().regrow), value_parser = parse_regrow)]
+    pub regrow: Regrow,
+}
+
+/// The value of `--regrow`: a function count, or `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Regrow(pub Option<usize>);
+
+impl std::fmt::Display for Regrow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(n) => write!(f, "{n}"),
+            None => f.write_str("off"),
+        }
+    }
+}
+
+fn parse_regrow(value: &str) -> Result<Regrow, String> {
+    if value.eq_ignore_ascii_case("off") {
+        return Ok(Regrow(None));
+    }
+    value
+        .parse()
+        .map(|n| Regrow(Some(n)))
+        .map_err(|_| format!("expected a function count or \"off\", got {value:?}"))
 }
 
 fn default_descriptors() -> String {
@@ -114,6 +141,7 @@ impl PipelineArgs {
             },
             refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
             zoomout_step: self.zoomout_step,
+            regrow: self.regrow.0,
             ..MatchOptions::default()
         })
     }
