@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
-    build_constraints, choose, fmap_problem, minimize, point_map, refine_chosen, screen, sign_starts,
+    build_constraints, choose, fmap_problem, minimize, refine_chosen, screen, sign_starts,
     CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
@@ -80,19 +80,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut candidates = Vec::new();
         let mut reference: Option<Vec<usize>> = None;
         for start in &starts {
-            let initial = point_map(&pa, &pb, start.c.view(), &nn)?;
             let screened = screen(
                 &pa,
                 &pb,
                 &problem,
                 start,
-                &initial,
                 &options,
                 &nn,
                 reference.as_deref(),
             )?;
-            let (_, full) =
-                refine_chosen(&pa, &pb, start, &initial, Some(&screened), &options, &nn)?;
+            let (_, full) = refine_chosen(&pa, &pb, start, Some(&screened), &options, &nn)?;
             candidates.push(Candidate {
                 origin: start.origin,
                 screened: screened.score,

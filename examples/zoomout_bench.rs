@@ -80,7 +80,12 @@ fn main() {
     );
     println!("threads: {}", rayon_threads());
 
-    for rows in [mesh_n.n_vertices().min(mesh_m.n_vertices()), 2000, 1000, 500] {
+    for rows in [
+        mesh_n.n_vertices().min(mesh_m.n_vertices()),
+        2000,
+        1000,
+        500,
+    ] {
         nn_table(&basis_m, &basis_n, &vts_m, &vts_n, rows);
     }
 

@@ -3,10 +3,12 @@
 //!
 //! For a query `q`, the nearest target minimizes `s_j = ‖x_j‖² − 2 q·x_j`. The scores of a
 //! block of queries against all targets are one `f32` matrix product (faer, sequential inside
-//! the parallel loop over blocks: twice the throughput of `f64`, and no nested BLAS threads).
-//! Rounding moves every score by at most `E = 2 (d + 2) u (2 ‖q‖ X + X²)` (`u = 2⁻²⁴`, `d` the
-//! dimension, `X` the largest target norm; the `(d + 2) u` bound of a `d`-term dot product of
-//! rounded inputs, doubled for safety), so the true nearest target has a single-precision score
+//! the parallel loop over blocks: twice the throughput of `f64`, and no nested BLAS threads)
+//! of the targets with their squared norm appended, `[x_j, ‖x_j‖²]`, and the queries
+//! `[−2q, 1]`. Rounding moves every score by at most `E = 2 (d + 3) u (2 ‖q‖ X + X²)`
+//! (`u = 2⁻²⁴`, `d` the dimension, `X` the largest target norm; the `(d + 3) u` bound of a
+//! `(d + 1)`-term dot product of rounded inputs, doubled for safety), so the true nearest
+//! target has a single-precision score
 //! within `2E` of the smallest one. Those candidates (almost always one) are ranked again by
 //! their `f64` squared distance; the result is the exact nearest neighbour in `f64`, the first
 //! index on ties, as a pure `f64` search would give.
@@ -29,34 +31,36 @@ pub(crate) fn nearest_rows_brute_force(
     // which never come near the minimum), queries transposed (d × n_q) so that a block of
     // queries is a block of columns and its scores are contiguous per query.
     let rows = n.next_multiple_of(LANES);
-    let x = Mat::<f32>::from_fn(
-        rows,
-        d,
-        |i, l| {
-            if i < n {
-                targets[[i, l]] as f32
-            } else {
-                0.0
-            }
-        },
-    );
-    let qt = Mat::<f32>::from_fn(d, queries.nrows(), |l, i| queries[[i, l]] as f32);
-    let norms32: Vec<f32> = (0..rows)
-        .map(|i| {
-            if i < n {
-                (0..d).map(|l| x[(i, l)] * x[(i, l)]).sum()
-            } else {
-                f32::INFINITY
-            }
-        })
-        .collect();
+    // The product computes the scores whole: targets get their squared norm as a last
+    // column (infinite on the padding rows), queries are scaled by −2 and get a 1.
+    let mut x = Mat::<f32>::from_fn(rows, d + 1, |i, l| {
+        if i < n && l < d {
+            targets[[i, l]] as f32
+        } else {
+            0.0
+        }
+    });
+    for i in 0..rows {
+        x[(i, d)] = if i < n {
+            (0..d).map(|l| x[(i, l)] * x[(i, l)]).sum()
+        } else {
+            f32::INFINITY
+        };
+    }
+    let qt = Mat::<f32>::from_fn(d + 1, queries.nrows(), |l, i| {
+        if l < d {
+            -2.0 * queries[[i, l]] as f32
+        } else {
+            1.0
+        }
+    });
     let x_max = targets
         .outer_iter()
         .map(|r| r.dot(&r))
         .fold(0.0f64, f64::max)
         .sqrt();
     let unit = f64::from(f32::EPSILON) / 2.0;
-    let slack = 2.0 * (d as f64 + 2.0) * unit;
+    let slack = 2.0 * (d as f64 + 3.0) * unit;
     let n_blocks = queries.nrows().div_ceil(BLOCK);
     let blocks: Vec<Vec<usize>> = (0..n_blocks)
         .into_par_iter()
@@ -77,8 +81,8 @@ pub(crate) fn nearest_rows_brute_force(
                 (0..len)
                     .map(|c| {
                         let query = queries.row(start + c);
-                        let scores = products.col_as_slice_mut(c);
-                        let lowest = score_and_min(scores, &norms32);
+                        let scores = products.col_as_slice(c);
+                        let lowest = min_score(scores);
                         let q_norm = query.dot(&query).sqrt();
                         let bound = slack * (2.0 * q_norm * x_max + x_max * x_max);
                         let cut = f64::from(lowest) + 2.0 * bound;
@@ -96,17 +100,12 @@ pub(crate) fn nearest_rows_brute_force(
 /// Lane width of the vectorized loops.
 const LANES: usize = 8;
 
-/// Turns the products `q·x_j` into scores `‖x_j‖² − 2 q·x_j` in place and returns the
-/// smallest (infinity when all are NaN). Both slices have a whole number of lanes.
-fn score_and_min(scores: &mut [f32], norms: &[f32]) -> f32 {
+/// The smallest score (infinity when all are NaN); `scores` has a whole number of lanes.
+fn min_score(scores: &[f32]) -> f32 {
     let mut lanes = [f32::INFINITY; LANES];
-    for (s, nx) in scores
-        .chunks_exact_mut(LANES)
-        .zip(norms.chunks_exact(LANES))
-    {
-        for ((lane, s), &nx) in lanes.iter_mut().zip(s).zip(nx) {
-            *s = nx - 2.0 * *s;
-            *lane = if *s < *lane { *s } else { *lane };
+    for chunk in scores.chunks_exact(LANES) {
+        for (lane, &s) in lanes.iter_mut().zip(chunk) {
+            *lane = if s < *lane { s } else { *lane };
         }
     }
     lanes
@@ -116,11 +115,11 @@ fn score_and_min(scores: &mut [f32], norms: &[f32]) -> f32 {
 
 /// Appends the indices of the scores at or below `cut`, in increasing order.
 fn collect_below(scores: &[f32], cut: f64, out: &mut Vec<usize>) {
-    // The smallest f32 at or above `cut`: an f32 score is at most `cut` exactly when it is
+    // The largest f32 at or below `cut`: an f32 score is at most `cut` exactly when it is
     // at most this, so the scan compares in single precision (twice the lanes).
     let rounded = cut as f32;
-    let cut = if f64::from(rounded) < cut {
-        rounded.next_up()
+    let cut = if f64::from(rounded) > cut {
+        next_down(rounded)
     } else {
         rounded
     };
@@ -133,6 +132,19 @@ fn collect_below(scores: &[f32], cut: f64, out: &mut Vec<usize>) {
                     .map(|l| k * LANES + l),
             );
         }
+    }
+}
+
+/// The largest `f32` below `x` (`f32::next_down`, stable only since Rust 1.86).
+fn next_down(x: f32) -> f32 {
+    if x.is_nan() || x == f32::NEG_INFINITY {
+        x
+    } else if x == 0.0 {
+        -f32::from_bits(1)
+    } else if x > 0.0 {
+        f32::from_bits(x.to_bits() - 1)
+    } else {
+        f32::from_bits(x.to_bits() + 1)
     }
 }
 
@@ -159,4 +171,44 @@ pub(crate) fn nearest_candidate(
         }
     }
     best.map(|(j, _)| j)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn next_down_is_the_preceding_float() {
+        for x in [
+            -3.5f32,
+            -f32::MIN_POSITIVE,
+            0.0,
+            -0.0,
+            1.0,
+            1e30,
+            f32::MAX,
+            f32::INFINITY,
+        ] {
+            let down = next_down(x);
+            assert!(down < x, "{x}");
+            // Nothing lies strictly between: the midpoint rounds to one of the two.
+            let mid = (f64::from(x) + f64::from(down)) / 2.0;
+            assert!(mid as f32 == x || mid as f32 == down, "{x}");
+        }
+        assert_eq!(next_down(f32::NEG_INFINITY), f32::NEG_INFINITY);
+        assert!(next_down(f32::NAN).is_nan());
+    }
+
+    #[test]
+    fn the_single_precision_scan_matches_the_double_precision_cut() {
+        let scores = [1.0f32, 1.0 + f32::EPSILON, 0.5, 3.0, 2.0, 1.0, 0.0, 7.0];
+        for cut in [1.0f64, 1.0 + 1e-12, 1.0 - 1e-12, 0.5, -1.0, 10.0] {
+            let mut got = Vec::new();
+            collect_below(&scores, cut, &mut got);
+            let want: Vec<usize> = (0..scores.len())
+                .filter(|&i| f64::from(scores[i]) <= cut)
+                .collect();
+            assert_eq!(got, want, "cut {cut}");
+        }
+    }
 }

@@ -80,6 +80,7 @@ pub use ndarray;
 pub use orientation::orientation_operator;
 pub use pointmap::{
     check_pointmap, fmap_from_correspondences, fmap_from_pointmap, least_squares_fmap,
+    least_squares_fmap_with_gram,
 };
 pub use problem::{FmapProblem, SolveMethod, DIRECT_MAX_UNKNOWNS};
 pub use terms::{

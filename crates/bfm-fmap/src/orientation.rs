@@ -37,12 +37,19 @@ pub fn orientation_operator<B: Basis + ?Sized>(
         return Err(FmapError::NonFinite("descriptor function"));
     }
     let phi = basis.eigenvectors();
-    let phi = phi.slice_axis(Axis(1), (..k).into());
+    // Row-major copies: the face loop reads and writes the rows of its corners.
+    let phi_rows: Vec<f64> = phi
+        .slice_axis(Axis(1), (..k).into())
+        .rows()
+        .into_iter()
+        .flatten()
+        .copied()
+        .collect();
     let f_scale = f
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()))
         .max(f64::MIN_POSITIVE);
-    let mut integrated = Array2::<f64>::zeros((n, k));
+    let mut integrated = vec![0.0; n * k];
     let mut areas = vec![0.0; n];
     let mut s = vec![0.0; k];
     for face in mesh.faces() {
@@ -64,17 +71,16 @@ pub fn orientation_operator<B: Basis + ?Sized>(
         }
         let field = normal.cross(&(grad_f / length));
         let weights = hat.map(|h| field.dot(&h));
-        s.iter_mut().for_each(|x| *x = 0.0);
-        for c in 0..3 {
-            for (x, &v) in s.iter_mut().zip(phi.row(idx[c])) {
-                *x += weights[c] * v;
-            }
-        }
+        let rows = idx.map(|v| &phi_rows[v * k..(v + 1) * k]);
         let third = double_area / 6.0;
+        for (l, x) in s.iter_mut().enumerate() {
+            *x = third
+                * (weights[0] * rows[0][l] + weights[1] * rows[1][l] + weights[2] * rows[2][l]);
+        }
         for &v in &idx {
             areas[v] += third;
-            for (dst, &x) in integrated.row_mut(v).iter_mut().zip(&s) {
-                *dst += third * x;
+            for (dst, &x) in integrated[v * k..(v + 1) * k].iter_mut().zip(&s) {
+                *dst += x;
             }
         }
     }
@@ -83,8 +89,9 @@ pub fn orientation_operator<B: Basis + ?Sized>(
             "vertex {vertex} has no face of positive area"
         )));
     }
-    for (mut row, a) in integrated.rows_mut().into_iter().zip(&areas) {
-        row /= *a;
+    for (row, a) in integrated.chunks_exact_mut(k).zip(&areas) {
+        row.iter_mut().for_each(|x| *x /= *a);
     }
+    let integrated = Array2::from_shape_vec((n, k), integrated).expect("n × k values, row-major");
     Ok(basis.project_first(integrated.view(), k)?)
 }

@@ -94,11 +94,23 @@ pub fn least_squares_fmap(
     a: ArrayView2<'_, f64>,
     b: ArrayView2<'_, f64>,
 ) -> Result<Array2<f64>, FmapError> {
+    least_squares_fmap_with_gram(a.t().dot(&a).view(), a, b)
+}
+
+/// [`least_squares_fmap`] with the Gram matrix `AᵀA` (`k_n × k_n`) given: iterations that
+/// fit many point maps on the same rows of N compute it once (and slice its leading block
+/// as `k_n` grows).
+pub fn least_squares_fmap_with_gram(
+    gram: ArrayView2<'_, f64>,
+    a: ArrayView2<'_, f64>,
+    b: ArrayView2<'_, f64>,
+) -> Result<Array2<f64>, FmapError> {
     let (s, k_n) = a.dim();
-    if b.nrows() != s {
+    if b.nrows() != s || gram.dim() != (k_n, k_n) {
         return Err(FmapError::DimensionMismatch(format!(
-            "{s} rows on N, {} on M",
-            b.nrows()
+            "{s} rows on N, {} on M, Gram matrix {:?} for {k_n} columns",
+            b.nrows(),
+            gram.dim()
         )));
     }
     if s < k_n {
@@ -106,9 +118,8 @@ pub fn least_squares_fmap(
             "{s} correspondences cannot determine {k_n} coefficients per column"
         )));
     }
-    let normal = a.t().dot(&a);
     let rhs = a.t().dot(&b);
-    spd_solve(normal.view(), rhs.view()).ok_or_else(|| {
+    spd_solve(gram, rhs.view()).ok_or_else(|| {
         FmapError::RankDeficient(format!(
             "the {s} rows on N do not determine {k_n} coefficients"
         ))

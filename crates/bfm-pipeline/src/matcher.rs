@@ -95,27 +95,12 @@ pub fn match_prepared(
         })?);
     }
     let method = recovery(options.recovery);
-    let mut initial_maps = timed(Stage::PointMap, progress, &mut timings, || {
-        starts
-            .iter()
-            .map(|start| point_map(a, b, start.c.view(), method.as_ref()))
-            .collect::<Result<Vec<_>, _>>()
-    })?;
     let mut screened: Vec<Screened> = Vec::new();
     if starts.len() > 1 {
         timed(Stage::Screening, progress, &mut timings, || {
-            for (start, initial) in starts.iter().zip(&initial_maps) {
+            for start in &starts {
                 let reference = screened.first().map(|s| s.map.as_slice());
-                let candidate = screen(
-                    a,
-                    b,
-                    &problem,
-                    start,
-                    initial,
-                    options,
-                    method.as_ref(),
-                    reference,
-                )?;
+                let candidate = screen(a, b, &problem, start, options, method.as_ref(), reference)?;
                 screened.push(candidate);
             }
             Ok::<_, PipelineError>(())
@@ -126,17 +111,11 @@ pub fn match_prepared(
     let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
     let chosen = starts.swap_remove(index);
-    let initial_map = initial_maps.swap_remove(index);
+    let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
+        point_map(a, b, chosen.c.view(), method.as_ref())
+    })?;
     let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-        refine_chosen(
-            a,
-            b,
-            &chosen,
-            &initial_map,
-            screened.get(index),
-            options,
-            method.as_ref(),
-        )
+        refine_chosen(a, b, &chosen, screened.get(index), options, method.as_ref())
     })?;
     Ok(MatchResult {
         many_to_one: many_to_one(&map),

@@ -32,8 +32,8 @@ pub fn point_map(
     Ok(method.recover(phi_b.slice(s![.., ..k_b]), phi_a.slice(s![.., ..k_a]), c)?)
 }
 
-/// Refines `c` as `options.refine` says; returns the refined map and its point map A → B.
-/// `initial` is the point map of `c` by `method` (returned as is when nothing is refined).
+/// Refines `c` as `options.refine` says; returns the refined map and its point map A → B
+/// (by `method`; with no refinement, the point map of `c`).
 ///
 /// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
 /// step, and the only one cheap enough to run once per added function); `method` recovers
@@ -42,12 +42,11 @@ pub fn refine(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     c: ArrayView2<'_, f64>,
-    initial: &[usize],
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
     if options.refine == RefineKind::None {
-        return Ok((c.to_owned(), initial.to_vec()));
+        return Ok((c.to_owned(), point_map(a, b, c, method)?));
     }
     let step = NearestNeighbor::default();
     let subsample = options
@@ -76,7 +75,7 @@ pub fn refine(
     Ok((refined.c, map))
 }
 
-/// The final refinement of the chosen start (`initial` its point map). With ZoomOut and
+/// The final refinement of the chosen start ([`refine`]). With ZoomOut and
 /// `options.regrow = Some(r)`, a screened start resumes from the leading
 /// `(k_basis − r) × (k_basis − r)` block of its screened map (at least `k_fmap`), so that
 /// only the last `r` functions are grown again on the denser refinement sample; otherwise
@@ -85,7 +84,6 @@ pub fn refine_chosen(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     start: &Start,
-    initial: &[usize],
     screened: Option<&Screened>,
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
@@ -95,8 +93,8 @@ pub fn refine_chosen(
             let (k_rows, k_cols) = screened.c.dim();
             let k = options.k_basis.saturating_sub(regrow).max(options.k_fmap);
             let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);
-            refine(a, b, leading, &screened.map, options, method)
+            refine(a, b, leading, options, method)
         }
-        _ => refine(a, b, start.c.view(), initial, options, method),
+        _ => refine(a, b, start.c.view(), options, method),
     }
 }

@@ -14,10 +14,10 @@ pub enum Stage {
     FunctionalMap,
     /// The sign search for other starting maps ([`crate::sign_starts`]).
     StartSearch,
-    /// The point maps of the starting maps.
-    PointMap,
     /// The screening of the starting maps when there are several ([`crate::screen`]).
     Screening,
+    /// The point map of the chosen starting map.
+    PointMap,
     /// ICP or ZoomOut of the chosen starting map (and the final point map).
     Refinement,
 }
@@ -29,8 +29,8 @@ impl Stage {
         Stage::Descriptors,
         Stage::FunctionalMap,
         Stage::StartSearch,
-        Stage::PointMap,
         Stage::Screening,
+        Stage::PointMap,
         Stage::Refinement,
     ];
 

@@ -6,6 +6,7 @@ use bfm_fmap::{
     FmapProblem, LaplacianCommutativity, OperatorCommutativity,
 };
 use ndarray::{Array2, Axis};
+use rayon::prelude::*;
 
 use crate::error::PipelineError;
 use crate::options::{FmapSolverKind, MatchOptions};
@@ -71,20 +72,39 @@ pub fn fmap_problem(
             )?,
         )?;
     }
-    let columns = constraints
+    // The operators of each constraint column, built in parallel and added in order.
+    let orientation = options.orientation && w.orientation > 0.0;
+    let columns: Vec<_> = constraints
         .a
         .axis_iter(Axis(1))
-        .zip(constraints.b.axis_iter(Axis(1)));
-    for (fa, fb) in columns {
-        if w.commutativity > 0.0 {
-            let x = multiplication_operator(&b.basis, fb, k)?;
-            let y = multiplication_operator(&a.basis, fa, k)?;
-            problem.add(w.commutativity, OperatorCommutativity::new(x, y)?)?;
+        .zip(constraints.b.axis_iter(Axis(1)))
+        .collect();
+    let operators = columns
+        .into_par_iter()
+        .map(|(fa, fb)| {
+            let commutativity = (w.commutativity > 0.0)
+                .then(|| {
+                    let x = multiplication_operator(&b.basis, fb, k)?;
+                    let y = multiplication_operator(&a.basis, fa, k)?;
+                    OperatorCommutativity::new(x, y)
+                })
+                .transpose()?;
+            let oriented = orientation
+                .then(|| {
+                    let x = orientation_operator(b.mesh, &b.basis, fb, k)?;
+                    let y = orientation_operator(a.mesh, &a.basis, fa, k)?;
+                    OperatorCommutativity::new(x, y)
+                })
+                .transpose()?;
+            Ok((commutativity, oriented))
+        })
+        .collect::<Result<Vec<_>, bfm_fmap::FmapError>>()?;
+    for (commutativity, oriented) in operators {
+        if let Some(term) = commutativity {
+            problem.add(w.commutativity, term)?;
         }
-        if options.orientation && w.orientation > 0.0 {
-            let x = orientation_operator(b.mesh, &b.basis, fb, k)?;
-            let y = orientation_operator(a.mesh, &a.basis, fa, k)?;
-            problem.add(w.orientation, OperatorCommutativity::new(x, y)?)?;
+        if let Some(term) = oriented {
+            problem.add(w.orientation, term)?;
         }
     }
     Ok(problem)

@@ -95,20 +95,19 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
     }
 }
 
-/// The screening of `start`: its point map `initial` (by `method`, [`crate::point_map`])
-/// refined with [`MatchOptions::screening`], and that map's score; `reference` is the
-/// screened point map of the descriptor solve (`None` when `start` is that solve).
+/// The screening of `start`: its refinement with [`MatchOptions::screening`] (point maps
+/// by `method`), and the score of its point map; `reference` is the screened point map of
+/// the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     problem: &FmapProblem,
     start: &Start,
-    initial: &[usize],
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
     reference: Option<&[usize]>,
 ) -> Result<Screened, PipelineError> {
-    let (c_refined, map) = refine(a, b, start.c.view(), initial, &options.screening(), method)?;
+    let (c_refined, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, &map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {

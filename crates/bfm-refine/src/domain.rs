@@ -2,7 +2,7 @@
 //! (unweighted least squares on the samples).
 
 use bfm_assign::PointMapRecovery;
-use bfm_fmap::{fmap_from_pointmap, least_squares_fmap, Basis};
+use bfm_fmap::{fmap_from_pointmap, least_squares_fmap_with_gram, Basis};
 use ndarray::{s, Array2, ArrayView2, Axis};
 
 use crate::error::RefineError;
@@ -16,6 +16,8 @@ pub(crate) enum Domain<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> {
     Sampled {
         phi_m: Array2<f64>,
         phi_n: Array2<f64>,
+        /// `phi_nᵀ phi_n`, whose leading blocks every least-squares fit uses.
+        gram_n: Array2<f64>,
     },
 }
 
@@ -40,9 +42,11 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
                 )));
             }
         }
+        let phi_n = basis_n.eigenvectors().select(Axis(0), &sample.n);
         Ok(Domain::Sampled {
             phi_m: basis_m.eigenvectors().select(Axis(0), &sample.m),
-            phi_n: basis_n.eigenvectors().select(Axis(0), &sample.n),
+            gram_n: phi_n.t().dot(&phi_n),
+            phi_n,
         })
     }
 
@@ -53,7 +57,7 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
                 basis_m.eigenvectors().slice_move(s![.., ..k_m]),
                 basis_n.eigenvectors().slice_move(s![.., ..k_n]),
             ),
-            Domain::Sampled { phi_m, phi_n } => {
+            Domain::Sampled { phi_m, phi_n, .. } => {
                 (phi_m.slice(s![.., ..k_m]), phi_n.slice(s![.., ..k_n]))
             }
         }
@@ -80,9 +84,14 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
             Domain::Full { basis_m, basis_n } => {
                 Ok(fmap_from_pointmap(*basis_m, *basis_n, t, k_n, k_m)?)
             }
-            Domain::Sampled { phi_m, phi_n } => {
+            Domain::Sampled {
+                phi_m,
+                phi_n,
+                gram_n,
+            } => {
                 let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), t);
-                Ok(least_squares_fmap(
+                Ok(least_squares_fmap_with_gram(
+                    gram_n.slice(s![..k_n, ..k_n]),
                     phi_n.slice(s![.., ..k_n]),
                     pulled.view(),
                 )?)
