@@ -47,6 +47,8 @@ struct Candidate {
     screened: CandidateScore,
     screened_error: f64,
     full_error: f64,
+    /// Fraction of B's vertices the screened map hits.
+    screened_coverage: f64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -95,6 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 screened: screened.score,
                 screened_error: error(&screened.map)?,
                 full_error: error(&full)?,
+                screened_coverage: coverage(&screened.map, pb.mesh.n_vertices()),
             });
             reference.get_or_insert(screened.map);
         }
@@ -110,6 +113,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     report(&pairs, args.kept);
     Ok(())
+}
+
+/// The fraction of the `n` vertices of B that `map` hits.
+fn coverage(map: &[usize], n: usize) -> f64 {
+    let mut hit = vec![false; n];
+    map.iter().for_each(|&v| hit[v] = true);
+    hit.iter().filter(|&&h| h).count() as f64 / n.max(1) as f64
 }
 
 fn mean(values: impl Iterator<Item = f64>) -> f64 {
@@ -167,7 +177,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,overlap,screened_error,full_error"
+        "pair_a,pair_b,candidate,origin,agreement,energy,overlap,screened_error,full_error,screened_coverage"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -177,12 +187,13 @@ fn write_csv(
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{},{}",
+                "{pair},{i},{origin},{},{},{},{},{},{}",
                 c.screened.agreement,
                 c.screened.energy,
                 c.screened.overlap,
                 c.screened_error,
-                c.full_error
+                c.full_error,
+                c.screened_coverage
             )?;
         }
     }

@@ -125,3 +125,27 @@ pub fn least_squares_fmap_with_gram(
         ))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_given_gram_matrix_gives_the_same_fit() {
+        // Rows on N and M of a known linear map plus a perturbation.
+        let a = Array2::from_shape_fn((12, 4), |(i, j)| ((i * 7 + j * 3) % 11) as f64 - 5.0);
+        let c = Array2::from_shape_fn((4, 3), |(i, j)| (i as f64 - j as f64) * 0.5 + 1.0);
+        let b = a.dot(&c) + Array2::from_shape_fn((12, 3), |(i, j)| 1e-3 * ((i + j) % 3) as f64);
+        let plain = least_squares_fmap(a.view(), b.view()).unwrap();
+        // The Gram matrix of more columns, sliced to the leading block, as ZoomOut does.
+        let wide = ndarray::concatenate![Axis(1), a, a.slice(s![.., ..2])];
+        let gram = wide.t().dot(&wide);
+        let given =
+            least_squares_fmap_with_gram(gram.slice(s![..4, ..4]), a.view(), b.view()).unwrap();
+        assert!((&plain - &given).iter().all(|d| d.abs() < 1e-12));
+        assert!((&plain - &c).iter().all(|d| d.abs() < 1e-2));
+        // A Gram matrix of the wrong size is refused.
+        let err = least_squares_fmap_with_gram(gram.view(), a.view(), b.view()).unwrap_err();
+        assert!(matches!(err, FmapError::DimensionMismatch(_)), "{err}");
+    }
+}

@@ -63,4 +63,5 @@ pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
 pub use starts::{
     choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start, StartOrigin,
+    DUPLICATE_START_DISTANCE,
 };

@@ -184,6 +184,14 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
             search.sign_functions
         ));
     }
+    if let Some(k) = search.screen_k {
+        if k < options.k_fmap || k > options.k_basis {
+            return invalid(format!(
+                "screening to {k} functions, outside k_fmap..=k_basis ({}..={})",
+                options.k_fmap, options.k_basis
+            ));
+        }
+    }
     if search.step == 0 {
         return invalid("the start search's ZoomOut step must be at least 1".into());
     }

@@ -158,7 +158,7 @@ impl Default for EnergyWeights {
 /// with the descriptor solve's map; only the chosen start gets the full refinement.
 ///
 /// Measured on all test pairs (docs/results.md, "Start search"): TOSCA's mean error
-/// 0.0505 → 0.0432, FAUST's 0.0874 → 0.0686, for ≈ 0.4 s more per pair
+/// 0.0505 → 0.0432, FAUST's 0.0874 → 0.0686, for ≈ 0.2 s more per pair
 /// (`sign_functions = 0` turns it off).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartSearch {
@@ -170,6 +170,10 @@ pub struct StartSearch {
     pub samples: usize,
     /// Functions added per ZoomOut iteration of the upsampling and the screening (≥ 1).
     pub step: usize,
+    /// Size the screening's ZoomOut grows the maps to (between `k_fmap` and `k_basis`;
+    /// `None`: `k_basis`, as the final refinement). 50 screens twice as fast but chose
+    /// worse on FAUST (docs/results.md, "Speed").
+    pub screen_k: Option<usize>,
     /// Sign starts of lowest energy screened beside the descriptor solve.
     pub kept: usize,
     /// Screened candidates whose orientation agreement lies within this of the best one
@@ -204,6 +208,7 @@ impl Default for StartSearch {
             sign_functions: 5,
             samples: 500,
             step: 2,
+            screen_k: None,
             kept: 1,
             orientation_tolerance: 0.1,
             overlap_radius: 0.1,
@@ -290,12 +295,14 @@ impl Default for MatchOptions {
 
 impl MatchOptions {
     /// These options with the refinement of the start search's screening: on
-    /// `start_search.samples` points, `start_search.step` functions at a time (a cheap
-    /// version of the final refinement that only has to tell good starts from bad ones).
+    /// `start_search.samples` points, `start_search.step` functions at a time, up to
+    /// `start_search.screen_k` functions (a cheap version of the final refinement that only
+    /// has to tell good starts from bad ones).
     pub fn screening(&self) -> MatchOptions {
         MatchOptions {
             refine_samples: Some(self.start_search.samples),
             zoomout_step: self.start_search.step,
+            k_basis: self.start_search.screen_k.unwrap_or(self.k_basis),
             ..self.clone()
         }
     }

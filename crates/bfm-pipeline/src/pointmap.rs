@@ -77,8 +77,9 @@ pub fn refine(
 
 /// The final refinement of the chosen start ([`refine`]). With ZoomOut and
 /// `options.regrow = Some(r)`, a screened start resumes from the leading
-/// `(k_basis − r) × (k_basis − r)` block of its screened map (at least `k_fmap`), so that
-/// only the last `r` functions are grown again on the denser refinement sample; otherwise
+/// `(k_basis − r) × (k_basis − r)` block of its screened map (at least `k_fmap`, at most
+/// the screened size, [`crate::StartSearch::screen_k`]), so that only the last functions
+/// are grown again on the denser refinement sample; otherwise
 /// the start is refined from its own size.
 pub fn refine_chosen(
     a: &PreparedShape<'_>,

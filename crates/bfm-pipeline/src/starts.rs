@@ -34,14 +34,15 @@ pub enum StartOrigin {
     Signs(u32),
 }
 
-/// The `search.kept` sign starts of lowest energy.
+/// The `search.kept` sign starts of lowest energy, distinct from each other.
 ///
 /// Near-isometric shapes have nearly equal low eigenfunctions up to sign, so the map is
 /// close to `diag(±1)` on the first `m = search.sign_functions` of them (after the
 /// constant one). Each of the `2^m` sign choices is upsampled by ZoomOut to
 /// `k_fmap × k_fmap` (`search.step` functions at a time) on `search.samples` Euclidean
 /// farthest points, scored by the
-/// functional-map energy `problem`, and the lowest-energy ones are kept (lowest first).
+/// functional-map energy `problem`, and the lowest-energy ones are kept (lowest first),
+/// skipping any within [`DUPLICATE_START_DISTANCE`] of one kept before it.
 pub fn sign_starts(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
@@ -74,14 +75,34 @@ pub fn sign_starts(
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     scored.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    Ok(scored
-        .into_iter()
-        .take(search.kept)
-        .map(|(_, signs, c)| Start {
-            c,
-            origin: StartOrigin::Signs(signs),
-        })
-        .collect())
+    let mut kept: Vec<Start> = Vec::with_capacity(search.kept);
+    for (_, signs, c) in scored {
+        if kept.len() == search.kept {
+            break;
+        }
+        if kept.iter().all(|k| distinct(&k.c, &c)) {
+            kept.push(Start {
+                c,
+                origin: StartOrigin::Signs(signs),
+            });
+        }
+    }
+    Ok(kept)
+}
+
+/// Relative Frobenius distance below which two upsampled sign starts count as one.
+///
+/// Sign choices that differ only on eigenfunctions the upsampling corrects converge to
+/// the same map: on FAUST pairs the upsampled maps fall in clusters whose members lie
+/// within 0.1–0.4 of each other while clusters lie 2.5–7.7 apart (`‖C‖ ≈ 5`), so the
+/// threshold sits in a wide gap.
+pub const DUPLICATE_START_DISTANCE: f64 = 0.2;
+
+/// Whether `c` differs from `kept` by more than [`DUPLICATE_START_DISTANCE`] (relative to
+/// `kept`).
+fn distinct(kept: &Array2<f64>, c: &Array2<f64>) -> bool {
+    let norm = |m: &Array2<f64>| m.iter().map(|x| x * x).sum::<f64>().sqrt();
+    norm(&(kept - c)) > DUPLICATE_START_DISTANCE * norm(kept)
 }
 
 /// The sign of the sum of the first eigenfunction (the constant one).

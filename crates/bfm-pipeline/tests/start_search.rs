@@ -4,7 +4,8 @@
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
     build_constraints, choose, fmap_problem, match_prepared, orientation_agreement, sign_starts,
-    MatchOptions, PipelineError, PreparedShape, Silent, StartOrigin, StartSearch,
+    MatchOptions, PipelineError, PreparedShape, Silent, Stage, StartOrigin, StartSearch,
+    DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -49,6 +50,12 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap();
         assert_eq!(result.candidates[0].1.overlap, 1.0);
         assert_eq!(result.start, result.candidates[index].0);
+        let ran = |timings: &bfm_pipeline::Timings, stage| {
+            timings.stages.iter().filter(|(s, _)| *s == stage).count()
+        };
+        for stage in [Stage::StartSearch, Stage::Screening, Stage::PointMap] {
+            assert_eq!(ran(&result.timings, stage), 1, "{stage}");
+        }
 
         // Without the search: the descriptor solve alone, nothing screened.
         let off = MatchOptions {
@@ -59,6 +66,7 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         let plain = match_prepared(pa, pb, &off, &mut Silent).unwrap();
         assert_eq!(plain.start, StartOrigin::Descriptors);
         assert!(plain.candidates.is_empty());
+        assert_eq!(ran(&plain.timings, Stage::Screening), 0);
     });
 }
 
@@ -73,7 +81,8 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
             ..StartSearch::default()
         };
         let starts = sign_starts(pa, pb, &problem, &search).unwrap();
-        assert_eq!(starts.len(), 16, "all 2^4 sign choices");
+        // At most the 2^4 sign choices, fewer where several upsample to the same map.
+        assert!((1..=16).contains(&starts.len()), "{}", starts.len());
         let energies: Vec<f64> = starts.iter().map(|s| problem.value(s.c.view())).collect();
         assert!(energies.windows(2).all(|w| w[0] <= w[1]), "{energies:?}");
         let mut origins: Vec<u32> = starts
@@ -84,7 +93,20 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
             })
             .collect();
         origins.sort_unstable();
-        assert_eq!(origins, (0..16).collect::<Vec<_>>());
+        origins.dedup();
+        assert_eq!(origins.len(), starts.len(), "one start per sign choice");
+        let norm = |m: &ndarray::Array2<f64>| m.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for (i, x) in starts.iter().enumerate() {
+            for y in &starts[..i] {
+                assert!(norm(&(&x.c - &y.c)) > DUPLICATE_START_DISTANCE * norm(&y.c));
+            }
+        }
+        // The lowest-energy start comes first whatever is kept.
+        let one = StartSearch {
+            kept: 1,
+            ..search.clone()
+        };
+        assert_eq!(sign_starts(pa, pb, &problem, &one).unwrap()[0], starts[0]);
         for start in &starts {
             assert_eq!(start.c.dim(), (options.k_fmap, options.k_fmap));
         }
@@ -116,12 +138,29 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
     let b = TriMesh::new(vertices, faces).unwrap();
     let options = small();
     let (pa, pb) = PreparedShape::pair(a, &b, &options).unwrap();
-    let result = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
-    let exact = (0..n).filter(|&v| result.map[v] == new_index[v]).count();
-    assert!(
-        exact as f64 >= 0.95 * n as f64,
-        "{exact} of {n} vertices exact"
-    );
+    // Also when the final ZoomOut resumes from the screened map, and when the screening
+    // stops short of k_basis.
+    let resumed = MatchOptions {
+        regrow: Some(10),
+        ..options.clone()
+    };
+    let short = MatchOptions {
+        start_search: StartSearch {
+            screen_k: Some(25),
+            ..StartSearch::default()
+        },
+        regrow: Some(10),
+        ..options.clone()
+    };
+    for options in [&options, &resumed, &short] {
+        let result = match_prepared(&pa, &pb, options, &mut Silent).unwrap();
+        let exact = (0..n).filter(|&v| result.map[v] == new_index[v]).count();
+        assert!(
+            exact as f64 >= 0.95 * n as f64,
+            "{exact} of {n} vertices exact"
+        );
+        assert_eq!(result.fmap.dim(), (options.k_basis, options.k_basis));
+    }
 }
 
 #[test]
@@ -163,6 +202,20 @@ fn impossible_search_options_are_rejected() {
                     ..base.clone()
                 },
                 "samples",
+            ),
+            (
+                StartSearch {
+                    screen_k: Some(10),
+                    ..base.clone()
+                },
+                "screening",
+            ),
+            (
+                StartSearch {
+                    screen_k: Some(41),
+                    ..base.clone()
+                },
+                "screening",
             ),
         ];
         for (search, expected) in cases {

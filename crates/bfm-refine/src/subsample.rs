@@ -84,3 +84,40 @@ pub(crate) fn orthogonalize(c: ArrayView2<'_, f64>) -> Result<Array2<f64>, Refin
     Ok(u.slice(ndarray::s![.., ..r])
         .dot(&vt.slice(ndarray::s![..r, ..])))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bfm_mesh::Point3;
+
+    #[test]
+    fn farthest_points_are_nested_and_spread() {
+        // A 6 × 6 grid in the plane.
+        let m = 6;
+        let vertices = (0..m * m)
+            .map(|i| Point3::new((i % m) as f64, (i / m) as f64, 0.0))
+            .collect();
+        let id = |x: usize, y: usize| (y * m + x) as u32;
+        let faces = (0..(m - 1) * (m - 1))
+            .flat_map(|i| {
+                let (x, y) = (i % (m - 1), i / (m - 1));
+                [
+                    [id(x, y), id(x + 1, y), id(x + 1, y + 1)],
+                    [id(x, y), id(x + 1, y + 1), id(x, y + 1)],
+                ]
+            })
+            .collect();
+        let mesh = TriMesh::new(vertices, faces).unwrap();
+        let all = euclidean_farthest_points(&mesh, 100);
+        assert_eq!(all.len(), m * m, "at most every vertex");
+        let mut sorted = all.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        assert_eq!(sorted.len(), m * m, "no vertex twice");
+        for count in [1, 2, 5, 17] {
+            assert_eq!(euclidean_farthest_points(&mesh, count), all[..count]);
+        }
+        // From corner 0 the farthest vertex is the opposite corner.
+        assert_eq!(all[..2], [0, m * m - 1]);
+    }
+}

@@ -61,12 +61,15 @@ pub struct PipelineArgs {
     pub w_orient: f64,
     /// Start search: screen the best of the 2^N sign starts on the first N eigenfunctions
     /// beside the descriptor solve and refine the better one (0: off, the descriptor
-    /// solve alone, ≈ 0.4 s faster a pair; docs/results.md, "Start search").
+    /// solve alone, ≈ 0.2 s faster a pair; docs/results.md, "Start search").
     #[arg(long, default_value_t = StartSearch::default().sign_functions)]
     pub sign_functions: usize,
     /// Farthest-point samples per shape on which the sign starts are upsampled.
     #[arg(long, default_value_t = StartSearch::default().samples)]
     pub start_samples: usize,
+    /// Functions the screening's ZoomOut grows the starts to (0: k_basis).
+    #[arg(long, default_value_t = StartSearch::default().screen_k.unwrap_or(0))]
+    pub screen_k: usize,
     /// Sign starts of lowest energy screened beside the descriptor solve.
     #[arg(long, default_value_t = StartSearch::default().kept)]
     pub sign_starts: usize,
@@ -137,6 +140,7 @@ impl PipelineArgs {
                 sign_functions: self.sign_functions,
                 samples: self.start_samples,
                 kept: self.sign_starts,
+                screen_k: (self.screen_k > 0).then_some(self.screen_k),
                 ..StartSearch::default()
             },
             refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
