@@ -59,7 +59,7 @@ pub(crate) fn target_embedding(
             return Err(AssignError::NonFinite(what));
         }
     }
-    Ok(phi_m.dot(&c.t()))
+    Ok(bfm_spectral::par_dot(phi_m, c.t()))
 }
 
 /// Number of entries of a point map that share their image with another entry:

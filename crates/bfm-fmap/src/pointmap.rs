@@ -94,7 +94,7 @@ pub fn least_squares_fmap(
     a: ArrayView2<'_, f64>,
     b: ArrayView2<'_, f64>,
 ) -> Result<Array2<f64>, FmapError> {
-    least_squares_fmap_with_gram(a.t().dot(&a).view(), a, b)
+    least_squares_fmap_with_gram(bfm_spectral::par_dot_tn(a, a).view(), a, b)
 }
 
 /// [`least_squares_fmap`] with the Gram matrix `AᵀA` (`k_n × k_n`) given: iterations that
@@ -118,7 +118,7 @@ pub fn least_squares_fmap_with_gram(
             "{s} correspondences cannot determine {k_n} coefficients per column"
         )));
     }
-    let rhs = a.t().dot(&b);
+    let rhs = bfm_spectral::par_dot_tn(a, b);
     spd_solve(gram, rhs.view()).ok_or_else(|| {
         FmapError::RankDeficient(format!(
             "the {s} rows on N do not determine {k_n} coefficients"

@@ -174,7 +174,8 @@ pub struct StartSearch {
     /// `None`: `k_basis`, as the final refinement). 50 screens twice as fast but chose
     /// worse on FAUST (docs/results.md, "Speed").
     pub screen_k: Option<usize>,
-    /// Sign starts of lowest energy screened beside the descriptor solve.
+    /// Sign starts of lowest energy screened beside the descriptor solve, distinct from
+    /// each other ([`crate::DUPLICATE_START_DISTANCE`]).
     pub kept: usize,
     /// Screened candidates whose orientation agreement lies within this of the best one
     /// compete by energy (in `[0, 1]`).
@@ -209,7 +210,7 @@ impl Default for StartSearch {
             samples: 500,
             step: 2,
             screen_k: None,
-            kept: 1,
+            kept: 2,
             orientation_tolerance: 0.1,
             overlap_radius: 0.1,
             min_overlap: 0.2,

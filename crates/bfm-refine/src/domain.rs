@@ -45,7 +45,7 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
         let phi_n = basis_n.eigenvectors().select(Axis(0), &sample.n);
         Ok(Domain::Sampled {
             phi_m: basis_m.eigenvectors().select(Axis(0), &sample.m),
-            gram_n: phi_n.t().dot(&phi_n),
+            gram_n: bfm_spectral::par_dot_tn(phi_n.view(), phi_n.view()),
             phi_n,
         })
     }

@@ -56,11 +56,10 @@ pub trait Basis {
                 self.k()
             )));
         }
-        Ok(self
-            .eigenvectors()
-            .slice_move(s![.., ..k])
-            .t()
-            .dot(&mass_times(self.mass(), functions)))
+        Ok(crate::par_dot_tn(
+            self.eigenvectors().slice_move(s![.., ..k]),
+            mass_times(self.mass(), functions).view(),
+        ))
     }
 
     /// Spectral coefficients of a single function (length `n`): a vector of length `k`.
