@@ -13,6 +13,8 @@
 //! least as large as that of any maximum of the same component. Maxima with zero
 //! persistence (plateau artefacts of ties) are not reported.
 
+use bfm_mesh::UnionFind;
+
 use crate::error::{check_finite, DescriptorError};
 use crate::graph::VertexGraph;
 
@@ -61,7 +63,7 @@ pub fn superlevel_persistence(
     for (r, &v) in order.iter().enumerate() {
         rank[v] = r;
     }
-    let mut sets = DisjointSets::new(n);
+    let mut sets = UnionFind::new(n);
     // For each root: the maximum that created its component, and its lowest vertex so far.
     let mut peak = vec![usize::MAX; n];
     let mut lowest = vec![usize::MAX; n];
@@ -73,7 +75,7 @@ pub fn superlevel_persistence(
         roots.clear();
         for &w in graph.neighbors(v) {
             if added[w as usize] {
-                let r = sets.find(w as usize);
+                let r = sets.find(w).0 as usize;
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
@@ -95,15 +97,16 @@ pub fn superlevel_persistence(
                 });
             }
         }
-        let mut root = sets.union(oldest, v);
+        sets.union(oldest as u32, v as u32, false);
         for &r in &roots {
-            root = sets.union(root, r);
+            sets.union(v as u32, r as u32, false);
         }
+        let root = sets.find(v as u32).0 as usize;
         peak[root] = survivor_peak;
         lowest[root] = v;
     }
     for v in 0..n {
-        if sets.find(v) == v {
+        if sets.find(v as u32).0 as usize == v {
             let (p, low) = (peak[v], lowest[v]);
             pairs.push(PersistencePair {
                 vertex: p,
@@ -128,45 +131,6 @@ pub(crate) fn descending_order(f: &[f64]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..f.len()).collect();
     order.sort_by(|&a, &b| f[b].total_cmp(&f[a]).then(a.cmp(&b)));
     order
-}
-
-/// Union-find with union by size and path halving.
-struct DisjointSets {
-    parent: Vec<usize>,
-    size: Vec<usize>,
-}
-
-impl DisjointSets {
-    fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n).collect(),
-            size: vec![1; n],
-        }
-    }
-
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.parent[x] != x {
-            self.parent[x] = self.parent[self.parent[x]];
-            x = self.parent[x];
-        }
-        x
-    }
-
-    /// Merges the sets of `a` and `b`; returns the new root.
-    fn union(&mut self, a: usize, b: usize) -> usize {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra == rb {
-            return ra;
-        }
-        let (big, small) = if self.size[ra] >= self.size[rb] {
-            (ra, rb)
-        } else {
-            (rb, ra)
-        };
-        self.parent[small] = big;
-        self.size[big] += self.size[small];
-        big
-    }
 }
 
 #[cfg(test)]

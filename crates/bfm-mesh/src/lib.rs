@@ -70,3 +70,4 @@ pub use problem::Problem;
 pub use report::{MeshReport, NEEDLE_ANGLE, ZERO_AREA_TOLERANCE};
 pub use topology::Edges;
 pub use trimesh::TriMesh;
+pub use union_find::{Union, UnionFind};

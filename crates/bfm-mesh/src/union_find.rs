@@ -3,10 +3,20 @@
 //! Every element carries a parity relative to its set's root. Uniting with `odd = false`
 //! asks for equal parities (plain connectivity); `odd = true` asks for different ones
 //! (e.g. "exactly one of these two faces must be flipped").
+//!
+//! ```
+//! use bfm_mesh::{Union, UnionFind};
+//!
+//! let mut sets = UnionFind::new(4);
+//! assert_eq!(sets.union(0, 1, false), Union::Merged);
+//! assert_eq!(sets.union(1, 0, false), Union::Consistent);
+//! assert_eq!(sets.find(0).0, sets.find(1).0);
+//! assert_ne!(sets.find(0).0, sets.find(2).0);
+//! ```
 
 /// Outcome of [`UnionFind::union`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Union {
+pub enum Union {
     /// Two different sets were merged.
     Merged,
     /// The elements were already in one set, with the requested relative parity.
@@ -17,7 +27,7 @@ pub(crate) enum Union {
 
 /// Union-find over `0..n` with union by rank, path compression and parities.
 #[derive(Debug, Clone)]
-pub(crate) struct UnionFind {
+pub struct UnionFind {
     parent: Vec<u32>,
     rank: Vec<u8>,
     /// Parity of each element relative to its parent.
@@ -26,7 +36,7 @@ pub(crate) struct UnionFind {
 
 impl UnionFind {
     /// `n` singleton sets, all of parity `false`.
-    pub(crate) fn new(n: usize) -> Self {
+    pub fn new(n: usize) -> Self {
         Self {
             parent: (0..n as u32).collect(),
             rank: vec![0; n],
@@ -35,7 +45,7 @@ impl UnionFind {
     }
 
     /// The root of `x`'s set and the parity of `x` relative to it.
-    pub(crate) fn find(&mut self, x: u32) -> (u32, bool) {
+    pub fn find(&mut self, x: u32) -> (u32, bool) {
         let mut root = x;
         let mut total = false;
         while self.parent[root as usize] != root {
@@ -57,7 +67,7 @@ impl UnionFind {
     }
 
     /// Unites the sets of `a` and `b`, requiring `parity(a) != parity(b)` iff `odd`.
-    pub(crate) fn union(&mut self, a: u32, b: u32, odd: bool) -> Union {
+    pub fn union(&mut self, a: u32, b: u32, odd: bool) -> Union {
         let (ra, pa) = self.find(a);
         let (rb, pb) = self.find(b);
         if ra == rb {
