@@ -47,6 +47,31 @@ fn malformed_inputs_fail_cleanly() {
     );
     fails(&["descriptors", t, "--kind", "sift", "--out", out], "sift");
     fails(&["match", t, t, "--recovery", "hungarian"], "hungarian");
+    fails(&["match", t, t, "--regrow", "abc"], "abc");
+    // A valid tetrahedron, with a screening size below k_fmap.
+    let tetra = dir.join("tetra.off");
+    std::fs::write(
+        &tetra,
+        "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    )
+    .unwrap();
+    let tetra = tetra.to_str().unwrap();
+    fails(
+        &[
+            "match",
+            tetra,
+            tetra,
+            "--out",
+            out,
+            "--k",
+            "3",
+            "--k-fmap",
+            "2",
+            "--screen-k",
+            "1",
+        ],
+        "screening to 1 functions",
+    );
     let missing = dir.join("no-such-dataset");
     fails(
         &["eval", "--dataset", missing.to_str().unwrap(), "--out", out],
