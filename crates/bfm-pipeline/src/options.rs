@@ -157,8 +157,8 @@ impl Default for EnergyWeights {
 /// `step` functions at a time — and scored by orientation agreement, energy and overlap
 /// with the descriptor solve's map; only the chosen start gets the full refinement.
 ///
-/// Measured on all test pairs (docs/results.md, "Start search"): TOSCA's mean error
-/// 0.0505 → 0.0432, FAUST's 0.0874 → 0.0686, for ≈ 0.2 s more per pair
+/// Measured on all test pairs (docs/results.md, "Start search" and "Full benchmarks"):
+/// TOSCA's mean error 0.0505 → 0.0414, FAUST's 0.0874 → 0.0675, for ≈ 0.3 s more per pair
 /// (`sign_functions = 0` turns it off).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartSearch {

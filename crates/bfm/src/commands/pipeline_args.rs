@@ -61,7 +61,7 @@ pub struct PipelineArgs {
     pub w_orient: f64,
     /// Start search: screen the best of the 2^N sign starts on the first N eigenfunctions
     /// beside the descriptor solve and refine the better one (0: off, the descriptor
-    /// solve alone, ≈ 0.2 s faster a pair; docs/results.md, "Start search").
+    /// solve alone, ≈ 0.3 s faster a pair; docs/results.md, "Start search").
     #[arg(long, default_value_t = StartSearch::default().sign_functions)]
     pub sign_functions: usize,
     /// Farthest-point samples per shape on which the sign starts are upsampled.
