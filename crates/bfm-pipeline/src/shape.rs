@@ -6,7 +6,7 @@ use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 use crate::error::PipelineError;
-use crate::options::MatchOptions;
+use crate::options::{MatchOptions, RefineKind};
 
 /// A mesh with its spectral basis (`k_basis` eigenpairs), fast-marching solver and
 /// farthest-point samples.
@@ -52,10 +52,17 @@ impl<'m> PreparedShape<'m> {
                     source,
                 })?;
         let geodesic = FastMarching::from_mesh(mesh)?;
-        let count = options
+        // As many as the refinement and the start search take (none for what is off).
+        let refined = options
             .refine_samples
-            .unwrap_or(0)
-            .max(options.start_search.samples);
+            .filter(|_| options.refine != RefineKind::None)
+            .unwrap_or(0);
+        let searched = if options.start_search.is_on() {
+            options.start_search.samples
+        } else {
+            0
+        };
+        let count = refined.max(searched);
         Ok(Self {
             mesh,
             basis,

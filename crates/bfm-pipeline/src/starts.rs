@@ -149,7 +149,8 @@ pub fn screen(
 /// A screened candidate: its refined functional map, point map and score.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Screened {
-    /// The functional map after the screening refinement (`k_basis × k_basis` with ZoomOut).
+    /// The functional map after the screening refinement (with ZoomOut, grown to
+    /// [`StartSearch::screen_k`] or `k_basis`).
     pub c: Array2<f64>,
     /// Its point map A → B on all vertices.
     pub map: Vec<usize>,

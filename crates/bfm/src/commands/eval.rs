@@ -9,7 +9,7 @@ use bfm::eval::{
     PairRecord, PairSelection,
 };
 use bfm::io::write_map;
-use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent, Stage, Timings};
+use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
 
 use super::create_dir;
 use super::pipeline_args::PipelineArgs;
@@ -151,23 +151,18 @@ fn run_methods(
                 method: name.clone(),
                 pair: pair.clone(),
                 score: score_map(a, b, rows, &map, &file.display().to_string())?,
-                seconds: stage_seconds(&result.timings),
+                seconds: result
+                    .timings
+                    .stages
+                    .iter()
+                    .map(|(stage, s)| (stage.name().to_string(), *s))
+                    .collect(),
             };
             report_pair(&record);
             records.push(record);
         }
     }
     Ok(records)
-}
-
-/// Seconds per stage that ran, in running order (stages that ran several times, once per
-/// starting map, summed).
-fn stage_seconds(timings: &Timings) -> Vec<(String, f64)> {
-    Stage::ALL
-        .iter()
-        .filter(|stage| timings.stages.iter().any(|(s, _)| s == *stage))
-        .map(|&stage| (stage.name().to_string(), timings.seconds(stage)))
-        .collect()
 }
 
 /// The options of a named method, derived from the configured pipeline.

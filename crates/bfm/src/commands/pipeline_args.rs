@@ -59,18 +59,20 @@ pub struct PipelineArgs {
     /// Weight of the orientation-preserving term (with `--orientation on`).
     #[arg(long, default_value_t = EnergyWeights::default().orientation)]
     pub w_orient: f64,
-    /// Start search: screen the best of the 2^N sign starts on the first N eigenfunctions
-    /// beside the descriptor solve and refine the better one (0: off, the descriptor
-    /// solve alone, ≈ 0.3 s faster a pair; docs/results.md, "Start search").
+    /// Start search: screen the lowest-energy distinct ones of the 2^N sign starts on the
+    /// first N eigenfunctions (--sign-starts) beside the descriptor solve and refine the
+    /// chosen candidate (0: off, the descriptor solve alone, ≈ 0.3 s faster a pair;
+    /// docs/results.md, "Start search").
     #[arg(long, default_value_t = StartSearch::default().sign_functions)]
     pub sign_functions: usize,
-    /// Farthest-point samples per shape on which the sign starts are upsampled.
+    /// Farthest-point samples per shape on which the sign starts are upsampled and the
+    /// candidates screened.
     #[arg(long, default_value_t = StartSearch::default().samples)]
     pub start_samples: usize,
     /// Functions the screening's ZoomOut grows the starts to (0: k_basis).
     #[arg(long, default_value_t = StartSearch::default().screen_k.unwrap_or(0))]
     pub screen_k: usize,
-    /// Sign starts of lowest energy screened beside the descriptor solve.
+    /// Distinct sign starts of lowest energy screened beside the descriptor solve.
     #[arg(long, default_value_t = StartSearch::default().kept)]
     pub sign_starts: usize,
     /// Functional-map solver: direct (exact minimizer) or lbfgs.
