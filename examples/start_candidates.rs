@@ -3,11 +3,13 @@
 //! start search's samples) *and* refined fully; the example prints how good each candidate
 //! is, how good the best of them would be (the oracle), and what the selection rule picks
 //! for several orientation tolerances and minimum overlaps, from the screened scores as
-//! the pipeline does.
+//! the pipeline does (ranked by `--rank`, the detail of a shell of `--detail-k` functions by
+//! default).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
-//!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE]
+//!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE] \
+//!     [--rank detail|energy] [--detail-k 20]
 //! ```
 //! Pipeline options are the defaults (docs/results.md, "Start search").
 
@@ -18,7 +20,7 @@ use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
     build_constraints, choose, fmap_problem, minimize, refine_chosen, screen, sign_starts,
-    CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
+    CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
 
@@ -39,6 +41,16 @@ struct Args {
     /// Per pair and candidate: errors and scores, as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Skip the full refinement of every candidate (full errors are then NaN; about three
+    /// times faster).
+    #[arg(long)]
+    screened_only: bool,
+    /// What ranks the candidates that keep the orientation: detail or energy.
+    #[arg(long, default_value_t = StartSearch::default().rank)]
+    rank: CandidateRank,
+    /// Functions of the smooth shell whose detail is compared.
+    #[arg(long, default_value_t = MatchOptions::default().detail_k)]
+    detail_k: usize,
 }
 
 /// One candidate of one pair.
@@ -58,8 +70,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let options = MatchOptions {
         start_search: StartSearch {
             kept: args.kept,
+            rank: args.rank,
             ..StartSearch::default()
         },
+        detail_k: args.detail_k,
         ..MatchOptions::default()
     };
     let nn = NearestNeighbor::default();
@@ -91,12 +105,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &nn,
                 reference.as_deref(),
             )?;
-            let (_, full) = refine_chosen(&pa, &pb, start, Some(&screened), &options, &nn)?;
+            let full_error = if args.screened_only {
+                f64::NAN
+            } else {
+                let (_, full) = refine_chosen(&pa, &pb, start, Some(&screened), &options, &nn)?;
+                error(&full)?
+            };
             candidates.push(Candidate {
                 origin: start.origin,
                 screened: screened.score,
                 screened_error: error(&screened.map)?,
-                full_error: error(&full)?,
+                full_error,
                 screened_coverage: coverage(&screened.map, pb.mesh.n_vertices()),
             });
             reference.get_or_insert(screened.map);
@@ -111,7 +130,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(path) = &args.csv {
         write_csv(path, &pairs)?;
     }
-    report(&pairs, args.kept);
+    report(&pairs, args.kept, args.rank);
     Ok(())
 }
 
@@ -127,7 +146,7 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
     sum / n as f64
 }
 
-fn report(pairs: &[(String, Vec<Candidate>)], kept: usize) {
+fn report(pairs: &[(String, Vec<Candidate>)], kept: usize, rank: CandidateRank) {
     let count = pairs.iter().map(|p| p.1.len()).min().unwrap_or(0);
     println!(
         "{} pairs; candidate 0 = descriptor solve, i > 0 = i-th sign start",
@@ -144,7 +163,7 @@ fn report(pairs: &[(String, Vec<Candidate>)], kept: usize) {
     let chosen = |k: usize, tolerance: f64, min_overlap: f64| {
         let value = mean(pairs.iter().map(|p| {
             let scores: Vec<CandidateScore> = p.1[..=k].iter().map(|c| c.screened).collect();
-            p.1[choose(&scores, tolerance, min_overlap).unwrap_or(0)].full_error
+            p.1[choose(&scores, tolerance, min_overlap, rank).unwrap_or(0)].full_error
         }));
         format!("{value:.4}")
     };
@@ -177,7 +196,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,overlap,screened_error,full_error,screened_coverage"
+        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -187,9 +206,10 @@ fn write_csv(
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{},{},{}",
+                "{pair},{i},{origin},{},{},{},{},{},{},{}",
                 c.screened.agreement,
                 c.screened.energy,
+                c.screened.detail,
                 c.screened.overlap,
                 c.screened_error,
                 c.full_error,

@@ -4,7 +4,7 @@
 use bfm_descriptors::ndarray::Array2;
 use bfm_descriptors::{
     detect_keypoints, detect_regions, match_keypoints, match_regions, Descriptor, Hks,
-    KeypointParams, MatchParams, RegionParams, RegionSet, ShapeContext, Wks,
+    KeypointParams, MatchParams, RegionParams, RegionSet, ShapeContext, ShellDetail, Wks,
 };
 use bfm_geodesic::FastMarching;
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
@@ -85,9 +85,10 @@ fn hks_and_wks_are_invariant_under_rigid_motion_and_scaling() {
         normalize: false,
         ..Wks::default()
     };
-    let descriptors: [(&dyn Descriptor, bool); 4] = [
+    let descriptors: [(&dyn Descriptor, bool); 5] = [
         (&Hks::default(), true),
         (&Wks::default(), true),
+        (&ShellDetail::default(), true),
         (&raw_hks, false),
         (&raw_wks, false),
     ];
@@ -105,6 +106,32 @@ fn hks_and_wks_are_invariant_under_rigid_motion_and_scaling() {
         } else {
             assert!(scaling > 0.5); // φ² scales by 1/2.5²
         }
+    }
+}
+
+#[test]
+fn shell_detail_of_a_sphere_is_its_radius_over_the_root_of_its_area() {
+    // Low-passed to the constant function, the shell is the centroid: every vertex lies
+    // one radius above it, and √area = 2√π radii. The first four functions (constant and
+    // the three linear ones) reproduce the sphere itself: no detail left.
+    let sphere = Shape::new(bfm_shapes::icosphere(3), 10, true);
+    let detail = |k| ShellDetail { k }.compute(&sphere.context()).unwrap();
+    let expected = 0.5 / std::f64::consts::PI.sqrt();
+    let worst = |k, target: f64| {
+        detail(k)
+            .iter()
+            .fold(0.0f64, |m, d| m.max((d - target).abs()))
+    };
+    println!(
+        "k = 1: {:.2e}, k = 4: {:.2e}",
+        worst(1, expected),
+        worst(4, 0.0)
+    );
+    // The polyhedron's area is 0.5% short of the sphere's.
+    assert!(worst(1, expected) < 5e-3 * expected);
+    assert!(worst(4, 0.0) < 1e-3 * expected);
+    for k in [0, 11] {
+        assert!(ShellDetail { k }.compute(&sphere.context()).is_err(), "{k}");
     }
 }
 

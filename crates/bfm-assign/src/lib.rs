@@ -8,6 +8,8 @@
 //!
 //! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
 //!   up to [`kd_tree_max_dim`] dimensions, a blocked parallel brute force above).
+//! - [`AugmentedNearestNeighbor`]: the same with per-vertex feature columns appended to
+//!   both embeddings.
 //! - [`ExactAssignment`]: linear assignment (shortest augmenting paths, Jonker–Volgenant
 //!   family) on the dense squared-distance matrix: a bijection when `n_M = n_N`.
 //! - [`Balanced`]: the balanced functional-map recovery (BFM): a pair of maps `N → M`,
@@ -48,6 +50,6 @@ pub use balanced::{Balanced, BalancedMaps, ReverseMap};
 pub use error::AssignError;
 pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
 pub use kdtree::KdTree;
-pub use nn::NearestNeighbor;
+pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
 pub use recovery::{many_to_one, PointMapRecovery};
 pub use search::{kd_tree_max_dim, nearest_rows, Search};

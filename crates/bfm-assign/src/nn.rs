@@ -1,6 +1,6 @@
 //! Nearest neighbour in the spectral embedding.
 
-use ndarray::ArrayView2;
+use ndarray::{concatenate, Array2, ArrayView2, Axis};
 
 use crate::error::AssignError;
 use crate::recovery::{target_embedding, PointMapRecovery};
@@ -27,5 +27,58 @@ impl PointMapRecovery for NearestNeighbor {
     ) -> Result<Vec<usize>, AssignError> {
         let targets = target_embedding(phi_m, phi_n, c)?;
         Ok(nearest_rows(targets.view(), phi_n, self.search))
+    }
+}
+
+/// [`NearestNeighbor`] in the spectral embedding extended by per-vertex feature columns:
+/// vertex `i` of N goes to the vertex `v` of M minimizing
+/// `‖(Φ_M Cᵀ)[v] − Φ_N[i]‖² + ‖F_M[v] − F_N[i]‖²`.
+///
+/// The features (the same `f` quantities on both shapes, scaled by the caller to weigh
+/// against the embedding) carry what the spectral embedding cannot: the pipeline passes the
+/// extrinsic shell detail, which tells the front of a body from its back. The rows of the
+/// features are the rows of the embeddings the recovery is given (all vertices, or a
+/// subsample in the same order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AugmentedNearestNeighbor {
+    /// Features of M (`n_M × f`).
+    pub features_m: Array2<f64>,
+    /// Features of N (`n_N × f`).
+    pub features_n: Array2<f64>,
+    /// The search strategy.
+    pub search: Search,
+}
+
+impl PointMapRecovery for AugmentedNearestNeighbor {
+    fn name(&self) -> &'static str {
+        "nn+features"
+    }
+
+    fn recover(
+        &self,
+        phi_m: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<Vec<usize>, AssignError> {
+        let (fm, fn_) = (&self.features_m, &self.features_n);
+        if fm.nrows() != phi_m.nrows() || fn_.nrows() != phi_n.nrows() || fm.ncols() != fn_.ncols()
+        {
+            return Err(AssignError::DimensionMismatch(format!(
+                "features {}×{} and {}×{} for embeddings of {} and {} rows",
+                fm.nrows(),
+                fm.ncols(),
+                fn_.nrows(),
+                fn_.ncols(),
+                phi_m.nrows(),
+                phi_n.nrows()
+            )));
+        }
+        if fm.iter().chain(fn_.iter()).any(|v| !v.is_finite()) {
+            return Err(AssignError::NonFinite("features"));
+        }
+        let targets = target_embedding(phi_m, phi_n, c)?;
+        let targets = concatenate(Axis(1), &[targets.view(), fm.view()]).expect("same rows");
+        let queries = concatenate(Axis(1), &[phi_n, fn_.view()]).expect("same rows");
+        Ok(nearest_rows(targets.view(), queries.view(), self.search))
     }
 }

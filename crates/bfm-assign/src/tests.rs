@@ -214,3 +214,45 @@ fn bad_inputs_are_rejected() {
         Err(AssignError::Empty(_))
     ));
 }
+
+#[test]
+fn features_separate_points_the_embedding_cannot() {
+    // M: pairs of points with the same embedding (a symmetric shape's mirror images),
+    // told apart only by a feature; N: M shuffled.
+    let n = 40;
+    let phi_m = Array2::from_shape_fn((n, 3), |(i, j)| noise(7, (n / 2, 3))[[i / 2, j]]);
+    let feature_m = Array2::from_shape_fn((n, 1), |(i, _)| (i % 2) as f64);
+    let order = permutation(n, 5);
+    let rows = |a: &Array2<f64>| Array2::from_shape_fn(a.dim(), |(i, j)| a[[order[i], j]]);
+    let (phi_n, feature_n) = (rows(&phi_m), rows(&feature_m));
+    let c = Array2::eye(3);
+    let plain = NearestNeighbor::default()
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    let augmented = AugmentedNearestNeighbor {
+        features_m: feature_m.clone(),
+        features_n: feature_n,
+        search: Search::Auto,
+    };
+    let t = augmented
+        .recover(phi_m.view(), phi_n.view(), c.view())
+        .unwrap();
+    assert_eq!(t, order);
+    // Without the feature, each point lands on either twin.
+    assert!(plain.iter().zip(&order).all(|(&p, &o)| p / 2 == o / 2));
+    // Features must match the embeddings' rows and be finite.
+    let short = AugmentedNearestNeighbor {
+        features_n: feature_m.slice(ndarray::s![..n - 1, ..]).to_owned(),
+        ..augmented.clone()
+    };
+    assert!(matches!(
+        short.recover(phi_m.view(), phi_n.view(), c.view()),
+        Err(AssignError::DimensionMismatch(_))
+    ));
+    let mut nan = augmented.clone();
+    nan.features_m[[0, 0]] = f64::NAN;
+    assert!(matches!(
+        nan.recover(phi_m.view(), phi_n.view(), c.view()),
+        Err(AssignError::NonFinite(_))
+    ));
+}

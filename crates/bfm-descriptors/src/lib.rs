@@ -22,6 +22,8 @@
 //! - Matching ([`match_keypoints`], [`match_regions`], [`match_items`]): descriptor
 //!   similarity plus consistency of geodesic distances, exact branch and bound for up to
 //!   [`MAX_MATCH_ITEMS`] items; or user landmarks ([`LandmarkPairs::parse`]).
+//! - [`ShellDetail`]: the signed offset of each vertex from the surface low-passed to the
+//!   first basis functions (an extrinsic cue the start search scores maps with).
 //! - [`compute`]: one entry point per [`DescriptorKind`] for command lines.
 //!
 //! ```
@@ -82,6 +84,7 @@ mod landmarks;
 pub mod matching;
 pub mod persistence;
 mod regions;
+mod shell;
 mod spectrum;
 mod wks;
 
@@ -103,6 +106,7 @@ pub use matching::{
 };
 pub use persistence::{superlevel_persistence, PersistencePair};
 pub use regions::{detect_regions, region_indicators, Region, RegionParams, RegionSet};
+pub use shell::ShellDetail;
 pub use spectrum::{diffusion_time_range, eigenvalue_range, ZERO_EIGENVALUE_RATIO};
 pub use wks::Wks;
 

@@ -15,8 +15,9 @@
 //!    eigenfunctions ([`sign_starts`]); each start, and the descriptor solve, is refined
 //!    cheaply on a few samples and scored by the [`orientation_agreement`] of its map (the
 //!    fraction of A's surface whose triangles keep their orientation on B: ≈ 1 for a
-//!    correct map, ≈ 0 for a left/right flip) and its energy; [`choose`] keeps one
-//!    ([`StartSearch`]);
+//!    correct map, ≈ 0 for a left/right flip) and by how well it carries the extrinsic
+//!    shell detail over ([`detail_residual`]: it sees front/back rotations of a body,
+//!    which the intrinsic energy does not); [`choose`] keeps one ([`StartSearch`]);
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
 //! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
@@ -39,6 +40,7 @@
 //! ```
 
 mod constraints;
+mod detail;
 mod error;
 mod matcher;
 mod options;
@@ -50,11 +52,12 @@ mod solve;
 mod starts;
 
 pub use constraints::{build_constraints, ConstraintSummary};
+pub use detail::detail_residual;
 pub use error::PipelineError;
 pub use matcher::{match_prepared, match_shapes, MatchResult};
 pub use options::{
-    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    RecoveryKind, RefineKind, StartSearch, UnknownChoice,
+    parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
+    MatchOptions, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
 pub use orientation::orientation_agreement;
 pub use pointmap::{point_map, recovery, refine, refine_chosen};

@@ -108,7 +108,13 @@ pub fn match_prepared(
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
     let search = &options.start_search;
-    let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap_or(0);
+    let index = choose(
+        &scores,
+        search.orientation_tolerance,
+        search.min_overlap,
+        search.rank,
+    )
+    .unwrap_or(0);
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
     let chosen = starts.swap_remove(index);
     let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
@@ -165,6 +171,14 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
     }
     let search = &options.start_search;
     for (name, value) in [
+        ("start search detail weight", search.detail_weight),
+        ("refinement detail weight", options.detail_weight),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            return invalid(format!("{name} {value}"));
+        }
+    }
+    for (name, value) in [
         ("orientation tolerance", search.orientation_tolerance),
         ("minimum overlap", search.min_overlap),
     ] {
@@ -191,6 +205,12 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
                 options.k_fmap, options.k_basis
             ));
         }
+    }
+    if options.detail_k == 0 || options.detail_k > options.k_basis {
+        return invalid(format!(
+            "shell detail of {} functions, outside 1..={} (k_basis)",
+            options.detail_k, options.k_basis
+        ));
     }
     if search.step == 0 {
         return invalid("the start search's ZoomOut step must be at least 1".into());

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use bfm_descriptors::DescriptorKind;
+use bfm_descriptors::{DescriptorKind, ShellDetail};
 use bfm_fmap::LbfgsOptions;
 use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay};
 use bfm_mesh::VertexAreaKind;
@@ -154,8 +154,9 @@ impl Default for EnergyWeights {
 /// sides swapped), because intrinsic descriptors are symmetric and its orientation term is
 /// the only left/right cue. The sign search starts from descriptor-free guesses instead.
 /// Every start is *screened* — refined like the final map but on `samples` points and
-/// `step` functions at a time — and scored by orientation agreement, energy and overlap
-/// with the descriptor solve's map; only the chosen start gets the full refinement.
+/// `step` functions at a time — and scored by orientation agreement, overlap with the
+/// descriptor solve's map, and shell-detail residual (or energy, [`StartSearch::rank`]);
+/// only the chosen start gets the full refinement.
 ///
 /// Measured on all test pairs (docs/results.md, "Start search" and "Full benchmarks"):
 /// TOSCA's mean error 0.0505 → 0.0414, FAUST's 0.0874 → 0.0675, for ≈ 0.3 s more per pair
@@ -178,8 +179,15 @@ pub struct StartSearch {
     /// each other ([`crate::DUPLICATE_START_DISTANCE`]).
     pub kept: usize,
     /// Screened candidates whose orientation agreement lies within this of the best one
-    /// compete by energy (in `[0, 1]`).
+    /// compete by [`StartSearch::rank`] (in `[0, 1]`).
     pub orientation_tolerance: f64,
+    /// What the competing candidates are ranked by.
+    pub rank: CandidateRank,
+    /// Weight of the shell detail ([`MatchOptions::detail_k`]) in the nearest-neighbour
+    /// steps of the sign starts' upsampling (relative to one basis function; 0: the
+    /// spectral embedding alone). It steers the upsampled maps away from front/back
+    /// rotations of a body.
+    pub detail_weight: f64,
     /// Two maps send a vertex to the same place when their images lie within this
     /// fraction of `√area(B)` ([`crate::map_overlap`]; in `(0, 1]`).
     pub overlap_radius: f64,
@@ -201,6 +209,11 @@ impl StartSearch {
     pub fn is_on(&self) -> bool {
         self.sign_functions > 0 && self.kept > 0
     }
+
+    /// Whether the search uses the shell detail ([`crate::PreparedShape::detail`]).
+    pub fn uses_detail(&self) -> bool {
+        self.is_on() && (self.rank == CandidateRank::Detail || self.detail_weight > 0.0)
+    }
 }
 
 impl Default for StartSearch {
@@ -212,11 +225,28 @@ impl Default for StartSearch {
             screen_k: None,
             kept: 2,
             orientation_tolerance: 0.1,
+            rank: CandidateRank::Detail,
+            detail_weight: 6.0,
             overlap_radius: 0.1,
             min_overlap: 0.2,
         }
     }
 }
+
+/// What ranks the screened candidates that pass the orientation and overlap tests
+/// ([`crate::choose`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum CandidateRank {
+    /// The functional-map energy of the candidate's point map. Blind to a rotation of a
+    /// body that swaps front and back (the intrinsic descriptors are symmetric under it).
+    Energy,
+    /// How badly the point map carries the extrinsic shell detail of A over to B
+    /// ([`crate::detail_residual`]): front and back differ in it (face, toes, chest).
+    #[default]
+    Detail,
+}
+
+named_choice!(CandidateRank, "candidate rank", { Energy => "energy", Detail => "detail" });
 
 /// Every option of [`crate::match_shapes`].
 #[derive(Debug, Clone, PartialEq)]
@@ -261,6 +291,15 @@ pub struct MatchOptions {
     /// and grows only its last `regrow` functions again on the refinement sample
     /// ([`crate::refine_chosen`]); `None` refines it from `k_fmap` (docs/results.md).
     pub regrow: Option<usize>,
+    /// Basis functions of the smooth shell of the extrinsic shell detail
+    /// ([`bfm_descriptors::ShellDetail`]; 1 ≤ `detail_k` ≤ `k_basis`), which
+    /// [`MatchOptions::detail_weight`] and the start search use.
+    pub detail_k: usize,
+    /// Weight of the shell detail in the nearest-neighbour steps of the final ZoomOut and
+    /// in the final nearest-neighbour point map (relative to one basis function; 0: the
+    /// spectral embedding alone; the screening never uses it). ICP and the balanced and
+    /// exact recoveries do not use it.
+    pub detail_weight: f64,
     /// Seed of every randomized step (the eigensolver's start block).
     pub seed: u64,
 }
@@ -289,21 +328,31 @@ impl Default for MatchOptions {
             zoomout_step: 1,
             refine_samples: Some(2000),
             regrow: None,
+            detail_k: ShellDetail::default().k,
+            detail_weight: 3.0,
             seed: 0,
         }
     }
 }
 
 impl MatchOptions {
+    /// Whether the shapes need their shell detail ([`crate::PreparedShape::detail`]).
+    pub fn uses_detail(&self) -> bool {
+        self.start_search.uses_detail()
+            || (self.detail_weight > 0.0 && self.refine == RefineKind::Zoomout)
+    }
+
     /// These options with the refinement of the start search's screening: on
     /// `start_search.samples` points, `start_search.step` functions at a time, up to
-    /// `start_search.screen_k` functions (a cheap version of the final refinement that only
-    /// has to tell good starts from bad ones).
+    /// `start_search.screen_k` functions, without the shell detail (a cheap version of the
+    /// final refinement that only has to tell good starts from bad ones; with the detail it
+    /// told them apart worse, docs/results.md, "Shell detail").
     pub fn screening(&self) -> MatchOptions {
         MatchOptions {
             refine_samples: Some(self.start_search.samples),
             zoomout_step: self.start_search.step,
             k_basis: self.start_search.screen_k.unwrap_or(self.k_basis),
+            detail_weight: 0.0,
             ..self.clone()
         }
     }

@@ -5,6 +5,7 @@ use bfm_refine::{Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
 
+use crate::detail::nn_step;
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, RecoveryKind, RefineKind};
 use crate::shape::{subsample, PreparedShape};
@@ -37,7 +38,8 @@ pub fn point_map(
 ///
 /// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
 /// step, and the only one cheap enough to run once per added function); `method` recovers
-/// the final point map from the refined functional map.
+/// the final point map from the refined functional map. ZoomOut's steps, and a final
+/// nearest-neighbour map, match the shell detail too when `options.detail_weight > 0`.
 pub fn refine(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
@@ -48,31 +50,37 @@ pub fn refine(
     if options.refine == RefineKind::None {
         return Ok((c.to_owned(), point_map(a, b, c, method)?));
     }
-    let step = NearestNeighbor::default();
+    let plain = NearestNeighbor::default();
     let subsample = options
         .refine_samples
         .filter(|&count| count < a.mesh.n_vertices().max(b.mesh.n_vertices()))
         .map(|count| subsample(a, b, count));
-    let refined = if options.refine == RefineKind::Icp {
-        Icp {
+    let (refined, map) = if options.refine == RefineKind::Icp {
+        let refined = Icp {
             subsample,
             ..Icp::default()
         }
-        .refine(&b.basis, &a.basis, c, &step)?
+        .refine(&b.basis, &a.basis, c, &plain)?;
+        (refined.c, Some(refined.t))
     } else {
-        ZoomOut {
+        let step = nn_step(a, b, subsample.as_ref(), options.detail_weight);
+        let zoomout = ZoomOut {
             k_final: options.k_basis,
             step: options.zoomout_step,
             subsample,
+        };
+        let refined = zoomout.upsample(&b.basis, &a.basis, c, step.as_ref())?;
+        (refined, None)
+    };
+    let map = match map {
+        Some(t) if method.name() == plain.name() => t,
+        _ if method.name() == plain.name() => {
+            let last = nn_step(a, b, None, options.detail_weight);
+            point_map(a, b, refined.view(), last.as_ref())?
         }
-        .refine(&b.basis, &a.basis, c, &step)?
+        _ => point_map(a, b, refined.view(), method)?,
     };
-    let map = if method.name() == step.name() {
-        refined.t
-    } else {
-        point_map(a, b, refined.c.view(), method)?
-    };
-    Ok((refined.c, map))
+    Ok((refined, map))
 }
 
 /// The final refinement of the chosen start ([`refine`]). With ZoomOut and

@@ -1,5 +1,6 @@
 //! One shape made ready for matching: its eigenbasis and its geodesic solver.
 
+use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_geodesic::FastMarching;
 use bfm_mesh::TriMesh;
 use bfm_refine::{euclidean_farthest_points, Subsample};
@@ -22,6 +23,9 @@ pub struct PreparedShape<'m> {
     /// Euclidean farthest-point samples, in order ([`euclidean_farthest_points`]): as many
     /// as the refinement and the start search of the options use.
     pub samples: Vec<usize>,
+    /// The [`ShellDetail`] of `MatchOptions::detail_k` functions, one value per vertex,
+    /// when the options use it ([`MatchOptions::uses_detail`]; empty otherwise).
+    pub detail: Vec<f64>,
 }
 
 impl<'m> PreparedShape<'m> {
@@ -63,11 +67,21 @@ impl<'m> PreparedShape<'m> {
             0
         };
         let count = refined.max(searched);
+        let detail = if options.uses_detail() {
+            let context = ShapeContext::new(mesh, &basis)?;
+            let shell = ShellDetail {
+                k: options.detail_k,
+            };
+            shell.compute(&context)?.into_raw_vec_and_offset().0
+        } else {
+            Vec::new()
+        };
         Ok(Self {
             mesh,
             basis,
             geodesic,
             samples: euclidean_farthest_points(mesh, count),
+            detail,
         })
     }
 

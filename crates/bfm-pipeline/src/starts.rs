@@ -1,7 +1,7 @@
 //! Starting maps besides the descriptor solve: the sign search over the first
 //! eigenfunctions, and the rule that picks one refined candidate.
 
-use bfm_assign::{NearestNeighbor, PointMapRecovery};
+use bfm_assign::PointMapRecovery;
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
 use bfm_mesh::TriMesh;
 use bfm_refine::ZoomOut;
@@ -9,8 +9,9 @@ use bfm_spectral::{Basis, SpectralBasis};
 use ndarray::{Array2, ArrayView1};
 use rayon::prelude::*;
 
+use crate::detail::{detail_residual, nn_step};
 use crate::error::PipelineError;
-use crate::options::{MatchOptions, StartSearch};
+use crate::options::{CandidateRank, MatchOptions, StartSearch};
 use crate::pointmap::refine;
 use crate::shape::{subsample, PreparedShape};
 
@@ -40,9 +41,10 @@ pub enum StartOrigin {
 /// close to `diag(±1)` on the first `m = search.sign_functions` of them (after the
 /// constant one). Each of the `2^m` sign choices is upsampled by ZoomOut to
 /// `k_fmap × k_fmap` (`search.step` functions at a time) on `search.samples` Euclidean
-/// farthest points, scored by the
-/// functional-map energy `problem`, and the lowest-energy ones are kept (lowest first),
-/// skipping any within [`DUPLICATE_START_DISTANCE`] of one kept before it.
+/// farthest points — its nearest-neighbour steps matching the shell detail too, with
+/// weight `search.detail_weight` — scored by the functional-map energy `problem`, and the
+/// lowest-energy ones are kept (lowest first), skipping any within
+/// [`DUPLICATE_START_DISTANCE`] of one kept before it.
 pub fn sign_starts(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
@@ -54,14 +56,15 @@ pub fn sign_starts(
     if m == 0 || !search.is_on() {
         return Ok(Vec::new());
     }
+    let sample = subsample(a, b, search.samples);
+    let step = nn_step(a, b, Some(&sample), search.detail_weight);
     let zoomout = ZoomOut {
         k_final: k,
         step: search.step,
-        subsample: Some(subsample(a, b, search.samples)),
+        subsample: Some(sample),
     };
     // The constant eigenfunctions may come out with either sign.
     let constant = constant_sign(&a.basis) * constant_sign(&b.basis);
-    let step = NearestNeighbor::default();
     let mut scored = (0..1u32 << m)
         .into_par_iter()
         .map(|signs| {
@@ -70,7 +73,7 @@ pub fn sign_starts(
             for j in 0..m {
                 c0[[j + 1, j + 1]] = if signs >> j & 1 == 1 { -1.0 } else { 1.0 };
             }
-            let c = zoomout.upsample(&b.basis, &a.basis, c0.view(), &step)?;
+            let c = zoomout.upsample(&b.basis, &a.basis, c0.view(), step.as_ref())?;
             Ok((problem.value(c.view()), signs, c))
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
@@ -137,6 +140,7 @@ pub fn screen(
     let score = CandidateScore {
         agreement: crate::orientation_agreement(a.mesh, b.mesh, &map),
         energy: problem.value(c.view()),
+        detail: detail_residual(a, b, &map),
         overlap,
     };
     Ok(Screened {
@@ -178,34 +182,46 @@ pub struct CandidateScore {
     pub agreement: f64,
     /// The functional-map energy of the `k_fmap × k_fmap` map its point map induces.
     pub energy: f64,
+    /// Its [`detail_residual`] (`NaN` unless [`CandidateRank::Detail`] ranks).
+    pub detail: f64,
     /// Its [`map_overlap`] with the descriptor solve's screened map (1 for that solve).
     pub overlap: f64,
 }
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
 /// on less than `min_overlap` of A are out; among the rest, those whose orientation
-/// agreement is within `tolerance` of the best one compete, and the lowest energy wins
-/// (the first on ties). `None` when no candidate is left.
+/// agreement is within `tolerance` of the best one compete, and the lowest `rank` wins
+/// (energy or detail residual; the first on ties). `None` when no candidate is left.
 ///
-/// The energy alone cannot tell a map from its left/right mirror image (intrinsic
-/// descriptors are symmetric and the orientation term is weak), and the agreement alone is
-/// too noisy to rank correct maps, hence the two steps. Neither sees a rotation of a
-/// human body (the left/right and front/back mirrors composed: the orientation is kept, the
-/// energy the same), which the sign starts sometimes land on; a start that agrees with
-/// the descriptor solve nowhere is far more often such a rotation than a repair, hence
-/// the overlap.
-pub fn choose(scores: &[CandidateScore], tolerance: f64, min_overlap: f64) -> Option<usize> {
+/// The energy and the detail alone cannot tell a map from its left/right mirror image
+/// (both are symmetric under it, and the orientation term is weak), and the agreement
+/// alone is too noisy to rank correct maps, hence the two steps. The energy does not see a
+/// rotation of a human body either (the left/right and front/back mirrors composed: the
+/// orientation is kept, the energy the same), which the sign starts sometimes land on; the
+/// detail does (docs/algorithm.md, "Choosing a start"). A start that agrees with the
+/// descriptor solve nowhere is far more often such a rotation than a repair, hence the
+/// overlap.
+pub fn choose(
+    scores: &[CandidateScore],
+    tolerance: f64,
+    min_overlap: f64,
+    rank: CandidateRank,
+) -> Option<usize> {
     let eligible = |s: &CandidateScore| s.overlap >= min_overlap;
     let best = scores
         .iter()
         .filter(|s| eligible(s))
         .map(|s| s.agreement)
         .fold(f64::NEG_INFINITY, f64::max);
+    let key = |s: &CandidateScore| match rank {
+        CandidateRank::Energy => s.energy,
+        CandidateRank::Detail => s.detail,
+    };
     scores
         .iter()
         .enumerate()
         .filter(|(_, s)| eligible(s) && s.agreement >= best - tolerance)
-        .min_by(|x, y| x.1.energy.total_cmp(&y.1.energy))
+        .min_by(|x, y| key(x.1).total_cmp(&key(y.1)))
         .map(|(i, _)| i)
 }
 
@@ -213,34 +229,39 @@ pub fn choose(scores: &[CandidateScore], tolerance: f64, min_overlap: f64) -> Op
 mod tests {
     use super::*;
 
-    fn score(agreement: f64, energy: f64, overlap: f64) -> CandidateScore {
+    fn score(agreement: f64, energy: f64, detail: f64, overlap: f64) -> CandidateScore {
         CandidateScore {
             agreement,
             energy,
+            detail,
             overlap,
         }
     }
 
     #[test]
-    fn the_lowest_energy_among_the_well_oriented_overlapping_wins() {
+    fn the_lowest_rank_among_the_well_oriented_overlapping_wins() {
+        let (energy, detail) = (CandidateRank::Energy, CandidateRank::Detail);
         // A mirror image with the lowest energy is passed over.
         let scores = [
-            score(0.95, 3.0, 1.0),
-            score(0.10, 1.0, 0.5),
-            score(0.90, 2.0, 0.5),
+            score(0.95, 3.0, 0.1, 1.0),
+            score(0.10, 1.0, 0.1, 0.5),
+            score(0.90, 2.0, 0.3, 0.5),
         ];
-        assert_eq!(choose(&scores, 0.1, 0.2), Some(2));
-        assert_eq!(choose(&scores, 0.0, 0.2), Some(0));
-        assert_eq!(choose(&scores, 1.0, 0.2), Some(1));
+        assert_eq!(choose(&scores, 0.1, 0.2, energy), Some(2));
+        assert_eq!(choose(&scores, 0.1, 0.2, detail), Some(0));
+        assert_eq!(choose(&scores, 0.0, 0.2, energy), Some(0));
+        assert_eq!(choose(&scores, 1.0, 0.2, energy), Some(1));
         // Too little overlap: out, whatever its scores.
-        let rotated = [score(0.50, 3.0, 1.0), score(0.95, 1.0, 0.1)];
-        assert_eq!(choose(&rotated, 0.1, 0.2), Some(0));
-        assert_eq!(choose(&rotated, 0.1, 0.0), Some(1));
-        assert_eq!(choose(&rotated, 0.1, 1.1), None);
-        assert_eq!(choose(&[], 0.1, 0.2), None);
+        let rotated = [score(0.50, 3.0, 1.0, 1.0), score(0.95, 1.0, 0.1, 0.1)];
+        assert_eq!(choose(&rotated, 0.1, 0.2, energy), Some(0));
+        assert_eq!(choose(&rotated, 0.1, 0.0, energy), Some(1));
+        assert_eq!(choose(&rotated, 0.1, 0.0, detail), Some(1));
+        assert_eq!(choose(&rotated, 0.1, 1.1, detail), None);
+        assert_eq!(choose(&[], 0.1, 0.2, detail), None);
         // Ties keep the first.
-        let tie = [score(0.9, 1.0, 1.0), score(0.9, 1.0, 1.0)];
-        assert_eq!(choose(&tie, 0.1, 0.2), Some(0));
+        let tie = [score(0.9, 1.0, 0.2, 1.0), score(0.9, 1.0, 0.2, 1.0)];
+        assert_eq!(choose(&tie, 0.1, 0.2, energy), Some(0));
+        assert_eq!(choose(&tie, 0.1, 0.2, detail), Some(0));
     }
 
     #[test]

@@ -3,9 +3,9 @@
 
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
-    build_constraints, choose, fmap_problem, match_prepared, orientation_agreement, sign_starts,
-    MatchOptions, PipelineError, PreparedShape, Silent, Stage, StartOrigin, StartSearch,
-    DUPLICATE_START_DISTANCE,
+    build_constraints, choose, detail_residual, fmap_problem, match_prepared,
+    orientation_agreement, sign_starts, CandidateRank, MatchOptions, PipelineError, PreparedShape,
+    Silent, Stage, StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -47,7 +47,13 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
         let search = &options.start_search;
-        let index = choose(&scores, search.orientation_tolerance, search.min_overlap).unwrap();
+        let index = choose(
+            &scores,
+            search.orientation_tolerance,
+            search.min_overlap,
+            search.rank,
+        )
+        .unwrap();
         assert_eq!(result.candidates[0].1.overlap, 1.0);
         assert_eq!(result.start, result.candidates[index].0);
         let ran = |timings: &bfm_pipeline::Timings, stage| {
@@ -64,6 +70,22 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         };
         assert!(options.start_search.is_on(), "on by default");
         let plain = match_prepared(pa, pb, &off, &mut Silent).unwrap();
+        // Ranked by energy, no detail in any step: the shapes carry none, the scores say
+        // so.
+        let by_energy = MatchOptions {
+            start_search: StartSearch {
+                rank: CandidateRank::Energy,
+                detail_weight: 0.0,
+                ..options.start_search.clone()
+            },
+            detail_weight: 0.0,
+            ..options.clone()
+        };
+        let (ea, eb) = PreparedShape::pair(pa.mesh, pb.mesh, &by_energy).unwrap();
+        assert!(ea.detail.is_empty() && eb.detail.is_empty());
+        let energy = match_prepared(&ea, &eb, &by_energy, &mut Silent).unwrap();
+        assert!(energy.candidates.iter().all(|c| c.1.detail.is_nan()));
+        assert_eq!(pa.detail.len(), pa.mesh.n_vertices());
         assert_eq!(plain.start, StartOrigin::Descriptors);
         assert!(plain.candidates.is_empty());
         assert_eq!(ran(&plain.timings, Stage::Screening), 0);
@@ -152,8 +174,15 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
         regrow: Some(10),
         ..options.clone()
     };
+    // The shell detail is carried over exactly by the true map, badly by a scrambled one.
+    let exact = detail_residual(&pa, &pb, &new_index);
+    assert!(exact < 1e-9, "{exact}");
+    let scrambled: Vec<usize> = (0..n).map(|v| new_index[(v + n / 2) % n]).collect();
+    let wrong = detail_residual(&pa, &pb, &scrambled);
+    assert!(wrong > 0.5, "{wrong}");
     for options in [&options, &resumed, &short] {
         let result = match_prepared(&pa, &pb, options, &mut Silent).unwrap();
+        assert!(result.candidates.iter().all(|c| c.1.detail.is_finite()));
         let exact = (0..n).filter(|&v| result.map[v] == new_index[v]).count();
         assert!(
             exact as f64 >= 0.95 * n as f64,
@@ -217,6 +246,13 @@ fn impossible_search_options_are_rejected() {
                 },
                 "screening",
             ),
+            (
+                StartSearch {
+                    detail_weight: -1.0,
+                    ..base.clone()
+                },
+                "detail weight",
+            ),
         ];
         for (search, expected) in cases {
             let bad = MatchOptions {
@@ -225,6 +261,32 @@ fn impossible_search_options_are_rejected() {
             };
             let err = match_prepared(pa, pb, &bad, &mut Silent).unwrap_err();
             assert!(matches!(err, PipelineError::InvalidOption(_)), "{err}");
+            assert!(err.to_string().contains(expected), "{err}");
+        }
+        let shells = [(0, "shell detail"), (41, "shell detail")];
+        let weights = [(f64::NAN, "refinement detail weight")];
+        let bad_options = shells
+            .iter()
+            .map(|&(k, e)| {
+                (
+                    MatchOptions {
+                        detail_k: k,
+                        ..options.clone()
+                    },
+                    e,
+                )
+            })
+            .chain(weights.iter().map(|&(w, e)| {
+                (
+                    MatchOptions {
+                        detail_weight: w,
+                        ..options.clone()
+                    },
+                    e,
+                )
+            }));
+        for (bad, expected) in bad_options {
+            let err = match_prepared(pa, pb, &bad, &mut Silent).unwrap_err();
             assert!(err.to_string().contains(expected), "{err}");
         }
     });

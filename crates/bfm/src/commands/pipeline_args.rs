@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use bfm::pipeline::{
-    parse_descriptor_list, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions, Progress,
-    RecoveryKind, RefineKind, Stage, StartSearch,
+    parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
+    MatchOptions, Progress, RecoveryKind, RefineKind, Stage, StartSearch,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -75,6 +75,23 @@ pub struct PipelineArgs {
     /// Distinct sign starts of lowest energy screened beside the descriptor solve.
     #[arg(long, default_value_t = StartSearch::default().kept)]
     pub sign_starts: usize,
+    /// What ranks the screened candidates that keep the orientation: detail (how well the
+    /// map carries the extrinsic shell detail over; sees front/back rotations) or energy.
+    #[arg(long, default_value_t = StartSearch::default().rank)]
+    pub start_rank: CandidateRank,
+    /// Weight of the shell detail in the nearest-neighbour steps that upsample the sign
+    /// starts (relative to one basis function; 0: the spectral embedding alone).
+    #[arg(long, default_value_t = StartSearch::default().detail_weight)]
+    pub start_detail_weight: f64,
+    /// Functions of the smooth shell of the extrinsic shell detail (--start-rank detail,
+    /// --start-detail-weight, --detail-weight).
+    #[arg(long, default_value_t = MatchOptions::default().detail_k)]
+    pub detail_k: usize,
+    /// Weight of the shell detail in ZoomOut's nearest-neighbour steps and the final
+    /// nearest-neighbour map (relative to one basis function; 0: the spectral embedding
+    /// alone).
+    #[arg(long, default_value_t = MatchOptions::default().detail_weight)]
+    pub detail_weight: f64,
     /// Functional-map solver: direct (exact minimizer) or lbfgs.
     #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
     pub fmap_solver: FmapSolverKind,
@@ -143,11 +160,15 @@ impl PipelineArgs {
                 samples: self.start_samples,
                 kept: self.sign_starts,
                 screen_k: (self.screen_k > 0).then_some(self.screen_k),
+                rank: self.start_rank,
+                detail_weight: self.start_detail_weight,
                 ..StartSearch::default()
             },
             refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
             zoomout_step: self.zoomout_step,
             regrow: self.regrow.0,
+            detail_k: self.detail_k,
+            detail_weight: self.detail_weight,
             ..MatchOptions::default()
         })
     }

@@ -1,0 +1,73 @@
+//! The extrinsic shell detail in the pipeline: how well a point map carries it over
+//! ([`detail_residual`]), and the nearest-neighbour step that matches it alongside the
+//! spectral embedding ([`nn_step`]).
+
+use bfm_assign::{AugmentedNearestNeighbor, NearestNeighbor, PointMapRecovery, Search};
+use bfm_mesh::VertexAreaKind;
+use bfm_refine::Subsample;
+use ndarray::Array2;
+
+use crate::shape::PreparedShape;
+
+/// How badly the point map `map` (A → B) carries the shell detail of A
+/// ([`PreparedShape::detail`]) over to B: `Σ_v a_v (d_A(v) − d_B(map(v)))² / Σ_v a_v d_A(v)²`
+/// with A's lumped vertex areas `a` (0 for a perfect transfer, about 2 for unrelated
+/// details; 0 when neither shape has any). `NaN` when the shapes were prepared without
+/// their detail.
+///
+/// A correct map and a rotation of a body that swaps its front and back have the same
+/// intrinsic energy, but the rotation sends the face to the back of the head and the toes to
+/// the heels, whose details differ.
+pub fn detail_residual(a: &PreparedShape<'_>, b: &PreparedShape<'_>, map: &[usize]) -> f64 {
+    if a.detail.len() != map.len() || b.detail.is_empty() {
+        return f64::NAN;
+    }
+    let areas = a.mesh.vertex_areas(VertexAreaKind::default());
+    let (mut residual, mut norm) = (0.0, 0.0);
+    for ((&d, &w), &j) in a.detail.iter().zip(&areas).zip(map) {
+        residual += w * (d - b.detail[j]).powi(2);
+        norm += w * d * d;
+    }
+    if norm > 0.0 {
+        residual / norm
+    } else if residual > 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    }
+}
+
+/// The nearest-neighbour step between B (as M) and A (as N) on `sample` (`None`: all
+/// vertices): with `weight > 0` and the shapes' detail, the spectral embedding plus the
+/// shell detail of each shape scaled to unit `L²` norm on it (the norm of one basis
+/// function) times `weight` ([`AugmentedNearestNeighbor`]); plain [`NearestNeighbor`]
+/// otherwise.
+pub(crate) fn nn_step(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    sample: Option<&Subsample>,
+    weight: f64,
+) -> Box<dyn PointMapRecovery> {
+    if weight <= 0.0 || a.detail.is_empty() || b.detail.is_empty() {
+        return Box::new(NearestNeighbor::default());
+    }
+    let column = |shape: &PreparedShape<'_>, at: Option<&[usize]>| {
+        let areas = shape.mesh.vertex_areas(VertexAreaKind::default());
+        let norm = (shape.detail.iter().zip(&areas))
+            .map(|(d, w)| w * d * d)
+            .sum::<f64>()
+            .sqrt();
+        let scale = if norm > 0.0 { weight / norm } else { 0.0 };
+        match at {
+            Some(at) => Array2::from_shape_fn((at.len(), 1), |(i, _)| scale * shape.detail[at[i]]),
+            None => {
+                Array2::from_shape_fn((shape.detail.len(), 1), |(v, _)| scale * shape.detail[v])
+            }
+        }
+    };
+    Box::new(AugmentedNearestNeighbor {
+        features_m: column(b, sample.map(|s| s.m.as_slice())),
+        features_n: column(a, sample.map(|s| s.n.as_slice())),
+        search: Search::Auto,
+    })
+}
