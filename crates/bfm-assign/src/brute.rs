@@ -15,18 +15,73 @@
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, Par};
-use ndarray::ArrayView2;
+use ndarray::{concatenate, ArrayView2, Axis, CowArray, Ix2};
 use rayon::prelude::*;
+
+/// The rows of a matrix with more columns optionally appended (the features of
+/// [`crate::AugmentedNearestNeighbor`]), read in place instead of concatenated.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Rows<'a> {
+    head: ArrayView2<'a, f64>,
+    tail: Option<ArrayView2<'a, f64>>,
+}
+
+impl<'a> Rows<'a> {
+    /// The rows of `head`.
+    pub(crate) fn new(head: ArrayView2<'a, f64>) -> Self {
+        Self { head, tail: None }
+    }
+
+    /// The rows of `head` followed by those of `tail` (same row count).
+    pub(crate) fn with_tail(head: ArrayView2<'a, f64>, tail: ArrayView2<'a, f64>) -> Self {
+        debug_assert_eq!(head.nrows(), tail.nrows());
+        Self {
+            head,
+            tail: Some(tail),
+        }
+    }
+
+    pub(crate) fn nrows(&self) -> usize {
+        self.head.nrows()
+    }
+
+    pub(crate) fn ncols(&self) -> usize {
+        self.head.ncols() + self.tail.map_or(0, |t| t.ncols())
+    }
+
+    /// Entry `(i, l)`.
+    fn get(&self, i: usize, l: usize) -> f64 {
+        let k = self.head.ncols();
+        match self.tail {
+            Some(tail) if l >= k => tail[[i, l - k]],
+            _ => self.head[[i, l]],
+        }
+    }
+
+    /// The rows as one matrix (borrowed when nothing is appended).
+    pub(crate) fn matrix(&self) -> CowArray<'a, f64, Ix2> {
+        match self.tail {
+            None => CowArray::from(self.head),
+            Some(tail) => concatenate(Axis(1), &[self.head, tail])
+                .expect("same row count")
+                .into(),
+        }
+    }
+
+    /// The entries of row `i`.
+    pub(crate) fn row(&self, i: usize) -> impl Iterator<Item = f64> + 'a {
+        let tail = self.tail.map(|t| t.index_axis_move(Axis(0), i));
+        let head = self.head.index_axis_move(Axis(0), i);
+        head.into_iter().chain(tail.into_iter().flatten()).copied()
+    }
+}
 
 /// Queries per block (a block of scores is `n_targets × BLOCK` single-precision values).
 const BLOCK: usize = 256;
 
 /// For each row of `queries`, the index of the nearest row of `targets`.
-pub(crate) fn nearest_rows_brute_force(
-    targets: ArrayView2<'_, f64>,
-    queries: ArrayView2<'_, f64>,
-) -> Vec<usize> {
-    let (n, d) = targets.dim();
+pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> Vec<usize> {
+    let (n, d) = (targets.nrows(), targets.ncols());
     // Targets as a column-major f32 matrix padded to whole lanes (zero rows of infinite norm,
     // which never come near the minimum), queries transposed (d × n_q) so that a block of
     // queries is a block of columns and its scores are contiguous per query.
@@ -35,7 +90,7 @@ pub(crate) fn nearest_rows_brute_force(
     // column (infinite on the padding rows), queries are scaled by −2 and get a 1.
     let mut x = Mat::<f32>::from_fn(rows, d + 1, |i, l| {
         if i < n && l < d {
-            targets[[i, l]] as f32
+            targets.get(i, l) as f32
         } else {
             0.0
         }
@@ -49,14 +104,13 @@ pub(crate) fn nearest_rows_brute_force(
     }
     let qt = Mat::<f32>::from_fn(d + 1, queries.nrows(), |l, i| {
         if l < d {
-            -2.0 * queries[[i, l]] as f32
+            -2.0 * queries.get(i, l) as f32
         } else {
             1.0
         }
     });
-    let x_max = targets
-        .outer_iter()
-        .map(|r| r.dot(&r))
+    let x_max = (0..n)
+        .map(|i| targets.row(i).map(|x| x * x).sum::<f64>())
         .fold(0.0f64, f64::max)
         .sqrt();
     let unit = f64::from(f32::EPSILON) / 2.0;
@@ -80,15 +134,16 @@ pub(crate) fn nearest_rows_brute_force(
                 let mut candidates = Vec::new();
                 (0..len)
                     .map(|c| {
-                        let query = queries.row(start + c);
+                        let query = start + c;
                         let scores = products.col_as_slice(c);
                         let lowest = min_score(scores);
-                        let q_norm = query.dot(&query).sqrt();
+                        let q_norm = queries.row(query).map(|x| x * x).sum::<f64>().sqrt();
                         let bound = slack * (2.0 * q_norm * x_max + x_max * x_max);
                         let cut = f64::from(lowest) + 2.0 * bound;
                         candidates.clear();
                         collect_below(scores, cut, &mut candidates);
-                        nearest_candidate(targets, query, candidates.iter().copied()).unwrap_or(0)
+                        nearest_candidate(targets, queries, query, candidates.iter().copied())
+                            .unwrap_or(0)
                     })
                     .collect()
             },
@@ -148,18 +203,19 @@ fn next_down(x: f32) -> f32 {
     }
 }
 
-/// Among `candidates` (increasing indices), the row of `targets` nearest to `query` by
-/// `f64` squared distance, the first on ties; `None` when there is no candidate.
+/// Among `candidates` (increasing indices), the row of `targets` nearest to row `query` of
+/// `queries` by `f64` squared distance, the first on ties; `None` when there is no
+/// candidate.
 pub(crate) fn nearest_candidate(
-    targets: ArrayView2<'_, f64>,
-    query: ndarray::ArrayView1<'_, f64>,
+    targets: Rows<'_>,
+    queries: Rows<'_>,
+    query: usize,
     candidates: impl IntoIterator<Item = usize>,
 ) -> Option<usize> {
     let distance = |j: usize| {
         targets
             .row(j)
-            .iter()
-            .zip(query)
+            .zip(queries.row(query))
             .map(|(x, q)| (x - q) * (x - q))
             .sum::<f64>()
     };

@@ -1,10 +1,11 @@
 //! Nearest neighbour in the spectral embedding.
 
-use ndarray::{concatenate, Array2, ArrayView2, Axis};
+use ndarray::{Array2, ArrayView2};
 
+use crate::brute::Rows;
 use crate::error::AssignError;
 use crate::recovery::{target_embedding, PointMapRecovery};
-use crate::search::{nearest_rows, Search};
+use crate::search::{nearest_rows, nearest_rows_of, Search};
 
 /// Each vertex `i` of N goes to the vertex `v` of M minimizing `‖(Φ_M Cᵀ)[v] − Φ_N[i]‖`
 /// (ZoomOut's step, pyFM's `FM_to_p2p`): exact, in parallel.
@@ -77,8 +78,10 @@ impl PointMapRecovery for AugmentedNearestNeighbor {
             return Err(AssignError::NonFinite("features"));
         }
         let targets = target_embedding(phi_m, phi_n, c)?;
-        let targets = concatenate(Axis(1), &[targets.view(), fm.view()]).expect("same rows");
-        let queries = concatenate(Axis(1), &[phi_n, fn_.view()]).expect("same rows");
-        Ok(nearest_rows(targets.view(), queries.view(), self.search))
+        Ok(nearest_rows_of(
+            Rows::with_tail(targets.view(), fm.view()),
+            Rows::with_tail(phi_n, fn_.view()),
+            self.search,
+        ))
     }
 }

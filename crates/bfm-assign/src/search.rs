@@ -5,7 +5,7 @@
 use ndarray::ArrayView2;
 use rayon::prelude::*;
 
-use crate::brute::nearest_rows_brute_force;
+use crate::brute::{nearest_rows_brute_force, Rows};
 use crate::kdtree::KdTree;
 
 /// The dimension up to which [`Search::Auto`] uses the kd-tree for `n_targets` points: the
@@ -41,24 +41,29 @@ pub fn nearest_rows(
     queries: ArrayView2<'_, f64>,
     search: Search,
 ) -> Vec<usize> {
+    nearest_rows_of(Rows::new(targets), Rows::new(queries), search)
+}
+
+/// [`nearest_rows`] of rows that may carry appended columns.
+pub(crate) fn nearest_rows_of(targets: Rows<'_>, queries: Rows<'_>, search: Search) -> Vec<usize> {
     let use_tree = match search {
         Search::Auto => targets.ncols() <= kd_tree_max_dim(targets.nrows()),
         Search::KdTree => true,
         Search::BruteForce => false,
     };
-    if use_tree {
-        let tree = KdTree::new(targets);
-        let rows: Vec<_> = queries.outer_iter().collect();
-        rows.par_iter()
-            .with_min_len(64)
-            .map(|q| match q.as_slice() {
-                Some(slice) => tree.nearest(slice).0,
-                None => tree.nearest(&q.to_vec()).0,
-            })
-            .collect()
-    } else {
-        nearest_rows_brute_force(targets, queries)
+    if !use_tree {
+        return nearest_rows_brute_force(targets, queries);
     }
+    let (targets, queries) = (targets.matrix(), queries.matrix());
+    let tree = KdTree::new(targets.view());
+    let rows: Vec<_> = queries.outer_iter().collect();
+    rows.par_iter()
+        .with_min_len(64)
+        .map(|q| match q.as_slice() {
+            Some(slice) => tree.nearest(slice).0,
+            None => tree.nearest(&q.to_vec()).0,
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -102,11 +107,9 @@ mod tests {
         let queries = Array2::from_shape_fn((300, dim), |(i, l)| {
             base[[i % base.nrows(), l]] * (1.0 + 1e-9 * (rnd() - 0.5))
         });
-        let naive: Vec<usize> = queries
-            .outer_iter()
-            .map(|q| {
-                crate::brute::nearest_candidate(targets.view(), q, 0..targets.nrows()).unwrap()
-            })
+        let (t, q) = (Rows::new(targets.view()), Rows::new(queries.view()));
+        let naive: Vec<usize> = (0..queries.nrows())
+            .map(|i| crate::brute::nearest_candidate(t, q, i, 0..targets.nrows()).unwrap())
             .collect();
         let brute = nearest_rows(targets.view(), queries.view(), Search::BruteForce);
         assert_eq!(brute, naive);

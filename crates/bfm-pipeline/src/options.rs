@@ -158,9 +158,9 @@ impl Default for EnergyWeights {
 /// descriptor solve's map, and shell-detail residual (or energy, [`StartSearch::rank`]);
 /// only the chosen start gets the full refinement.
 ///
-/// Measured on all test pairs (docs/results.md, "Start search" and "Full benchmarks"):
-/// TOSCA's mean error 0.0505 → 0.0414, FAUST's 0.0874 → 0.0675, for ≈ 0.3 s more per pair
-/// (`sign_functions = 0` turns it off).
+/// Measured on all test pairs (docs/results.md, "Start search", "Shell detail" and "Full
+/// benchmarks"): TOSCA's mean error 0.0505 → 0.0381, FAUST's 0.0874 → 0.0486 with the
+/// shell detail, for ≈ 0.3 s more per pair (`sign_functions = 0` turns it off).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartSearch {
     /// Eigenfunctions after the constant one whose signs are enumerated (`2^m` starts;
