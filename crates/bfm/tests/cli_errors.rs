@@ -48,6 +48,7 @@ fn malformed_inputs_fail_cleanly() {
     fails(&["descriptors", t, "--kind", "sift", "--out", out], "sift");
     fails(&["match", t, t, "--recovery", "hungarian"], "hungarian");
     fails(&["match", t, t, "--regrow", "abc"], "abc");
+    fails(&["match", t, t, "--start-rank", "coverage"], "coverage");
     // A valid tetrahedron, with a screening size below k_fmap.
     let tetra = dir.join("tetra.off");
     std::fs::write(
@@ -72,6 +73,27 @@ fn malformed_inputs_fail_cleanly() {
         ],
         "screening to 1 functions",
     );
+    let tetra_with = |flag: &str, value: &str| {
+        let args = [
+            "match", tetra, tetra, "--out", out, "--k", "3", "--k-fmap", "2",
+        ];
+        let mut args: Vec<String> = args.into_iter().map(String::from).collect();
+        args.push(format!("{flag}={value}"));
+        args
+    };
+    for (flag, value, needle) in [
+        ("--detail-weight", "-1", "refinement detail weight -1"),
+        (
+            "--start-detail-weight",
+            "NaN",
+            "start search detail weight NaN",
+        ),
+        ("--detail-k", "0", "shell detail of 0 functions"),
+    ] {
+        let args = tetra_with(flag, value);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        fails(&args, needle);
+    }
     let missing = dir.join("no-such-dataset");
     fails(
         &["eval", "--dataset", missing.to_str().unwrap(), "--out", out],
