@@ -198,7 +198,7 @@ pub struct CandidateScore {
 /// alone is too noisy to rank correct maps, hence the two steps. The energy does not see a
 /// rotation of a human body either (the left/right and front/back mirrors composed: the
 /// orientation is kept, the energy the same), which the sign starts sometimes land on; the
-/// detail does (docs/algorithm.md, "Choosing a start"). A start that agrees with the
+/// detail does (docs/algorithm.md, "The shell detail"). A start that agrees with the
 /// descriptor solve nowhere is far more often such a rotation than a repair, hence the
 /// overlap.
 pub fn choose(
