@@ -22,12 +22,10 @@ pub fn detail_residual(a: &PreparedShape<'_>, b: &PreparedShape<'_>, map: &[usiz
     if a.detail.len() != map.len() || b.detail.is_empty() {
         return f64::NAN;
     }
-    let areas = a.mesh.vertex_areas(VertexAreaKind::default());
-    let (mut residual, mut norm) = (0.0, 0.0);
-    for ((&d, &w), &j) in a.detail.iter().zip(&areas).zip(map) {
-        residual += w * (d - b.detail[j]).powi(2);
-        norm += w * d * d;
-    }
+    let (areas, norm) = areas_and_norm(a);
+    let residual: f64 = (a.detail.iter().zip(&areas).zip(map))
+        .map(|((&d, &w), &j)| w * (d - b.detail[j]).powi(2))
+        .sum();
     if norm > 0.0 {
         residual / norm
     } else if residual > 0.0 {
@@ -35,6 +33,16 @@ pub fn detail_residual(a: &PreparedShape<'_>, b: &PreparedShape<'_>, map: &[usiz
     } else {
         0.0
     }
+}
+
+/// The lumped vertex areas `a` of `shape` and the squared norm `Σ_v a_v d(v)²` of its
+/// detail.
+fn areas_and_norm(shape: &PreparedShape<'_>) -> (Vec<f64>, f64) {
+    let areas = shape.mesh.vertex_areas(VertexAreaKind::default());
+    let norm = (shape.detail.iter().zip(&areas))
+        .map(|(d, w)| w * d * d)
+        .sum();
+    (areas, norm)
 }
 
 /// The nearest-neighbour step between B (as M) and A (as N) on `sample` (`None`: all
@@ -52,11 +60,7 @@ pub(crate) fn nn_step(
         return Box::new(NearestNeighbor::default());
     }
     let column = |shape: &PreparedShape<'_>, at: Option<&[usize]>| {
-        let areas = shape.mesh.vertex_areas(VertexAreaKind::default());
-        let norm = (shape.detail.iter().zip(&areas))
-            .map(|(d, w)| w * d * d)
-            .sum::<f64>()
-            .sqrt();
+        let norm = areas_and_norm(shape).1.sqrt();
         let scale = if norm > 0.0 { weight / norm } else { 0.0 };
         match at {
             Some(at) => Array2::from_shape_fn((at.len(), 1), |(i, _)| scale * shape.detail[at[i]]),

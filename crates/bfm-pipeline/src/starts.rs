@@ -182,7 +182,8 @@ pub struct CandidateScore {
     pub agreement: f64,
     /// The functional-map energy of the `k_fmap × k_fmap` map its point map induces.
     pub energy: f64,
-    /// Its [`detail_residual`] (`NaN` unless [`CandidateRank::Detail`] ranks).
+    /// Its [`detail_residual`] (`NaN` when the shapes were prepared without their detail,
+    /// [`MatchOptions::uses_detail`]).
     pub detail: f64,
     /// Its [`map_overlap`] with the descriptor solve's screened map (1 for that solve).
     pub overlap: f64,
