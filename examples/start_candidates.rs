@@ -70,6 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let options = MatchOptions {
         start_search: StartSearch {
             kept: args.kept,
+            kept_widened: args.kept,
             rank: args.rank,
             ..StartSearch::default()
         },

@@ -13,7 +13,7 @@ use crate::pointmap::{point_map, recovery, refine_chosen};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
-use crate::starts::{choose, screen, sign_starts, CandidateScore, Screened, Start, StartOrigin};
+use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
 
 /// The result of matching A to B.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,32 +89,33 @@ pub fn match_prepared(
         c,
         origin: StartOrigin::Descriptors,
     }];
-    if options.start_search.is_on() {
-        starts.extend(timed(Stage::StartSearch, progress, &mut timings, || {
-            sign_starts(a, b, &problem, &options.start_search)
-        })?);
+    let search = &options.start_search;
+    let mut reserve = Vec::new();
+    if search.is_on() {
+        let mut signs = timed(Stage::StartSearch, progress, &mut timings, || {
+            sign_starts(a, b, &problem, search)
+        })?;
+        reserve = signs.split_off(search.kept.min(signs.len()));
+        starts.extend(signs);
     }
     let method = recovery(options.recovery);
     let mut screened: Vec<Screened> = Vec::new();
+    let mut index = 0;
     if starts.len() > 1 {
         timed(Stage::Screening, progress, &mut timings, || {
-            for start in &starts {
-                let reference = screened.first().map(|s| s.map.as_slice());
-                let candidate = screen(a, b, &problem, start, options, method.as_ref(), reference)?;
-                screened.push(candidate);
-            }
+            (screened, index) = screen_and_choose(
+                a,
+                b,
+                &problem,
+                &mut starts,
+                reserve,
+                options,
+                method.as_ref(),
+            )?;
             Ok::<_, PipelineError>(())
         })?;
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
-    let search = &options.start_search;
-    let index = choose(
-        &scores,
-        search.orientation_tolerance,
-        search.min_overlap,
-        search.rank,
-    )
-    .unwrap_or(0);
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
     let chosen = starts.swap_remove(index);
     let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
@@ -181,6 +182,7 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
     for (name, value) in [
         ("orientation tolerance", search.orientation_tolerance),
         ("minimum overlap", search.min_overlap),
+        ("widening agreement", search.widen_below),
     ] {
         if !(0.0..=1.0).contains(&value) {
             return invalid(format!("start search {name} {value} outside [0, 1]"));

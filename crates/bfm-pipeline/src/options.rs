@@ -178,6 +178,15 @@ pub struct StartSearch {
     /// Sign starts of lowest energy screened beside the descriptor solve, distinct from
     /// each other ([`crate::DUPLICATE_START_DISTANCE`]).
     pub kept: usize,
+    /// Sign starts screened in all when the search widens (see
+    /// [`StartSearch::widen_below`]; at most `kept` of them otherwise).
+    pub kept_widened: usize,
+    /// When the chosen candidate's orientation agreement lies below this (a map partly
+    /// turned inside out), the next sign starts by energy are screened too, up to
+    /// [`StartSearch::kept_widened`], and the choice is made again among all (in `[0, 1]`;
+    /// 0: never). Correct maps agree at 0.84–0.95 on TOSCA, 0.89–0.98 on FAUST (5th to
+    /// 95th percentile), so the widening runs on few pairs (docs/results.md, "Widening").
+    pub widen_below: f64,
     /// Screened candidates whose orientation agreement lies within this of the best one
     /// compete by [`StartSearch::rank`] (in `[0, 1]`).
     pub orientation_tolerance: f64,
@@ -224,6 +233,8 @@ impl Default for StartSearch {
             step: 2,
             screen_k: None,
             kept: 2,
+            kept_widened: 6,
+            widen_below: 0.85,
             orientation_tolerance: 0.1,
             rank: CandidateRank::Detail,
             detail_weight: 6.0,

@@ -35,7 +35,9 @@ pub enum StartOrigin {
     Signs(u32),
 }
 
-/// The `search.kept` sign starts of lowest energy, distinct from each other.
+/// The `max(search.kept, search.kept_widened)` sign starts of lowest energy, distinct
+/// from each other (the pipeline screens the first `search.kept`, and the rest when the
+/// search widens, [`StartSearch::widen_below`]).
 ///
 /// Near-isometric shapes have nearly equal low eigenfunctions up to sign, so the map is
 /// close to `diag(±1)` on the first `m = search.sign_functions` of them (after the
@@ -78,9 +80,10 @@ pub fn sign_starts(
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     scored.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let mut kept: Vec<Start> = Vec::with_capacity(search.kept);
+    let wanted = search.kept.max(search.kept_widened);
+    let mut kept: Vec<Start> = Vec::with_capacity(wanted);
     for (_, signs, c) in scored {
-        if kept.len() == search.kept {
+        if kept.len() == wanted {
             break;
         }
         if kept.iter().all(|k| distinct(&k.c, &c)) {
@@ -148,6 +151,44 @@ pub fn screen(
         map,
         score,
     })
+}
+
+/// Screens `starts` in order (the descriptor solve first, the reference of the overlaps)
+/// and [`choose`]s among them; when the chosen candidate's orientation agreement lies
+/// below [`StartSearch::widen_below`], screens `reserve` too (appended to `starts`) and
+/// chooses again among all. Returns the screened candidates, in the order of `starts`,
+/// and the index of the chosen one (0 when no candidate passes the rule).
+pub(crate) fn screen_and_choose(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    problem: &FmapProblem,
+    starts: &mut Vec<Start>,
+    mut reserve: Vec<Start>,
+    options: &MatchOptions,
+    method: &dyn PointMapRecovery,
+) -> Result<(Vec<Screened>, usize), PipelineError> {
+    let search = &options.start_search;
+    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len() + reserve.len());
+    let mut first = 0;
+    loop {
+        for start in &starts[first..] {
+            let reference = screened.first().map(|s| s.map.as_slice());
+            screened.push(screen(a, b, problem, start, options, method, reference)?);
+        }
+        let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
+        let index = choose(
+            &scores,
+            search.orientation_tolerance,
+            search.min_overlap,
+            search.rank,
+        )
+        .unwrap_or(0);
+        if reserve.is_empty() || screened[index].score.agreement >= search.widen_below {
+            return Ok((screened, index));
+        }
+        first = starts.len();
+        starts.append(&mut reserve);
+    }
 }
 
 /// A screened candidate: its refined functional map, point map and score.

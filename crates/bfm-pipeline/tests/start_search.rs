@@ -41,8 +41,9 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
             "{}",
             result.orientation_agreement
         );
-        // The descriptor solve and the kept sign start were screened; the rule picked one.
-        assert_eq!(result.candidates.len(), 1 + options.start_search.kept);
+        // The descriptor solve and the kept sign starts were screened (more if the search
+        // widened); the rule picked one.
+        assert!(result.candidates.len() > options.start_search.kept);
         assert_eq!(result.candidates[0].0, StartOrigin::Descriptors);
         assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
@@ -89,6 +90,50 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         assert_eq!(plain.start, StartOrigin::Descriptors);
         assert!(plain.candidates.is_empty());
         assert_eq!(ran(&plain.timings, Stage::Screening), 0);
+    });
+}
+
+#[test]
+fn a_widened_search_screens_more_starts_and_chooses_among_all() {
+    on_pose_pair(2, |pa, pb, options| {
+        let with = |widen_below: f64| {
+            let options = MatchOptions {
+                start_search: StartSearch {
+                    kept: 1,
+                    kept_widened: 3,
+                    widen_below,
+                    ..options.start_search.clone()
+                },
+                ..options.clone()
+            };
+            let result = match_prepared(pa, pb, &options, &mut Silent).unwrap();
+            (options, result)
+        };
+        let (_, narrow) = with(0.0);
+        let (wide_options, wide) = with(1.0);
+        assert_eq!(narrow.candidates.len(), 2);
+        assert_eq!(wide.candidates.len(), 4);
+        // The first candidates are the same, screened the same way.
+        assert_eq!(wide.candidates[..2], narrow.candidates[..]);
+        let scores: Vec<_> = wide.candidates.iter().map(|c| c.1).collect();
+        let search = &wide_options.start_search;
+        let index = choose(
+            &scores,
+            search.orientation_tolerance,
+            search.min_overlap,
+            search.rank,
+        )
+        .unwrap();
+        assert_eq!(wide.start, wide.candidates[index].0);
+        // Below the chosen candidate's agreement, nothing widens.
+        let chosen = narrow
+            .candidates
+            .iter()
+            .find(|c| c.0 == narrow.start)
+            .unwrap();
+        let (_, unchanged) = with(chosen.1.agreement);
+        assert_eq!(unchanged.candidates, narrow.candidates);
+        assert_eq!(unchanged.map, narrow.map);
     });
 }
 
@@ -245,6 +290,13 @@ fn impossible_search_options_are_rejected() {
                     ..base.clone()
                 },
                 "screening",
+            ),
+            (
+                StartSearch {
+                    widen_below: 1.5,
+                    ..base.clone()
+                },
+                "widening",
             ),
             (
                 StartSearch {

@@ -75,6 +75,13 @@ pub struct PipelineArgs {
     /// Distinct sign starts of lowest energy screened beside the descriptor solve.
     #[arg(long, default_value_t = StartSearch::default().kept)]
     pub sign_starts: usize,
+    /// Sign starts screened in all when the search widens (--widen-below).
+    #[arg(long, default_value_t = StartSearch::default().kept_widened)]
+    pub sign_starts_widened: usize,
+    /// Widen the search when the chosen candidate's orientation agreement lies below this
+    /// (0: never; docs/results.md, "Widening").
+    #[arg(long, default_value_t = StartSearch::default().widen_below)]
+    pub widen_below: f64,
     /// What ranks the screened candidates that keep the orientation: detail (how well the
     /// map carries the extrinsic shell detail over; sees front/back rotations) or energy.
     #[arg(long, default_value_t = StartSearch::default().rank)]
@@ -159,6 +166,8 @@ impl PipelineArgs {
                 sign_functions: self.sign_functions,
                 samples: self.start_samples,
                 kept: self.sign_starts,
+                kept_widened: self.sign_starts_widened,
+                widen_below: self.widen_below,
                 screen_k: (self.screen_k > 0).then_some(self.screen_k),
                 rank: self.start_rank,
                 detail_weight: self.start_detail_weight,
