@@ -204,6 +204,7 @@ fn write_csv(
             let origin = match c.origin {
                 StartOrigin::Descriptors => "descriptors".to_string(),
                 StartOrigin::Signs(bits) => format!("signs:{bits:05b}"),
+                StartOrigin::Oriented => "oriented".to_string(),
             };
             writeln!(
                 file,

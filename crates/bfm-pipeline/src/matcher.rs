@@ -1,6 +1,7 @@
 //! The whole pipeline: spectra → constraints → functional map → point map → refinement.
 
 use bfm_assign::many_to_one;
+use bfm_descriptors::ConstraintSet;
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
 use ndarray::Array2;
@@ -103,12 +104,17 @@ pub fn match_prepared(
     let mut index = 0;
     if starts.len() > 1 {
         timed(Stage::Screening, progress, &mut timings, || {
+            let widened = || {
+                let mut more = reserve;
+                more.extend(oriented_start(a, b, &constraints, options)?);
+                Ok(more)
+            };
             (screened, index) = screen_and_choose(
                 a,
                 b,
                 &problem,
                 &mut starts,
-                reserve,
+                widened,
                 options,
                 method.as_ref(),
             )?;
@@ -135,6 +141,28 @@ pub fn match_prepared(
         constraints: summary,
         timings,
     })
+}
+
+/// The start of [`StartOrigin::Oriented`]: the descriptor solve again with the
+/// orientation-preserving term at [`crate::StartSearch::widen_orientation`] (`None` when
+/// that is 0 or the orientation term is off).
+fn oriented_start(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+) -> Result<Option<Start>, PipelineError> {
+    let weight = options.start_search.widen_orientation;
+    if weight <= 0.0 || !options.orientation {
+        return Ok(None);
+    }
+    let mut oriented = options.clone();
+    oriented.weights.orientation = weight;
+    let problem = fmap_problem(a, b, constraints, &oriented)?;
+    Ok(Some(Start {
+        c: minimize(&problem, &oriented)?,
+        origin: StartOrigin::Oriented,
+    }))
 }
 
 /// Rejects options that cannot work on these meshes before any work is done.
@@ -173,6 +201,7 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
     let search = &options.start_search;
     for (name, value) in [
         ("start search detail weight", search.detail_weight),
+        ("widened orientation weight", search.widen_orientation),
         ("refinement detail weight", options.detail_weight),
     ] {
         if !(value.is_finite() && value >= 0.0) {

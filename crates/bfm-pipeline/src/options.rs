@@ -187,6 +187,13 @@ pub struct StartSearch {
     /// 0: never). Correct maps agree at 0.84–0.95 on TOSCA, 0.89–0.98 on FAUST (5th to
     /// 95th percentile), so the widening runs on few pairs (docs/results.md, "Widening").
     pub widen_below: f64,
+    /// When the search widens, the descriptor solve is tried again with the
+    /// orientation-preserving term at this weight ([`crate::StartOrigin::Oriented`]; ≥ 0,
+    /// 0: not tried; ignored when [`MatchOptions::orientation`] is off). 1 weighs it like
+    /// the descriptor term: on the pairs that widen it repairs more TOSCA flips than the
+    /// default 0.1 (docs/results.md, "Widening"), but as the weight of every solve it
+    /// breaks FAUST.
+    pub widen_orientation: f64,
     /// Screened candidates whose orientation agreement lies within this of the best one
     /// compete by [`StartSearch::rank`] (in `[0, 1]`).
     pub orientation_tolerance: f64,
@@ -235,6 +242,7 @@ impl Default for StartSearch {
             kept: 2,
             kept_widened: 6,
             widen_below: 0.85,
+            widen_orientation: 1.0,
             orientation_tolerance: 0.1,
             rank: CandidateRank::Detail,
             detail_weight: 6.0,

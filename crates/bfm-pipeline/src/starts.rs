@@ -33,6 +33,9 @@ pub enum StartOrigin {
     /// The sign search: bit `j` set means eigenfunction `j + 1` of A was matched to minus
     /// eigenfunction `j + 1` of B.
     Signs(u32),
+    /// The minimizer of the functional-map energy with the orientation-preserving term at
+    /// the weight [`StartSearch::widen_orientation`] (tried when the search widens).
+    Oriented,
 }
 
 /// The `max(search.kept, search.kept_widened)` sign starts of lowest energy, distinct
@@ -163,12 +166,13 @@ pub(crate) fn screen_and_choose(
     b: &PreparedShape<'_>,
     problem: &FmapProblem,
     starts: &mut Vec<Start>,
-    mut reserve: Vec<Start>,
+    reserve: impl FnOnce() -> Result<Vec<Start>, PipelineError>,
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
 ) -> Result<(Vec<Screened>, usize), PipelineError> {
     let search = &options.start_search;
-    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len() + reserve.len());
+    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
+    let mut reserve = Some(reserve);
     let mut first = 0;
     loop {
         for start in &starts[first..] {
@@ -183,11 +187,18 @@ pub(crate) fn screen_and_choose(
             search.rank,
         )
         .unwrap_or(0);
-        if reserve.is_empty() || screened[index].score.agreement >= search.widen_below {
+        if screened[index].score.agreement >= search.widen_below {
+            return Ok((screened, index));
+        }
+        let Some(more) = reserve.take() else {
+            return Ok((screened, index));
+        };
+        let mut more = more()?;
+        if more.is_empty() {
             return Ok((screened, index));
         }
         first = starts.len();
-        starts.append(&mut reserve);
+        starts.append(&mut more);
     }
 }
 

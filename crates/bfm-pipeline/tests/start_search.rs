@@ -112,7 +112,10 @@ fn a_widened_search_screens_more_starts_and_chooses_among_all() {
         let (_, narrow) = with(0.0);
         let (wide_options, wide) = with(1.0);
         assert_eq!(narrow.candidates.len(), 2);
-        assert_eq!(wide.candidates.len(), 4);
+        // Two more sign starts and the descriptor solve with the stronger orientation term.
+        assert_eq!(wide.candidates.len(), 5);
+        assert!(matches!(wide.candidates[3].0, StartOrigin::Signs(_)));
+        assert_eq!(wide.candidates[4].0, StartOrigin::Oriented);
         // The first candidates are the same, screened the same way.
         assert_eq!(wide.candidates[..2], narrow.candidates[..]);
         let scores: Vec<_> = wide.candidates.iter().map(|c| c.1).collect();
@@ -156,7 +159,9 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
             .iter()
             .map(|s| match s.origin {
                 StartOrigin::Signs(bits) => bits,
-                StartOrigin::Descriptors => panic!("a descriptor start among the sign starts"),
+                StartOrigin::Descriptors | StartOrigin::Oriented => {
+                    panic!("a descriptor solve among the sign starts")
+                }
             })
             .collect();
         origins.sort_unstable();
@@ -290,6 +295,13 @@ fn impossible_search_options_are_rejected() {
                     ..base.clone()
                 },
                 "screening",
+            ),
+            (
+                StartSearch {
+                    widen_orientation: -1.0,
+                    ..base.clone()
+                },
+                "widened orientation weight",
             ),
             (
                 StartSearch {

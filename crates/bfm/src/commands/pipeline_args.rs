@@ -82,6 +82,10 @@ pub struct PipelineArgs {
     /// (0: never; docs/results.md, "Widening").
     #[arg(long, default_value_t = StartSearch::default().widen_below)]
     pub widen_below: f64,
+    /// When the search widens, also try the descriptor solve with the orientation term at
+    /// this weight (0: not tried).
+    #[arg(long, default_value_t = StartSearch::default().widen_orientation)]
+    pub widen_orientation: f64,
     /// What ranks the screened candidates that keep the orientation: detail (how well the
     /// map carries the extrinsic shell detail over; sees front/back rotations) or energy.
     #[arg(long, default_value_t = StartSearch::default().rank)]
@@ -168,6 +172,7 @@ impl PipelineArgs {
                 kept: self.sign_starts,
                 kept_widened: self.sign_starts_widened,
                 widen_below: self.widen_below,
+                widen_orientation: self.widen_orientation,
                 screen_k: (self.screen_k > 0).then_some(self.screen_k),
                 rank: self.start_rank,
                 detail_weight: self.start_detail_weight,
