@@ -46,6 +46,23 @@ fn default_pipeline_matches_the_pose_pair_and_zoomout_helps() {
 }
 
 #[test]
+fn the_default_constraints_are_wks_and_the_shell_detail() {
+    let pair = pose_pair(1000, 5).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let result = match_shapes(a, b, &small(), &mut Silent).unwrap();
+    // Every 5th of the 100 WKS energies, and one detail column.
+    assert_eq!(result.constraints.columns, vec![("wks", 20), ("detail", 1)]);
+    // The detail alone is a valid (if weak) constraint set.
+    let options = MatchOptions {
+        descriptors: vec![bfm_descriptors::DescriptorKind::Detail],
+        ..small()
+    };
+    let alone = match_shapes(a, b, &options, &mut Silent).unwrap();
+    assert_eq!(alone.constraints.columns, vec![("detail", 1)]);
+    assert!(alone.map.iter().all(|&v| v < b.n_vertices()));
+}
+
+#[test]
 fn every_recovery_and_refinement_runs_and_results_are_deterministic() {
     let pair = pose_pair(1000, 2).unwrap();
     let (a, b) = (pair.a.mesh(), pair.b.mesh());

@@ -10,11 +10,12 @@ use crate::error::DescriptorError;
 use crate::hks::Hks;
 use crate::keypoints::KeypointParams;
 use crate::regions::RegionParams;
+use crate::shell::ShellDetail;
 use crate::wks::Wks;
 
 /// A family of functions on a shape: `n × d` values (rows = vertices).
 pub trait Descriptor {
-    /// Short name (`hks`, `wks`, `keypoints`, `regions`).
+    /// Short name (`hks`, `wks`, `keypoints`, `regions`, `detail`).
     fn name(&self) -> &'static str;
 
     /// The `n × d` matrix of the shape in `context`.
@@ -32,11 +33,24 @@ pub enum DescriptorKind {
     Keypoints,
     /// Indicator functions of the salient regions ([`RegionParams`]).
     Regions,
+    /// The extrinsic [`ShellDetail`]: the one family that tells a body's front from its
+    /// back (the intrinsic ones are symmetric under the rotation that swaps them).
+    Detail,
 }
 
 impl DescriptorKind {
     /// All kinds.
-    pub const ALL: [DescriptorKind; 4] = [Self::Hks, Self::Wks, Self::Keypoints, Self::Regions];
+    pub const ALL: [DescriptorKind; 5] = [
+        Self::Hks,
+        Self::Wks,
+        Self::Keypoints,
+        Self::Regions,
+        Self::Detail,
+    ];
+
+    /// The families of the paper: all but the extrinsic [`DescriptorKind::Detail`].
+    pub const INTRINSIC: [DescriptorKind; 4] =
+        [Self::Hks, Self::Wks, Self::Keypoints, Self::Regions];
 
     /// The name used by [`FromStr`] and [`fmt::Display`].
     pub fn name(self) -> &'static str {
@@ -45,6 +59,7 @@ impl DescriptorKind {
             Self::Wks => "wks",
             Self::Keypoints => "keypoints",
             Self::Regions => "regions",
+            Self::Detail => "detail",
         }
     }
 }
@@ -57,7 +72,7 @@ impl fmt::Display for DescriptorKind {
 
 /// An unknown descriptor name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown descriptor kind {0:?}: expected hks, wks, keypoints or regions")]
+#[error("unknown descriptor kind {0:?}: expected hks, wks, keypoints, regions or detail")]
 pub struct UnknownKind(pub String);
 
 impl FromStr for DescriptorKind {
@@ -82,6 +97,8 @@ pub struct DescriptorParams {
     pub keypoints: KeypointParams,
     /// Region parameters.
     pub regions: RegionParams,
+    /// Shell-detail parameters.
+    pub detail: ShellDetail,
 }
 
 impl DescriptorParams {
@@ -92,6 +109,7 @@ impl DescriptorParams {
             DescriptorKind::Wks => &self.wks,
             DescriptorKind::Keypoints => &self.keypoints,
             DescriptorKind::Regions => &self.regions,
+            DescriptorKind::Detail => &self.detail,
         }
     }
 }
@@ -118,5 +136,9 @@ mod tests {
         assert!("sift".parse::<DescriptorKind>().is_err());
         let params = DescriptorParams::default();
         assert_eq!(params.descriptor(DescriptorKind::Regions).name(), "regions");
+        for kind in DescriptorKind::ALL {
+            assert_eq!(params.descriptor(kind).name(), kind.name());
+        }
+        assert!(!DescriptorKind::INTRINSIC.contains(&DescriptorKind::Detail));
     }
 }

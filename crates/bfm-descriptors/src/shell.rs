@@ -34,7 +34,7 @@ impl Default for ShellDetail {
 
 impl Descriptor for ShellDetail {
     fn name(&self) -> &'static str {
-        "shell-detail"
+        "detail"
     }
 
     /// An `n × 1` matrix.

@@ -3,7 +3,7 @@
 
 use bfm_descriptors::{
     detect_keypoints, detect_regions, match_keypoints, match_regions, ConstraintSet,
-    DescriptorKind, Hks, KeypointParams, MatchParams, RegionParams, ShapeContext, Wks,
+    DescriptorKind, Hks, KeypointParams, MatchParams, RegionParams, ShapeContext, ShellDetail, Wks,
 };
 use bfm_spectral::{Basis, SpectralBasis};
 use ndarray::{Array2, Axis};
@@ -15,7 +15,8 @@ use crate::shape::PreparedShape;
 /// What the automatic matching found, for reports.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ConstraintSummary {
-    /// Columns per family, in order (`wks`, `hks`, `keypoints`, `regions`, `landmarks`).
+    /// Columns per family, in order (`wks`, `hks`, `keypoints`, `regions`, `detail`,
+    /// `landmarks`).
     pub columns: Vec<(&'static str, usize)>,
     /// Matched keypoints `(vertex of A, vertex of B)`.
     pub keypoints: Vec<(usize, usize)>,
@@ -48,6 +49,12 @@ pub fn build_constraints(
                 )?;
             }
             DescriptorKind::Hks => set.add_descriptor(&Hks::default(), &ca, &cb)?,
+            DescriptorKind::Detail => {
+                let shell = ShellDetail {
+                    k: options.detail_k,
+                };
+                set.add_descriptor(&shell, &ca, &cb)?
+            }
             DescriptorKind::Keypoints => {
                 let params = KeypointParams::default();
                 let (ka, kb) = (

@@ -276,7 +276,9 @@ pub struct MatchOptions {
     pub k_basis: usize,
     /// Size of the initial functional map (`k_fmap × k_fmap`).
     pub k_fmap: usize,
-    /// Descriptor families used as constraints.
+    /// Descriptor families used as constraints, each column at unit norm. The default, WKS
+    /// and the shell detail ([`MatchOptions::detail_k`] functions), was chosen on TOSCA and
+    /// FAUST (docs/results.md, "The detail as a constraint").
     pub descriptors: Vec<DescriptorKind>,
     /// WKS energies kept as constraints: every `wks_stride`-th of the 100.
     pub wks_stride: usize,
@@ -312,7 +314,7 @@ pub struct MatchOptions {
     pub regrow: Option<usize>,
     /// Basis functions of the smooth shell of the extrinsic shell detail
     /// ([`bfm_descriptors::ShellDetail`]; 1 ≤ `detail_k` ≤ `k_basis`), which
-    /// [`MatchOptions::detail_weight`] and the start search use.
+    /// [`MatchOptions::detail_weight`], the start search and [`DescriptorKind::Detail`] use.
     pub detail_k: usize,
     /// Weight of the shell detail in the nearest-neighbour steps of the final ZoomOut and
     /// in the final nearest-neighbour point map (relative to one basis function; 0: the
@@ -329,7 +331,7 @@ impl Default for MatchOptions {
             laplacian: LaplacianKind::Ancws,
             k_basis: 100,
             k_fmap: 30,
-            descriptors: vec![DescriptorKind::Wks],
+            descriptors: vec![DescriptorKind::Wks, DescriptorKind::Detail],
             wks_stride: 5,
             landmarks: Vec::new(),
             landmark_sigma: 0.1,
@@ -377,7 +379,7 @@ impl MatchOptions {
     }
 }
 
-/// Parses a comma-separated descriptor list (`hks,wks,keypoints,regions`).
+/// Parses a comma-separated descriptor list (`hks,wks,keypoints,regions,detail`).
 pub fn parse_descriptor_list(list: &str) -> Result<Vec<DescriptorKind>, UnknownChoice> {
     let mut kinds = Vec::new();
     for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {

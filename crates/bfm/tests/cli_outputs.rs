@@ -46,6 +46,20 @@ fn descriptors_and_match_write_their_files() {
     let values = bfm::io::read_npy(&hks).unwrap();
     assert_eq!((values.rows(), values.cols()), (n_a, 16));
 
+    let detail = dir.join("detail.npy");
+    bfm(&[
+        "descriptors",
+        a_s,
+        "--kind",
+        "detail",
+        "--k",
+        "30",
+        "--out",
+        detail.to_str().unwrap(),
+    ]);
+    let values = bfm::io::read_npy(&detail).unwrap();
+    assert_eq!((values.rows(), values.cols()), (n_a, 1));
+
     let keypoints = dir.join("keypoints.txt");
     let kp = keypoints.to_str().unwrap();
     bfm(&[

@@ -1,4 +1,4 @@
-//! `bfm descriptors MESH --kind hks|wks|keypoints|regions --out FILE`: one descriptor
+//! `bfm descriptors MESH --kind hks|wks|keypoints|regions|detail --out FILE`: one descriptor
 //! family of a mesh, as .npy (rows = vertices) or, for keypoints, as text.
 
 use std::path::PathBuf;
@@ -18,10 +18,11 @@ pub struct Args {
     /// Mesh file (.off, .ply or .obj).
     mesh: PathBuf,
     /// Family: hks, wks, keypoints (text: vertex, persistence, value per line) or regions
-    /// (indicator functions of the salient regions, one column each).
+    /// (indicator functions of the salient regions, one column each) or detail (the
+    /// extrinsic shell detail, one column).
     #[arg(long)]
     kind: DescriptorKind,
-    /// Output file (.npy for hks, wks and regions; text for keypoints).
+    /// Output file (.npy for hks, wks, regions and detail; text for keypoints).
     #[arg(long)]
     out: PathBuf,
     /// Eigenpairs of the Laplace–Beltrami basis the descriptors are computed from.

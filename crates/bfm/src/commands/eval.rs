@@ -179,7 +179,7 @@ fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
         "bfm-balanced" => o.recovery = RecoveryKind::Balanced,
         "bfm-exact" => o.recovery = RecoveryKind::Exact,
         "bfm-paper" => {
-            o.descriptors = bfm::descriptors::DescriptorKind::ALL.to_vec();
+            o.descriptors = bfm::descriptors::DescriptorKind::INTRINSIC.to_vec();
             o.recovery = RecoveryKind::Balanced;
             o.orientation = false;
             o.refine = RefineKind::None;
