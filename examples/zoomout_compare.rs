@@ -134,7 +134,8 @@ fn run(args: &[String]) -> Result<(), Failure> {
     };
     let zoom = |subsample: Option<Subsample>| ZoomOut {
         k_final,
-        step: MatchOptions::default().zoomout_step,
+        // pyFM's schedule, zoomout_refine(nit=70, step=1), not the pipeline's default.
+        step: 1,
         subsample,
     };
     let (sampled_seconds, (sample, sampled)) = fastest(repeat, || {

@@ -303,7 +303,9 @@ pub struct MatchOptions {
     pub recovery: RecoveryKind,
     /// Refinement.
     pub refine: RefineKind,
-    /// Functions added per ZoomOut iteration.
+    /// Functions added per ZoomOut iteration of the final refinement. 2 (35 iterations from
+    /// 30 to 100) is as accurate as 1 on TOSCA and FAUST in half the time
+    /// (docs/results.md, "ZoomOut step").
     pub zoomout_step: usize,
     /// ZoomOut and ICP iterate on this many Euclidean farthest-point samples per shape
     /// (`None`: on all vertices); the final point map is always on all vertices.
@@ -346,7 +348,7 @@ impl Default for MatchOptions {
             fmap_method: FmapSolverKind::Direct,
             recovery: RecoveryKind::Nn,
             refine: RefineKind::Zoomout,
-            zoomout_step: 1,
+            zoomout_step: 2,
             refine_samples: Some(2000),
             regrow: None,
             detail_k: ShellDetail::default().k,
