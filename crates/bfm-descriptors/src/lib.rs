@@ -23,7 +23,8 @@
 //!   similarity plus consistency of geodesic distances, exact branch and bound for up to
 //!   [`MAX_MATCH_ITEMS`] items; or user landmarks ([`LandmarkPairs::parse`]).
 //! - [`ShellDetail`]: the signed offset of each vertex from the surface low-passed to the
-//!   first basis functions (an extrinsic cue the start search scores maps with).
+//!   first basis functions: an extrinsic cue, a constraint column of the pipeline by default
+//!   ([`DescriptorKind::Detail`]) and what its start search scores maps with.
 //! - [`compute`]: one entry point per [`DescriptorKind`] for command lines.
 //!
 //! ```
