@@ -230,6 +230,17 @@ impl StartSearch {
     pub fn uses_detail(&self) -> bool {
         self.is_on() && (self.rank == CandidateRank::Detail || self.detail_weight > 0.0)
     }
+
+    /// The candidate these options choose among `scores` ([`crate::choose`] with this
+    /// orientation tolerance, minimum overlap and rank).
+    pub fn choose(&self, scores: &[crate::CandidateScore]) -> Option<usize> {
+        crate::choose(
+            scores,
+            self.orientation_tolerance,
+            self.min_overlap,
+            self.rank,
+        )
+    }
 }
 
 impl Default for StartSearch {

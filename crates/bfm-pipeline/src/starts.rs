@@ -171,35 +171,28 @@ pub(crate) fn screen_and_choose(
     method: &dyn PointMapRecovery,
 ) -> Result<(Vec<Screened>, usize), PipelineError> {
     let search = &options.start_search;
-    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
-    let mut reserve = Some(reserve);
-    let mut first = 0;
-    loop {
-        for start in &starts[first..] {
+    let screen_all = |starts: &[Start], screened: &mut Vec<Screened>| {
+        for start in starts {
             let reference = screened.first().map(|s| s.map.as_slice());
             screened.push(screen(a, b, problem, start, options, method, reference)?);
         }
+        Ok::<_, PipelineError>(())
+    };
+    let chosen = |screened: &[Screened]| {
         let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
-        let index = choose(
-            &scores,
-            search.orientation_tolerance,
-            search.min_overlap,
-            search.rank,
-        )
-        .unwrap_or(0);
-        if screened[index].score.agreement >= search.widen_below {
-            return Ok((screened, index));
-        }
-        let Some(more) = reserve.take() else {
-            return Ok((screened, index));
-        };
-        let mut more = more()?;
-        if more.is_empty() {
-            return Ok((screened, index));
-        }
-        first = starts.len();
-        starts.append(&mut more);
+        search.choose(&scores).unwrap_or(0)
+    };
+    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
+    screen_all(starts, &mut screened)?;
+    let index = chosen(&screened);
+    if screened[index].score.agreement >= search.widen_below {
+        return Ok((screened, index));
     }
+    let mut more = reserve()?;
+    screen_all(&more, &mut screened)?;
+    starts.append(&mut more);
+    let index = chosen(&screened);
+    Ok((screened, index))
 }
 
 /// A screened candidate: its refined functional map, point map and score.

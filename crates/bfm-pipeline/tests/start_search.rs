@@ -3,9 +3,9 @@
 
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
-    build_constraints, choose, detail_residual, fmap_problem, match_prepared,
-    orientation_agreement, sign_starts, CandidateRank, MatchOptions, PipelineError, PreparedShape,
-    Silent, Stage, StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
+    build_constraints, detail_residual, fmap_problem, match_prepared, orientation_agreement,
+    sign_starts, CandidateRank, MatchOptions, PipelineError, PreparedShape, Silent, Stage,
+    StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -47,14 +47,7 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         assert_eq!(result.candidates[0].0, StartOrigin::Descriptors);
         assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
-        let search = &options.start_search;
-        let index = choose(
-            &scores,
-            search.orientation_tolerance,
-            search.min_overlap,
-            search.rank,
-        )
-        .unwrap();
+        let index = options.start_search.choose(&scores).unwrap();
         assert_eq!(result.candidates[0].1.overlap, 1.0);
         assert_eq!(result.start, result.candidates[index].0);
         let ran = |timings: &bfm_pipeline::Timings, stage| {
@@ -119,14 +112,7 @@ fn a_widened_search_screens_more_starts_and_chooses_among_all() {
         // The first candidates are the same, screened the same way.
         assert_eq!(wide.candidates[..2], narrow.candidates[..]);
         let scores: Vec<_> = wide.candidates.iter().map(|c| c.1).collect();
-        let search = &wide_options.start_search;
-        let index = choose(
-            &scores,
-            search.orientation_tolerance,
-            search.min_overlap,
-            search.rank,
-        )
-        .unwrap();
+        let index = wide_options.start_search.choose(&scores).unwrap();
         assert_eq!(wide.start, wide.candidates[index].0);
         // Below the chosen candidate's agreement, nothing widens.
         let chosen = narrow

@@ -32,33 +32,16 @@ fn descriptors_and_match_write_their_files() {
     let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
     let n_a = pair.a.mesh().n_vertices();
 
-    let hks = dir.join("hks.npy");
-    bfm(&[
-        "descriptors",
-        a_s,
-        "--kind",
-        "hks",
-        "--k",
-        "30",
-        "--out",
-        hks.to_str().unwrap(),
-    ]);
-    let values = bfm::io::read_npy(&hks).unwrap();
-    assert_eq!((values.rows(), values.cols()), (n_a, 16));
-
-    let detail = dir.join("detail.npy");
-    bfm(&[
-        "descriptors",
-        a_s,
-        "--kind",
-        "detail",
-        "--k",
-        "30",
-        "--out",
-        detail.to_str().unwrap(),
-    ]);
-    let values = bfm::io::read_npy(&detail).unwrap();
-    assert_eq!((values.rows(), values.cols()), (n_a, 1));
+    // An .npy family of A on 30 eigenpairs: its (rows, columns).
+    let family = |kind: &str| {
+        let file = dir.join(format!("{kind}.npy"));
+        let f = file.to_str().unwrap();
+        bfm(&["descriptors", a_s, "--kind", kind, "--k", "30", "--out", f]);
+        let values = bfm::io::read_npy(&file).unwrap();
+        (values.rows(), values.cols())
+    };
+    assert_eq!(family("hks"), (n_a, 16));
+    assert_eq!(family("detail"), (n_a, 1));
 
     let keypoints = dir.join("keypoints.txt");
     let kp = keypoints.to_str().unwrap();
