@@ -1,15 +1,15 @@
 //! The start search, candidate by candidate, against the ground truth: every start (the
-//! descriptor solve and the `--kept` lowest-energy sign starts) is screened (refined on the
-//! start search's samples) *and* refined fully; the example prints how good each candidate
-//! is, how good the best of them would be (the oracle), and what the selection rule picks
-//! for several orientation tolerances and minimum overlaps, from the screened scores as
-//! the pipeline does (ranked by `--rank`, the detail of a shell of `--detail-k` functions by
-//! default).
+//! descriptor solve, the `--kept` lowest-energy sign starts and, last, the widened search's
+//! oriented solve) is screened (refined on the start search's samples) *and* refined fully;
+//! the example prints how good each candidate is, how good the best of them would be (the
+//! oracle), and what the selection rule picks for several orientation tolerances and
+//! minimum overlaps, from the screened scores as the pipeline does (ranked by `--rank`, by
+//! default the detail of a shell of `--detail-k` functions per covered fraction of B).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
 //!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE] \
-//!     [--rank detail|energy] [--detail-k 20]
+//!     [--rank detail-coverage|detail|energy] [--detail-k 20]
 //! ```
 //! Pipeline options are the defaults (docs/results.md, "Start search").
 
@@ -19,8 +19,9 @@ use std::path::PathBuf;
 use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
-    build_constraints, choose, fmap_problem, minimize, refine_chosen, screen, sign_starts,
-    CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
+    build_constraints, choose, fmap_problem, minimize, oriented_start, refine_chosen, screen,
+    sign_starts, CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin,
+    StartSearch,
 };
 use clap::Parser;
 
@@ -45,7 +46,8 @@ struct Args {
     /// times faster).
     #[arg(long)]
     screened_only: bool,
-    /// What ranks the candidates that keep the orientation: detail or energy.
+    /// What ranks the candidates that keep the orientation: detail-coverage, detail or
+    /// energy.
     #[arg(long, default_value_t = StartSearch::default().rank)]
     rank: CandidateRank,
     /// Functions of the smooth shell whose detail is compared.
@@ -59,8 +61,6 @@ struct Candidate {
     screened: CandidateScore,
     screened_error: f64,
     full_error: f64,
-    /// Fraction of B's vertices the screened map hits.
-    screened_coverage: f64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -90,6 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             origin: StartOrigin::Descriptors,
         }];
         starts.extend(sign_starts(&pa, &pb, &problem, &options.start_search)?);
+        starts.extend(oriented_start(&pa, &pb, &constraints, &options)?);
         let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
             let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
             Ok(score_map(&a, &b, rows, &map, "candidate")?.direct.mean)
@@ -117,7 +118,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 screened: screened.score,
                 screened_error: error(&screened.map)?,
                 full_error,
-                screened_coverage: coverage(&screened.map, pb.mesh.n_vertices()),
             });
             reference.get_or_insert(screened.map);
         }
@@ -133,13 +133,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     report(&pairs, args.kept, args.rank);
     Ok(())
-}
-
-/// The fraction of the `n` vertices of B that `map` hits.
-fn coverage(map: &[usize], n: usize) -> f64 {
-    let mut hit = vec![false; n];
-    map.iter().for_each(|&v| hit[v] = true);
-    hit.iter().filter(|&&h| h).count() as f64 / n.max(1) as f64
 }
 
 fn mean(values: impl Iterator<Item = f64>) -> f64 {
@@ -215,7 +208,7 @@ fn write_csv(
                 c.screened.overlap,
                 c.screened_error,
                 c.full_error,
-                c.screened_coverage
+                c.screened.coverage
             )?;
         }
     }

@@ -51,5 +51,5 @@ pub use error::AssignError;
 pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
 pub use kdtree::KdTree;
 pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
-pub use recovery::{many_to_one, PointMapRecovery};
+pub use recovery::{coverage, many_to_one, PointMapRecovery};
 pub use search::{kd_tree_max_dim, nearest_rows, Search};

@@ -70,3 +70,20 @@ pub fn many_to_one(t: &[usize]) -> usize {
     image.dedup();
     t.len() - image.len()
 }
+
+/// The fraction of the `n` points of the target that the point map `t` hits:
+/// `|image| / n` (1 for a surjective map; 0 when `n` is 0). Entries of `t` at or above `n`
+/// are not counted.
+///
+/// A map that folds one region of the source onto another's image (a partial left/right
+/// or front/back flip) leaves part of the target uncovered.
+pub fn coverage(t: &[usize], n: usize) -> f64 {
+    if n == 0 {
+        return 0.0;
+    }
+    let mut hit = vec![false; n];
+    for &v in t.iter().filter(|&&v| v < n) {
+        hit[v] = true;
+    }
+    hit.iter().filter(|&&h| h).count() as f64 / n as f64
+}

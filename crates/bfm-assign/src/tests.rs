@@ -256,3 +256,17 @@ fn features_separate_points_the_embedding_cannot() {
         Err(AssignError::NonFinite(_))
     ));
 }
+
+#[test]
+fn coverage_counts_the_distinct_images() {
+    assert_eq!(coverage(&[0, 1, 2, 3], 4), 1.0);
+    assert_eq!(coverage(&[0, 0, 2, 2], 4), 0.5);
+    assert_eq!(coverage(&[3, 3, 3], 6), 1.0 / 6.0);
+    assert_eq!(coverage(&[], 5), 0.0);
+    assert_eq!(coverage(&[1], 0), 0.0);
+    // Out-of-range entries are not counted.
+    assert_eq!(coverage(&[0, 9], 2), 0.5);
+    // Together with many_to_one: |image| = len − many_to_one.
+    let t = [4, 1, 4, 0, 1, 7];
+    assert_eq!(coverage(&t, 8), (t.len() - many_to_one(&t)) as f64 / 8.0);
+}

@@ -57,7 +57,7 @@ mod starts;
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use detail::detail_residual;
 pub use error::PipelineError;
-pub use matcher::{match_prepared, match_shapes, MatchResult};
+pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
     MatchOptions, RecoveryKind, RefineKind, StartSearch, UnknownChoice,

@@ -146,7 +146,7 @@ pub fn match_prepared(
 /// The start of [`StartOrigin::Oriented`]: the descriptor solve again with the
 /// orientation-preserving term at [`crate::StartSearch::widen_orientation`] (`None` when
 /// that is 0 or the orientation term is off).
-fn oriented_start(
+pub fn oriented_start(
     a: &PreparedShape<'_>,
     b: &PreparedShape<'_>,
     constraints: &ConstraintSet,

@@ -228,7 +228,7 @@ impl StartSearch {
 
     /// Whether the search uses the shell detail ([`crate::PreparedShape::detail`]).
     pub fn uses_detail(&self) -> bool {
-        self.is_on() && (self.rank == CandidateRank::Detail || self.detail_weight > 0.0)
+        self.is_on() && (self.rank.uses_detail() || self.detail_weight > 0.0)
     }
 
     /// The candidate these options choose among `scores` ([`crate::choose`] with this
@@ -255,7 +255,7 @@ impl Default for StartSearch {
             widen_below: 0.85,
             widen_orientation: 1.0,
             orientation_tolerance: 0.1,
-            rank: CandidateRank::Detail,
+            rank: CandidateRank::DetailPerCoverage,
             detail_weight: 6.0,
             overlap_radius: 0.1,
             min_overlap: 0.2,
@@ -272,11 +272,27 @@ pub enum CandidateRank {
     Energy,
     /// How badly the point map carries the extrinsic shell detail of A over to B
     /// ([`crate::detail_residual`]): front and back differ in it (face, toes, chest).
-    #[default]
     Detail,
+    /// The detail residual divided by the fraction of B the point map covers
+    /// ([`bfm_assign::coverage`]): a map that folds part of A onto the image of another
+    /// part, as partial flips do, leaves part of B uncovered and ranks lower
+    /// (docs/results.md, "Coverage in the rank").
+    #[default]
+    DetailPerCoverage,
 }
 
-named_choice!(CandidateRank, "candidate rank", { Energy => "energy", Detail => "detail" });
+impl CandidateRank {
+    /// Whether this rank needs the shell detail.
+    pub fn uses_detail(self) -> bool {
+        matches!(self, Self::Detail | Self::DetailPerCoverage)
+    }
+}
+
+named_choice!(CandidateRank, "candidate rank", {
+    Energy => "energy",
+    Detail => "detail",
+    DetailPerCoverage => "detail-coverage",
+});
 
 /// Every option of [`crate::match_shapes`].
 #[derive(Debug, Clone, PartialEq)]

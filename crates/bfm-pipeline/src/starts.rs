@@ -1,7 +1,7 @@
 //! Starting maps besides the descriptor solve: the sign search over the first
 //! eigenfunctions, and the rule that picks one refined candidate.
 
-use bfm_assign::PointMapRecovery;
+use bfm_assign::{coverage, PointMapRecovery};
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
 use bfm_mesh::TriMesh;
 use bfm_refine::ZoomOut;
@@ -148,6 +148,7 @@ pub fn screen(
         energy: problem.value(c.view()),
         detail: detail_residual(a, b, &map),
         overlap,
+        coverage: coverage(&map, b.mesh.n_vertices()),
     };
     Ok(Screened {
         c: c_refined,
@@ -232,12 +233,15 @@ pub struct CandidateScore {
     pub detail: f64,
     /// Its [`map_overlap`] with the descriptor solve's screened map (1 for that solve).
     pub overlap: f64,
+    /// The fraction of B's vertices its point map hits ([`bfm_assign::coverage`]).
+    pub coverage: f64,
 }
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
 /// on less than `min_overlap` of A are out; among the rest, those whose orientation
 /// agreement is within `tolerance` of the best one compete, and the lowest `rank` wins
-/// (energy or detail residual; the first on ties). `None` when no candidate is left.
+/// (energy, detail residual, or detail residual per covered fraction of B; the first on
+/// ties). `None` when no candidate is left.
 ///
 /// The energy and the detail alone cannot tell a map from its left/right mirror image
 /// (both are symmetric under it, and the orientation term is weak), and the agreement
@@ -246,7 +250,10 @@ pub struct CandidateScore {
 /// orientation is kept, the energy the same), which the sign starts sometimes land on; the
 /// detail does (docs/algorithm.md, "The shell detail"). A start that agrees with the
 /// descriptor solve nowhere is far more often such a rotation than a repair, hence the
-/// overlap.
+/// overlap. The detail residual varies by a few percent between nearly equal maps, and a
+/// partial flip can carry the detail as well as the correct map (one leg onto the other);
+/// it folds, though, and covers less of B, which [`CandidateRank::DetailPerCoverage`]
+/// counts.
 pub fn choose(
     scores: &[CandidateScore],
     tolerance: f64,
@@ -262,6 +269,7 @@ pub fn choose(
     let key = |s: &CandidateScore| match rank {
         CandidateRank::Energy => s.energy,
         CandidateRank::Detail => s.detail,
+        CandidateRank::DetailPerCoverage => s.detail / s.coverage,
     };
     scores
         .iter()
@@ -281,6 +289,7 @@ mod tests {
             energy,
             detail,
             overlap,
+            coverage: 0.6,
         }
     }
 
@@ -308,6 +317,28 @@ mod tests {
         let tie = [score(0.9, 1.0, 0.2, 1.0), score(0.9, 1.0, 0.2, 1.0)];
         assert_eq!(choose(&tie, 0.1, 0.2, energy), Some(0));
         assert_eq!(choose(&tie, 0.1, 0.2, detail), Some(0));
+    }
+
+    #[test]
+    fn the_coverage_rank_passes_over_a_fold_with_a_slightly_lower_detail() {
+        let per_coverage = CandidateRank::DetailPerCoverage;
+        let correct = score(0.90, 1.0, 0.40, 1.0);
+        let folded = CandidateScore {
+            coverage: 0.55,
+            ..score(0.90, 1.0, 0.39, 0.8)
+        };
+        let scores = [correct, folded];
+        assert_eq!(choose(&scores, 0.1, 0.2, CandidateRank::Detail), Some(1));
+        assert_eq!(choose(&scores, 0.1, 0.2, per_coverage), Some(0));
+        // At equal coverage it is the detail rank.
+        let even = [correct, score(0.90, 1.0, 0.39, 0.8)];
+        assert_eq!(choose(&even, 0.1, 0.2, per_coverage), Some(1));
+        // The orientation and overlap tests come first.
+        let flipped = CandidateScore {
+            coverage: 0.7,
+            ..score(0.30, 1.0, 0.2, 1.0)
+        };
+        assert_eq!(choose(&[correct, flipped], 0.1, 0.2, per_coverage), Some(0));
     }
 
     #[test]

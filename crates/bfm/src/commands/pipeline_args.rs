@@ -86,8 +86,10 @@ pub struct PipelineArgs {
     /// this weight (0: not tried).
     #[arg(long, default_value_t = StartSearch::default().widen_orientation)]
     pub widen_orientation: f64,
-    /// What ranks the screened candidates that keep the orientation: detail (how well the
-    /// map carries the extrinsic shell detail over; sees front/back rotations) or energy.
+    /// What ranks the screened candidates that keep the orientation: detail-coverage (the
+    /// detail residual divided by the fraction of B the map covers; folds cover less),
+    /// detail (how well the map carries the extrinsic shell detail over; sees front/back
+    /// rotations) or energy.
     #[arg(long, default_value_t = StartSearch::default().rank)]
     pub start_rank: CandidateRank,
     /// Weight of the shell detail in the nearest-neighbour steps that upsample the sign
