@@ -17,7 +17,9 @@
 //!    fraction of A's surface whose triangles keep their orientation on B: ≈ 1 for a
 //!    correct map, ≈ 0 for a left/right flip) and by how well it carries the extrinsic
 //!    shell detail over ([`detail_residual`]: it sees front/back rotations of a body,
-//!    which the intrinsic energy does not); [`choose`] keeps one ([`StartSearch`]). When
+//!    which the intrinsic energy does not) per fraction of B its map covers
+//!    ([`bfm_assign::coverage`]: folds cover less); [`choose`] keeps one
+//!    ([`StartSearch`]). When
 //!    the chosen map agrees below [`StartSearch::widen_below`], more sign starts and the
 //!    descriptor solve with a stronger orientation term ([`StartOrigin::Oriented`]) are
 //!    screened too, and the choice is made again;
