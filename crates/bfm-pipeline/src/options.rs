@@ -439,6 +439,14 @@ mod tests {
         for &k in RefineKind::ALL {
             assert_eq!(k.to_string().parse::<RefineKind>(), Ok(k));
         }
+        for &k in CandidateRank::ALL {
+            assert_eq!(k.to_string().parse::<CandidateRank>(), Ok(k));
+        }
+        assert_eq!(CandidateRank::default().name(), "detail-coverage");
+        assert!(
+            CandidateRank::DetailPerCoverage.uses_detail() && CandidateRank::Detail.uses_detail()
+        );
+        assert!(!CandidateRank::Energy.uses_detail());
         assert_eq!("ANCWS".parse::<LaplacianKind>(), Ok(LaplacianKind::Ancws));
         let e = "hungarian".parse::<RecoveryKind>().unwrap_err();
         assert!(e.to_string().contains("balanced, nn, exact"), "{e}");
