@@ -5,11 +5,15 @@
 //! oracle), and what the selection rule picks for several orientation tolerances and
 //! minimum overlaps, from the screened scores as the pipeline does (ranked by `--rank`, by
 //! default the detail of a shell of `--detail-k` functions per covered fraction of B).
+//! With `--repair`, every candidate's screened map is also repaired through B's intrinsic
+//! symmetry and appended as one more candidate (the final round's entrants). The CSV
+//! holds the screened scores and, unless `--screened-only`, the scores of the full maps
+//! (`f_*` columns).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
 //!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE] \
-//!     [--rank detail-coverage|detail|energy] [--detail-k 20]
+//!     [--rank detail-coverage|detail|energy] [--detail-k 20] [--repair] [--screened-only]
 //! ```
 //! Pipeline options are the defaults (docs/results.md, "Start search").
 
@@ -19,9 +23,9 @@ use std::path::PathBuf;
 use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
-    build_constraints, choose, fmap_problem, minimize, oriented_start, refine_chosen, screen,
-    sign_starts, CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin,
-    StartSearch,
+    build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
+    oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
+    CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
 
@@ -50,6 +54,9 @@ struct Args {
     /// energy.
     #[arg(long, default_value_t = StartSearch::default().rank)]
     rank: CandidateRank,
+    /// Also screen every candidate repaired through B's intrinsic symmetry.
+    #[arg(long)]
+    repair: bool,
     /// Functions of the smooth shell whose detail is compared.
     #[arg(long, default_value_t = MatchOptions::default().detail_k)]
     detail_k: usize,
@@ -59,6 +66,7 @@ struct Args {
 struct Candidate {
     origin: StartOrigin,
     screened: CandidateScore,
+    full: CandidateScore,
     screened_error: f64,
     full_error: f64,
 }
@@ -97,7 +105,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let mut candidates = Vec::new();
         let mut reference: Option<Vec<usize>> = None;
-        for start in &starts {
+        let symmetry = if args.repair {
+            intrinsic_symmetry(&pb, &options)?
+        } else {
+            None
+        };
+        let mut i = 0;
+        while i < starts.len() {
+            let start = &starts[i].clone();
+            i += 1;
             let screened = screen(
                 &pa,
                 &pb,
@@ -107,18 +123,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &nn,
                 reference.as_deref(),
             )?;
-            let full_error = if args.screened_only {
-                f64::NAN
+            let (full_error, full) = if args.screened_only {
+                (f64::NAN, screened.score)
             } else {
                 let (_, full) = refine_chosen(&pa, &pb, start, Some(&screened), &options, &nn)?;
-                error(&full)?
+                let score =
+                    candidate_score(&pa, &pb, &problem, &full, &options, reference.as_deref())?;
+                (error(&full)?, score)
             };
             candidates.push(Candidate {
                 origin: start.origin,
                 screened: screened.score,
+                full,
                 screened_error: error(&screened.map)?,
                 full_error,
             });
+            if let (
+                Some(symmetry),
+                Some(StartOrigin::Descriptors | StartOrigin::Signs(_) | StartOrigin::Oriented),
+            ) = (&symmetry, Some(start.origin))
+            {
+                let repaired = repair_flips(
+                    &pa,
+                    &pb,
+                    &screened.map,
+                    symmetry,
+                    options.start_search.repair_k,
+                )?;
+                starts.push(repaired_start(&pa, &pb, &repaired, &options)?);
+            }
             reference.get_or_insert(screened.map);
         }
         let line: Vec<String> = candidates
@@ -190,7 +223,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage"
+        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage,f_agreement,f_detail,f_coverage,f_overlap,f_energy"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -198,17 +231,23 @@ fn write_csv(
                 StartOrigin::Descriptors => "descriptors".to_string(),
                 StartOrigin::Signs(bits) => format!("signs:{bits:05b}"),
                 StartOrigin::Oriented => "oriented".to_string(),
+                StartOrigin::Repaired => "repaired".to_string(),
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{},{},{},{}",
+                "{pair},{i},{origin},{},{},{},{},{},{},{},{},{},{},{},{}",
                 c.screened.agreement,
                 c.screened.energy,
                 c.screened.detail,
                 c.screened.overlap,
                 c.screened_error,
                 c.full_error,
-                c.screened.coverage
+                c.screened.coverage,
+                c.full.agreement,
+                c.full.detail,
+                c.full.coverage,
+                c.full.overlap,
+                c.full.energy
             )?;
         }
     }

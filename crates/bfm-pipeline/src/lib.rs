@@ -22,7 +22,11 @@
 //!    ([`StartSearch`]). When
 //!    the chosen map agrees below [`StartSearch::widen_below`], more sign starts and the
 //!    descriptor solve with a stronger orientation term ([`StartOrigin::Oriented`]) are
-//!    screened too, and the choice is made again;
+//!    screened too, and the choice is made again. When the choice still agrees below
+//!    [`StartSearch::final_below`] and no independent start confirms it
+//!    ([`needs_final_round`]), the [`final_round`] refines the best candidates fully, each
+//!    also with its left/right flips repaired through B's intrinsic symmetry
+//!    ([`repair_flips`], [`intrinsic_symmetry`]), and chooses among the final maps;
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
 //! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
@@ -47,6 +51,7 @@
 mod constraints;
 mod detail;
 mod error;
+mod final_round;
 mod matcher;
 mod options;
 mod orientation;
@@ -55,21 +60,24 @@ mod progress;
 mod shape;
 mod solve;
 mod starts;
+mod symmetry;
 
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use detail::detail_residual;
 pub use error::PipelineError;
+pub use final_round::{final_round, needs_final_round, FinalRound, DUPLICATE_MAP_OVERLAP};
 pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
     MatchOptions, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
-pub use orientation::orientation_agreement;
+pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, recovery, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
 pub use starts::{
-    choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start, StartOrigin,
-    DUPLICATE_START_DISTANCE,
+    candidate_score, choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start,
+    StartOrigin, DUPLICATE_START_DISTANCE,
 };
+pub use symmetry::{intrinsic_symmetry, repair_flips, repaired_start, REVERSING_AGREEMENT};

@@ -8,6 +8,7 @@ use ndarray::Array2;
 
 use crate::constraints::{build_constraints, ConstraintSummary};
 use crate::error::PipelineError;
+use crate::final_round::{final_round, needs_final_round};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
 use crate::pointmap::{point_map, recovery, refine_chosen};
@@ -36,6 +37,9 @@ pub struct MatchResult {
     /// descriptor solve first), with their origins and scores; the chosen one is
     /// [`MatchResult::start`]. Empty when there was a single start.
     pub candidates: Vec<(StartOrigin, CandidateScore)>,
+    /// When the final round ran ([`crate::StartSearch::final_below`]), every finalist's
+    /// origin and the score of its final map, in the order refined; empty otherwise.
+    pub finalists: Vec<(StartOrigin, CandidateScore)>,
     /// What the automatic constraint matching found.
     pub constraints: ConstraintSummary,
     /// Seconds per stage.
@@ -123,18 +127,37 @@ pub fn match_prepared(
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
-    let chosen = starts.swap_remove(index);
-    let initial_map = timed(Stage::PointMap, progress, &mut timings, || {
-        point_map(a, b, chosen.c.view(), method.as_ref())
-    })?;
-    let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-        refine_chosen(a, b, &chosen, screened.get(index), options, method.as_ref())
-    })?;
+    let uncertain = needs_final_round(b.mesh, &screened, index, search);
+    let initial = |start: &Start, progress: &mut dyn Progress, timings: &mut Timings| {
+        timed(Stage::PointMap, progress, timings, || {
+            point_map(a, b, start.c.view(), method.as_ref())
+        })
+    };
+    let (chosen, initial_map, fmap, map, finalists) = if uncertain {
+        let round = timed(Stage::Refinement, progress, &mut timings, || {
+            final_round(a, b, &problem, &starts, &screened, index, options)
+        })?;
+        let initial_map = initial(&round.start, progress, &mut timings)?;
+        let finalists = round
+            .finalists
+            .iter()
+            .map(|(start, score)| (start.origin, *score))
+            .collect();
+        (round.start, initial_map, round.fmap, round.map, finalists)
+    } else {
+        let chosen = starts.swap_remove(index);
+        let initial_map = initial(&chosen, progress, &mut timings)?;
+        let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
+            refine_chosen(a, b, &chosen, screened.get(index), options, method.as_ref())
+        })?;
+        (chosen, initial_map, fmap, map, Vec::new())
+    };
     Ok(MatchResult {
         many_to_one: many_to_one(&map),
         orientation_agreement: orientation_agreement(a.mesh, b.mesh, &map),
         start: chosen.origin,
         candidates,
+        finalists,
         map,
         fmap,
         initial_map,
@@ -212,6 +235,8 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
         ("orientation tolerance", search.orientation_tolerance),
         ("minimum overlap", search.min_overlap),
         ("widening agreement", search.widen_below),
+        ("final-round agreement", search.final_below),
+        ("confirming overlap", search.confirm_overlap),
     ] {
         if !(0.0..=1.0).contains(&value) {
             return invalid(format!("start search {name} {value} outside [0, 1]"));
@@ -241,6 +266,21 @@ fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(),
         return invalid(format!(
             "shell detail of {} functions, outside 1..={} (k_basis)",
             options.detail_k, options.k_basis
+        ));
+    }
+    if !(0.0..1.0).contains(&search.final_margin) {
+        return invalid(format!(
+            "final-round margin {} outside [0, 1)",
+            search.final_margin
+        ));
+    }
+    if search.finalists == 0 {
+        return invalid("the final round needs at least one finalist".into());
+    }
+    if search.repair_k == 0 || search.repair_k > options.k_basis {
+        return invalid(format!(
+            "flip repair low-passed to {} functions, outside 1..={} (k_basis)",
+            search.repair_k, options.k_basis
         ));
     }
     if search.step == 0 {

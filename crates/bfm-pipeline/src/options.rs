@@ -194,6 +194,33 @@ pub struct StartSearch {
     /// default 0.1 (docs/results.md, "Widening"), but as the weight of every solve it
     /// breaks FAUST.
     pub widen_orientation: f64,
+    /// When the chosen candidate's orientation agreement lies below this (after the
+    /// widening) and no independent start confirms it ([`StartSearch::confirm_overlap`],
+    /// [`crate::needs_final_round`]), the choice goes to a **final round**
+    /// ([`crate::final_round`]): the
+    /// [`StartSearch::finalists`] best eligible screened candidates, and each of them
+    /// repaired through B's intrinsic symmetry ([`StartSearch::repair`]), are refined
+    /// fully, and the rule chooses among their final maps (in `[0, 1]`; 0: never).
+    pub final_below: f64,
+    /// The descriptor solve and a sign start confirm each other when their screened maps
+    /// send at least this fraction of A to the same place ([`crate::map_overlap`]; in
+    /// `[0, 1]`); a confirmed choice skips the final round.
+    pub confirm_overlap: f64,
+    /// Screened candidates refined fully in the final round: those that pass the overlap
+    /// test, lowest [`StartSearch::rank`] first (≥ 1).
+    pub finalists: usize,
+    /// In the final round, another candidate replaces the screened choice only when its
+    /// final map ranks lower by more than this fraction (in `[0, 1)`): the final
+    /// refinement matches the shell detail, which narrows the rank's spread between
+    /// candidates.
+    pub final_margin: f64,
+    /// Whether the final round also refines each finalist's screened map with its flipped
+    /// parts composed with B's left/right symmetry ([`crate::repair_flips`],
+    /// [`crate::intrinsic_symmetry`]; [`crate::StartOrigin::Repaired`]).
+    pub repair: bool,
+    /// Basis functions of A to which the per-vertex orientation is low-passed to find the
+    /// flipped parts ([`crate::repair_flips`]; ≥ 1).
+    pub repair_k: usize,
     /// Screened candidates whose orientation agreement lies within this of the best one
     /// compete by [`StartSearch::rank`] (in `[0, 1]`).
     pub orientation_tolerance: f64,
@@ -254,6 +281,12 @@ impl Default for StartSearch {
             kept_widened: 6,
             widen_below: 0.85,
             widen_orientation: 1.0,
+            final_below: 0.95,
+            confirm_overlap: 0.8,
+            finalists: 8,
+            final_margin: 0.05,
+            repair: true,
+            repair_k: 20,
             orientation_tolerance: 0.1,
             rank: CandidateRank::DetailPerCoverage,
             detail_weight: 6.0,
@@ -282,6 +315,15 @@ pub enum CandidateRank {
 }
 
 impl CandidateRank {
+    /// The value this rank orders `score` by (lowest first).
+    pub fn key(self, score: &crate::CandidateScore) -> f64 {
+        match self {
+            Self::Energy => score.energy,
+            Self::Detail => score.detail,
+            Self::DetailPerCoverage => score.detail / score.coverage,
+        }
+    }
+
     /// Whether this rank needs the shell detail.
     pub fn uses_detail(self) -> bool {
         matches!(self, Self::Detail | Self::DetailPerCoverage)

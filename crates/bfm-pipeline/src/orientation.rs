@@ -34,15 +34,10 @@ use bfm_mesh::{Point3, TriMesh, Vector3};
 /// assert_eq!(orientation_agreement(&sphere, &sphere, &identity), 1.0);
 /// ```
 pub fn orientation_agreement(a: &TriMesh, b: &TriMesh, map: &[usize]) -> f64 {
-    let normals = b.vertex_normals();
-    let positions = b.vertices();
     let areas = a.face_areas();
     let (mut agree, mut total) = (0.0, 0.0);
-    for (face, area) in a.faces().iter().zip(areas) {
-        let Some(image) = mapped_face(face, map, b.n_vertices()) else {
-            continue;
-        };
-        let Some(sign) = image_orientation(image, positions, &normals) else {
+    for (sign, area) in face_orientations(a, b, map).into_iter().zip(areas) {
+        let Some(sign) = sign else {
             continue;
         };
         total += area;
@@ -55,6 +50,21 @@ pub fn orientation_agreement(a: &TriMesh, b: &TriMesh, map: &[usize]) -> f64 {
     } else {
         0.5
     }
+}
+
+/// Per face of A, whether its image under `map` keeps its orientation on B (`Some(true)`),
+/// turns inside out (`Some(false)`), or is skipped (`None`), as
+/// [`orientation_agreement`] counts it.
+pub fn face_orientations(a: &TriMesh, b: &TriMesh, map: &[usize]) -> Vec<Option<bool>> {
+    let normals = b.vertex_normals();
+    let positions = b.vertices();
+    a.faces()
+        .iter()
+        .map(|face| {
+            let image = mapped_face(face, map, b.n_vertices())?;
+            image_orientation(image, positions, &normals)
+        })
+        .collect()
 }
 
 /// The three vertices of B a face of A maps to, or `None` when a corner is not mapped

@@ -18,7 +18,8 @@ pub enum Stage {
     Screening,
     /// The point map of the chosen starting map.
     PointMap,
-    /// ICP or ZoomOut of the chosen starting map (and the final point map).
+    /// ICP or ZoomOut of the chosen starting map (and the final point map); of every
+    /// finalist when the final round runs ([`crate::final_round`]).
     Refinement,
 }
 

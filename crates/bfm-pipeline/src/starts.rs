@@ -36,6 +36,10 @@ pub enum StartOrigin {
     /// The minimizer of the functional-map energy with the orientation-preserving term at
     /// the weight [`StartSearch::widen_orientation`] (tried when the search widens).
     Oriented,
+    /// A finalist's screened map with its flipped parts composed with B's intrinsic
+    /// symmetry ([`crate::repair_flips`]; tried in the final round, [`crate::final_round`],
+    /// with [`StartSearch::repair`]).
+    Repaired,
 }
 
 /// The `max(search.kept, search.kept_widened)` sign starts of lowest energy, distinct
@@ -61,24 +65,13 @@ pub fn sign_starts(
     if m == 0 || !search.is_on() {
         return Ok(Vec::new());
     }
-    let sample = subsample(a, b, search.samples);
-    let step = nn_step(a, b, Some(&sample), search.detail_weight);
-    let zoomout = ZoomOut {
-        k_final: k,
-        step: search.step,
-        subsample: Some(sample),
-    };
     // The constant eigenfunctions may come out with either sign.
     let constant = constant_sign(&a.basis) * constant_sign(&b.basis);
+    let upsampler = SignUpsampler::new(a, b, k, m, constant, search);
     let mut scored = (0..1u32 << m)
         .into_par_iter()
         .map(|signs| {
-            let mut c0 = Array2::<f64>::zeros((m + 1, m + 1));
-            c0[[0, 0]] = constant;
-            for j in 0..m {
-                c0[[j + 1, j + 1]] = if signs >> j & 1 == 1 { -1.0 } else { 1.0 };
-            }
-            let c = zoomout.upsample(&b.basis, &a.basis, c0.view(), step.as_ref())?;
+            let c = upsampler.upsample(a, b, signs)?;
             Ok((problem.value(c.view()), signs, c))
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
@@ -97,6 +90,61 @@ pub fn sign_starts(
         }
     }
     Ok(kept)
+}
+
+/// Upsamples the sign choices `diag(constant, ±1, …, ±1)` on the constant function and
+/// the next `m` by ZoomOut to `k` functions, as the start search does: on `search.samples`
+/// farthest points, `search.step` functions at a time, the nearest-neighbour steps matching
+/// the shell detail with weight `search.detail_weight`.
+pub(crate) struct SignUpsampler {
+    zoomout: ZoomOut,
+    step: Box<dyn PointMapRecovery>,
+    m: usize,
+    constant: f64,
+}
+
+impl SignUpsampler {
+    /// The upsampler of maps from B to A.
+    pub(crate) fn new(
+        a: &PreparedShape<'_>,
+        b: &PreparedShape<'_>,
+        k: usize,
+        m: usize,
+        constant: f64,
+        search: &StartSearch,
+    ) -> Self {
+        let sample = subsample(a, b, search.samples);
+        let step = nn_step(a, b, Some(&sample), search.detail_weight);
+        let zoomout = ZoomOut {
+            k_final: k,
+            step: search.step,
+            subsample: Some(sample),
+        };
+        Self {
+            zoomout,
+            step,
+            m,
+            constant,
+        }
+    }
+
+    /// The upsampled map of the sign choice `signs`: bit `j` set puts −1 on function `j + 1`.
+    pub(crate) fn upsample(
+        &self,
+        a: &PreparedShape<'_>,
+        b: &PreparedShape<'_>,
+        signs: u32,
+    ) -> Result<Array2<f64>, PipelineError> {
+        let m = self.m;
+        let mut c0 = Array2::<f64>::zeros((m + 1, m + 1));
+        c0[[0, 0]] = self.constant;
+        for j in 0..m {
+            c0[[j + 1, j + 1]] = if signs >> j & 1 == 1 { -1.0 } else { 1.0 };
+        }
+        Ok(self
+            .zoomout
+            .upsample(&b.basis, &a.basis, c0.view(), self.step.as_ref())?)
+    }
 }
 
 /// Relative Frobenius distance below which two upsampled sign starts count as one.
@@ -138,22 +186,35 @@ pub fn screen(
     reference: Option<&[usize]>,
 ) -> Result<Screened, PipelineError> {
     let (c_refined, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
-    let (k_a, k_b) = problem.shape();
-    let c = fmap_from_pointmap(&b.basis, &a.basis, &map, k_a, k_b)?;
-    let overlap = reference.map_or(1.0, |r| {
-        map_overlap(b.mesh, r, &map, options.start_search.overlap_radius)
-    });
-    let score = CandidateScore {
-        agreement: crate::orientation_agreement(a.mesh, b.mesh, &map),
-        energy: problem.value(c.view()),
-        detail: detail_residual(a, b, &map),
-        overlap,
-        coverage: coverage(&map, b.mesh.n_vertices()),
-    };
+    let score = candidate_score(a, b, problem, &map, options, reference)?;
     Ok(Screened {
         c: c_refined,
         map,
         score,
+    })
+}
+
+/// The score of the point map `map` (A → B); `reference` is the descriptor solve's
+/// screened map (`None`: `map` is that map).
+pub fn candidate_score(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    problem: &FmapProblem,
+    map: &[usize],
+    options: &MatchOptions,
+    reference: Option<&[usize]>,
+) -> Result<CandidateScore, PipelineError> {
+    let (k_a, k_b) = problem.shape();
+    let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
+    let overlap = reference.map_or(1.0, |r| {
+        map_overlap(b.mesh, r, map, options.start_search.overlap_radius)
+    });
+    Ok(CandidateScore {
+        agreement: crate::orientation_agreement(a.mesh, b.mesh, map),
+        energy: problem.value(c.view()),
+        detail: detail_residual(a, b, map),
+        overlap,
+        coverage: coverage(map, b.mesh.n_vertices()),
     })
 }
 
@@ -185,14 +246,13 @@ pub(crate) fn screen_and_choose(
     };
     let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
     screen_all(starts, &mut screened)?;
-    let index = chosen(&screened);
-    if screened[index].score.agreement >= search.widen_below {
-        return Ok((screened, index));
+    let mut index = chosen(&screened);
+    if screened[index].score.agreement < search.widen_below {
+        let mut more = reserve()?;
+        screen_all(&more, &mut screened)?;
+        starts.append(&mut more);
+        index = chosen(&screened);
     }
-    let mut more = reserve()?;
-    screen_all(&more, &mut screened)?;
-    starts.append(&mut more);
-    let index = chosen(&screened);
     Ok((screened, index))
 }
 
@@ -266,11 +326,7 @@ pub fn choose(
         .filter(|s| eligible(s))
         .map(|s| s.agreement)
         .fold(f64::NEG_INFINITY, f64::max);
-    let key = |s: &CandidateScore| match rank {
-        CandidateRank::Energy => s.energy,
-        CandidateRank::Detail => s.detail,
-        CandidateRank::DetailPerCoverage => s.detail / s.coverage,
-    };
+    let key = |s: &CandidateScore| rank.key(s);
     scores
         .iter()
         .enumerate()

@@ -1,11 +1,13 @@
 //! The start search: sign starts, the choice among screened candidates, the orientation
 //! score of the chosen map, and clear errors for impossible search options.
 
+use bfm_assign::NearestNeighbor;
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
-    build_constraints, detail_residual, fmap_problem, match_prepared, orientation_agreement,
-    sign_starts, CandidateRank, MatchOptions, PipelineError, PreparedShape, Silent, Stage,
-    StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
+    build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
+    orientation_agreement, refine_chosen, screen, sign_starts, CandidateRank, MatchOptions,
+    PipelineError, PreparedShape, Screened, Silent, Stage, Start, StartOrigin, StartSearch,
+    DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -49,7 +51,13 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
         let index = options.start_search.choose(&scores).unwrap();
         assert_eq!(result.candidates[0].1.overlap, 1.0);
-        assert_eq!(result.start, result.candidates[index].0);
+        // The screened choice, unless a final round ran and chose among its finalists.
+        if result.finalists.is_empty() {
+            assert_eq!(result.start, result.candidates[index].0);
+        } else {
+            assert!(result.finalists.iter().any(|f| f.0 == result.start));
+            assert_eq!(result.finalists[0].0, result.candidates[index].0);
+        }
         let ran = |timings: &bfm_pipeline::Timings, stage| {
             timings.stages.iter().filter(|(s, _)| *s == stage).count()
         };
@@ -145,9 +153,7 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
             .iter()
             .map(|s| match s.origin {
                 StartOrigin::Signs(bits) => bits,
-                StartOrigin::Descriptors | StartOrigin::Oriented => {
-                    panic!("a descriptor solve among the sign starts")
-                }
+                other => panic!("{other:?} among the sign starts"),
             })
             .collect();
         origins.sort_unstable();
@@ -173,6 +179,62 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
             ..search
         };
         assert!(sign_starts(pa, pb, &problem, &none).unwrap().is_empty());
+    });
+}
+
+#[test]
+fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
+    on_pose_pair(2, |pa, pb, options| {
+        let (constraints, _) = build_constraints(pa, pb, options).unwrap();
+        let problem = fmap_problem(pa, pb, &constraints, options).unwrap();
+        let mut starts = vec![Start {
+            c: minimize(&problem, options).unwrap(),
+            origin: StartOrigin::Descriptors,
+        }];
+        starts.extend(sign_starts(pa, pb, &problem, &options.start_search).unwrap());
+        let nn = NearestNeighbor::default();
+        let mut screened: Vec<Screened> = Vec::new();
+        for start in &starts {
+            let reference = screened.first().map(|s| s.map.as_slice());
+            screened.push(screen(pa, pb, &problem, start, options, &nn, reference).unwrap());
+        }
+        for repair in [true, false] {
+            let options = MatchOptions {
+                start_search: StartSearch {
+                    repair,
+                    ..options.start_search.clone()
+                },
+                ..options.clone()
+            };
+            let round = final_round(pa, pb, &problem, &starts, &screened, 0, &options).unwrap();
+            // The screened choice is refined first, as the pipeline would refine it.
+            assert_eq!(round.finalists[0].0, starts[0]);
+            let (_, alone) =
+                refine_chosen(pa, pb, &starts[0], Some(&screened[0]), &options, &nn).unwrap();
+            let first = orientation_agreement(pa.mesh, pb.mesh, &alone);
+            assert_eq!(round.finalists[0].1.agreement, first);
+            assert!(round.finalists.len() <= 2 * options.start_search.finalists);
+            assert!(round.finalists.iter().any(|f| f.0 == round.start));
+            assert_eq!(round.map.len(), pa.mesh.n_vertices());
+            assert_eq!(round.fmap.dim(), (options.k_basis, options.k_basis));
+            if !repair {
+                assert!(round
+                    .finalists
+                    .iter()
+                    .all(|f| f.0.origin != StartOrigin::Repaired));
+            }
+            // With an unreachable margin the screened choice stays.
+            let strict = MatchOptions {
+                start_search: StartSearch {
+                    final_margin: 0.99,
+                    ..options.start_search.clone()
+                },
+                ..options.clone()
+            };
+            let kept = final_round(pa, pb, &problem, &starts, &screened, 0, &strict).unwrap();
+            assert_eq!(kept.start, starts[0]);
+            assert_eq!(kept.map, alone);
+        }
     });
 }
 
@@ -302,6 +364,41 @@ fn impossible_search_options_are_rejected() {
                     ..base.clone()
                 },
                 "detail weight",
+            ),
+            (
+                StartSearch {
+                    final_below: -0.1,
+                    ..base.clone()
+                },
+                "final-round agreement",
+            ),
+            (
+                StartSearch {
+                    confirm_overlap: 2.0,
+                    ..base.clone()
+                },
+                "confirming overlap",
+            ),
+            (
+                StartSearch {
+                    final_margin: 1.0,
+                    ..base.clone()
+                },
+                "margin",
+            ),
+            (
+                StartSearch {
+                    finalists: 0,
+                    ..base.clone()
+                },
+                "finalist",
+            ),
+            (
+                StartSearch {
+                    repair_k: 41,
+                    ..base.clone()
+                },
+                "flip repair",
             ),
         ];
         for (search, expected) in cases {

@@ -86,6 +86,26 @@ pub struct PipelineArgs {
     /// this weight (0: not tried).
     #[arg(long, default_value_t = StartSearch::default().widen_orientation)]
     pub widen_orientation: f64,
+    /// When the chosen candidate agrees below this (after the widening), refine the best
+    /// candidates fully and choose among their final maps (0: never; docs/results.md,
+    /// "Final round").
+    #[arg(long, default_value_t = StartSearch::default().final_below)]
+    pub final_below: f64,
+    /// Candidates refined fully in the final round.
+    #[arg(long, default_value_t = StartSearch::default().finalists)]
+    pub finalists: usize,
+    /// The descriptor solve and a sign start confirm the choice (no final round) when
+    /// their screened maps agree on at least this fraction of A.
+    #[arg(long, default_value_t = StartSearch::default().confirm_overlap)]
+    pub confirm_overlap: f64,
+    /// In the final round, another candidate replaces the screened choice only when its
+    /// final map ranks lower by more than this fraction.
+    #[arg(long, default_value_t = StartSearch::default().final_margin)]
+    pub final_margin: f64,
+    /// Whether the final round also tries each finalist with its flipped parts repaired
+    /// through B's left/right symmetry.
+    #[arg(long, value_enum, default_value_t = Switch::On)]
+    pub repair: Switch,
     /// What ranks the screened candidates that keep the orientation: detail-coverage (the
     /// detail residual divided by the fraction of B the map covers; folds cover less),
     /// detail (how well the map carries the extrinsic shell detail over; sees front/back
@@ -175,6 +195,11 @@ impl PipelineArgs {
                 kept_widened: self.sign_starts_widened,
                 widen_below: self.widen_below,
                 widen_orientation: self.widen_orientation,
+                final_below: self.final_below,
+                finalists: self.finalists,
+                confirm_overlap: self.confirm_overlap,
+                final_margin: self.final_margin,
+                repair: self.repair == Switch::On,
                 screen_k: (self.screen_k > 0).then_some(self.screen_k),
                 rank: self.start_rank,
                 detail_weight: self.start_detail_weight,

@@ -1,0 +1,228 @@
+//! The final round: when the screening's choice is uncertain, the best candidates are
+//! refined fully, with and without their flips repaired, and the rule chooses among their
+//! final maps.
+
+use bfm_fmap::FmapProblem;
+use bfm_mesh::TriMesh;
+use ndarray::Array2;
+
+use crate::error::PipelineError;
+use crate::options::{MatchOptions, StartSearch};
+use crate::pointmap::{recovery, refine, refine_chosen};
+use crate::shape::PreparedShape;
+use crate::starts::{candidate_score, map_overlap, CandidateScore, Screened, Start};
+use crate::symmetry::{intrinsic_symmetry, repair_flips, repaired_start};
+
+/// What the final round chose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinalRound {
+    /// The start of the chosen final map.
+    pub start: Start,
+    /// The chosen final functional map.
+    pub fmap: Array2<f64>,
+    /// Its point map A → B.
+    pub map: Vec<usize>,
+    /// Every finalist's start and the score of its final map, in the order refined.
+    pub finalists: Vec<(Start, CandidateScore)>,
+}
+
+/// Refines the finalists among `screened` (the screened candidates of `starts`, the
+/// descriptor solve first; `chosen` the screening's choice) fully, with the options'
+/// recovery, and chooses among their final maps.
+///
+/// The finalists are the screening's choice and, up to [`crate::StartSearch::finalists`]
+/// in all, the candidates of lowest rank among those that pass the overlap test, skipping
+/// any whose screened map nearly coincides with one before it ([`DUPLICATE_MAP_OVERLAP`]). With
+/// [`crate::StartSearch::repair`], each finalist's screened map is also repaired through
+/// B's intrinsic symmetry ([`crate::repair_flips`]) and refined from there. Every final
+/// map is scored like a screened one ([`candidate_score`], the overlap against the
+/// descriptor solve's screened map) and [`crate::choose`] picks one, which replaces the
+/// screening's choice only if its rank is lower by more than
+/// [`crate::StartSearch::final_margin`] and its orientation agreement at most half the
+/// [`crate::StartSearch::orientation_tolerance`] lower.
+///
+/// The screening refines on 500 samples and compares candidates before the last
+/// refinement has settled them: on the FAUST pairs the screening gets wrong, the best
+/// final map among the finalists is far better than the screened choice, and the rule
+/// finds it more often on final maps than on screened ones (docs/results.md, "Final
+/// round").
+pub fn final_round(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    problem: &FmapProblem,
+    starts: &[Start],
+    screened: &[Screened],
+    chosen: usize,
+    options: &MatchOptions,
+) -> Result<FinalRound, PipelineError> {
+    let method = recovery(options.recovery);
+    let method = method.as_ref();
+    let search = &options.start_search;
+    let rank = search.rank;
+    let mut order: Vec<usize> = (0..screened.len())
+        .filter(|&i| screened[i].score.overlap >= search.min_overlap)
+        .collect();
+    order.sort_by(|&i, &j| {
+        rank.key(&screened[i].score)
+            .total_cmp(&rank.key(&screened[j].score))
+            .then(i.cmp(&j))
+    });
+    order.retain(|&i| i != chosen);
+    order.insert(0, chosen);
+    // Candidates whose screened maps nearly coincide refine to nearly the same map.
+    let mut distinct: Vec<usize> = Vec::new();
+    for i in order {
+        let map = &screened[i].map;
+        if distinct
+            .iter()
+            .all(|&j| !same_map(b, map, &screened[j].map, search))
+        {
+            distinct.push(i);
+        }
+    }
+    distinct.truncate(search.finalists.max(1));
+    let symmetry = if search.repair {
+        intrinsic_symmetry(b, options)?
+    } else {
+        None
+    };
+    let reference = screened.first().map(|s| s.map.as_slice());
+    let mut entrants: Vec<(Start, Array2<f64>, Vec<usize>)> = Vec::new();
+    for &i in &distinct {
+        let (c, map) = refine_chosen(a, b, &starts[i], Some(&screened[i]), options, method)?;
+        entrants.push((starts[i].clone(), c, map));
+    }
+    if let Some(symmetry) = &symmetry {
+        for &i in &distinct {
+            let repaired = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?;
+            if distinct
+                .iter()
+                .any(|&j| same_map(b, &repaired, &screened[j].map, search))
+            {
+                continue;
+            }
+            let start = repaired_start(a, b, &repaired, options)?;
+            let (c, map) = refine(a, b, start.c.view(), options, method)?;
+            entrants.push((start, c, map));
+        }
+    }
+    let scores = entrants
+        .iter()
+        .map(|(_, _, map)| candidate_score(a, b, problem, map, options, reference))
+        .collect::<Result<Vec<_>, PipelineError>>()?;
+    // The screened choice (the first entrant) keeps its place unless another final map
+    // ranks clearly lower and keeps the orientation about as well.
+    let winner = search.choose(&scores).unwrap_or(0);
+    let replaces = |i: usize| {
+        let (new, old) = (&scores[i], &scores[0]);
+        rank.key(new) < (1.0 - search.final_margin) * rank.key(old)
+            && new.agreement >= old.agreement - search.orientation_tolerance / 2.0
+    };
+    let chosen = if replaces(winner) { winner } else { 0 };
+    let finalists: Vec<(Start, CandidateScore)> = entrants
+        .iter()
+        .zip(&scores)
+        .map(|((start, _, _), score)| (start.clone(), *score))
+        .collect();
+    let (start, fmap, map) = entrants.swap_remove(chosen);
+    Ok(FinalRound {
+        start,
+        fmap,
+        map,
+        finalists,
+    })
+}
+
+/// Whether the screening's choice `chosen` among `screened` (the descriptor solve first)
+/// goes to the final round: its orientation agreement lies below
+/// [`StartSearch::final_below`] and the two independent kinds of start do not confirm each
+/// other there — the descriptor solve's screened map and every other candidate's overlap
+/// the chosen one on less than [`StartSearch::confirm_overlap`] of A (for the descriptor
+/// solve chosen, every other candidate; for another chosen, the descriptor solve).
+pub fn needs_final_round(
+    b: &TriMesh,
+    screened: &[Screened],
+    chosen: usize,
+    search: &StartSearch,
+) -> bool {
+    let Some(choice) = screened.get(chosen) else {
+        return false;
+    };
+    if !search.is_on() || screened.len() < 2 || choice.score.agreement >= search.final_below {
+        return false;
+    }
+    let overlap = |other: &Screened| map_overlap(b, &choice.map, &other.map, search.overlap_radius);
+    let confirmed = if chosen == 0 {
+        screened[1..]
+            .iter()
+            .any(|other| overlap(other) >= search.confirm_overlap)
+    } else {
+        overlap(&screened[0]) >= search.confirm_overlap
+    };
+    !confirmed
+}
+
+/// Whether two point maps A → B send at least [`DUPLICATE_MAP_OVERLAP`] of A within the
+/// overlap radius of each other ([`map_overlap`]).
+fn same_map(b: &PreparedShape<'_>, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
+    map_overlap(b.mesh, x, y, search.overlap_radius) >= DUPLICATE_MAP_OVERLAP
+}
+
+/// Overlap from which two screened maps count as one finalist.
+pub const DUPLICATE_MAP_OVERLAP: f64 = 0.9;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn screened(map: Vec<usize>, agreement: f64) -> Screened {
+        Screened {
+            c: Array2::zeros((1, 1)),
+            map,
+            score: CandidateScore {
+                agreement,
+                energy: 0.0,
+                detail: 0.1,
+                overlap: 1.0,
+                coverage: 0.5,
+            },
+        }
+    }
+
+    #[test]
+    fn an_unconfirmed_choice_below_the_agreement_goes_to_the_final_round() {
+        let b = bfm_shapes::grid(3);
+        let search = StartSearch::default();
+        let here: Vec<usize> = (0..16).collect();
+        let elsewhere: Vec<usize> = (0..16).map(|v| 15 - v).collect();
+        let low = search.final_below - 0.1;
+        // The descriptor solve chosen, a sign start elsewhere: unconfirmed.
+        let split = [
+            screened(here.clone(), low),
+            screened(elsewhere.clone(), low),
+        ];
+        assert!(needs_final_round(&b, &split, 0, &search));
+        assert!(needs_final_round(&b, &split, 1, &search));
+        // A sign start that lands on the descriptor solve's map confirms it, either way.
+        let agreeing = [
+            screened(here.clone(), low),
+            screened(elsewhere.clone(), low),
+            screened(here.clone(), low),
+        ];
+        assert!(!needs_final_round(&b, &agreeing, 0, &search));
+        assert!(!needs_final_round(&b, &agreeing, 2, &search));
+        // The chosen sign start is confirmed only by the descriptor solve.
+        let signs_only = [
+            screened(elsewhere.clone(), low),
+            screened(here.clone(), low),
+            screened(here.clone(), low),
+        ];
+        assert!(needs_final_round(&b, &signs_only, 1, &search));
+        // A well-oriented choice, a single candidate, or the search off: no final round.
+        let oriented = [screened(here.clone(), 0.99), screened(elsewhere, 0.99)];
+        assert!(!needs_final_round(&b, &oriented, 0, &search));
+        assert!(!needs_final_round(&b, &split[..1], 0, &search));
+        assert!(!needs_final_round(&b, &split, 0, &StartSearch::off()));
+        assert!(!needs_final_round(&b, &split, 5, &search));
+    }
+}
