@@ -7,8 +7,8 @@
 //! default the detail of a shell of `--detail-k` functions per covered fraction of B).
 //! With `--repair`, every candidate's screened map is also repaired through B's intrinsic
 //! symmetry and appended as one more candidate (the final round's entrants). The CSV
-//! holds the screened scores and, unless `--screened-only`, the scores of the full maps
-//! (`f_*` columns).
+//! holds the screened scores and the scores of the full maps (`f_*` columns; with
+//! `--screened-only`, the screened scores again).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
@@ -110,6 +110,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             None
         };
+        let originals = starts.len();
         let mut i = 0;
         while i < starts.len() {
             let start = &starts[i].clone();
@@ -138,11 +139,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 screened_error: error(&screened.map)?,
                 full_error,
             });
-            if let (
-                Some(symmetry),
-                Some(StartOrigin::Descriptors | StartOrigin::Signs(_) | StartOrigin::Oriented),
-            ) = (&symmetry, Some(start.origin))
-            {
+            // Each original candidate once; its repaired version is appended and screened
+            // after all originals.
+            if let Some(symmetry) = symmetry.as_ref().filter(|_| i <= originals) {
                 let repaired = repair_flips(
                     &pa,
                     &pb,

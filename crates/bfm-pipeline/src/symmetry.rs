@@ -36,8 +36,8 @@ pub const REVERSING_AGREEMENT: f64 = 0.3;
 /// identity on the constant function and the next `m = start_search.sign_functions` is
 /// upsampled by ZoomOut to `k_fmap` functions (as the sign starts are); among the
 /// orientation-reversing self-maps, the one that carries the shell detail over best per
-/// covered fraction of the shape (a symmetry is a bijection) is refined like a screened
-/// candidate.
+/// covered fraction of the shape (a symmetry is a bijection; by the coverage alone when
+/// the shape was prepared without its detail) is refined like a screened candidate.
 pub fn intrinsic_symmetry(
     shape: &PreparedShape<'_>,
     options: &MatchOptions,
