@@ -7,8 +7,9 @@
 //! default the detail of a shell of `--detail-k` functions per covered fraction of B).
 //! With `--repair`, every candidate's screened map is also repaired through B's intrinsic
 //! symmetry and appended as one more candidate (the final round's entrants). The CSV
-//! holds the screened scores and the scores of the full maps (`f_*` columns; with
-//! `--screened-only`, the screened scores again).
+//! holds the screened scores, the scores of the full maps (`f_*` columns; with
+//! `--screened-only`, the screened scores again) and, for the repaired candidates, the
+//! fraction of A's area the repair sent through the symmetry (`flipped_area`).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
@@ -69,6 +70,9 @@ struct Candidate {
     full: CandidateScore,
     screened_error: f64,
     full_error: f64,
+    /// For a repaired candidate, the fraction of A's area the repair sent through the
+    /// symmetry (`NaN` for the others).
+    flipped_area: f64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -111,6 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             None
         };
         let originals = starts.len();
+        let mut flipped_areas = vec![f64::NAN; originals];
         let mut i = 0;
         while i < starts.len() {
             let start = &starts[i].clone();
@@ -138,6 +143,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 full,
                 screened_error: error(&screened.map)?,
                 full_error,
+                flipped_area: flipped_areas[i - 1],
             });
             // Each original candidate once; its repaired version is appended and screened
             // after all originals.
@@ -149,7 +155,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     symmetry,
                     options.start_search.repair_k,
                 )?;
-                starts.push(repaired_start(&pa, &pb, &repaired, &options)?);
+                starts.push(repaired_start(&pa, &pb, &repaired.map, &options)?);
+                flipped_areas.push(repaired.flipped_area);
             }
             reference.get_or_insert(screened.map);
         }
@@ -222,7 +229,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage,f_agreement,f_detail,f_coverage,f_overlap,f_energy"
+        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage,f_agreement,f_detail,f_coverage,f_overlap,f_energy,flipped_area"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -234,7 +241,7 @@ fn write_csv(
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{pair},{i},{origin},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 c.screened.agreement,
                 c.screened.energy,
                 c.screened.detail,
@@ -246,7 +253,8 @@ fn write_csv(
                 c.full.detail,
                 c.full.coverage,
                 c.full.overlap,
-                c.full.energy
+                c.full.energy,
+                c.flipped_area
             )?;
         }
     }

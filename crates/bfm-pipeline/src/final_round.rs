@@ -34,7 +34,9 @@ pub struct FinalRound {
 /// in all, the candidates of lowest rank among those that pass the overlap test, skipping
 /// any whose screened map nearly coincides with one before it ([`DUPLICATE_MAP_OVERLAP`]). With
 /// [`crate::StartSearch::repair`], each finalist's screened map is also repaired through
-/// B's intrinsic symmetry ([`crate::repair_flips`]) and refined from there. Every final
+/// B's intrinsic symmetry ([`crate::repair_flips`]) and refined from there; a repaired
+/// final map competes only if it covers about as much of B as its finalist's
+/// ([`repair_competes`]). Every final
 /// map is scored like a screened one ([`candidate_score`], the overlap against the
 /// descriptor solve's screened map) and [`crate::choose`] picks one, which replaces the
 /// screening's choice only if its rank is lower by more than
@@ -87,14 +89,19 @@ pub fn final_round(
         None
     };
     let reference = screened.first().map(|s| s.map.as_slice());
-    let mut entrants: Vec<(Start, Array2<f64>, Vec<usize>)> = Vec::new();
+    let mut entrants: Vec<Entrant> = Vec::new();
     for &i in &distinct {
         let (c, map) = refine_chosen(a, b, &starts[i], Some(&screened[i]), options, method)?;
-        entrants.push((starts[i].clone(), c, map));
+        entrants.push(Entrant {
+            start: starts[i].clone(),
+            c,
+            map,
+            original: None,
+        });
     }
     if let Some(symmetry) = &symmetry {
-        for &i in &distinct {
-            let repaired = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?;
+        for (original, &i) in distinct.iter().enumerate() {
+            let repaired = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?.map;
             if distinct
                 .iter()
                 .any(|&j| same_map(b, &repaired, &screened[j].map, search))
@@ -103,16 +110,29 @@ pub fn final_round(
             }
             let start = repaired_start(a, b, &repaired, options)?;
             let (c, map) = refine(a, b, start.c.view(), options, method)?;
-            entrants.push((start, c, map));
+            entrants.push(Entrant {
+                start,
+                c,
+                map,
+                original: Some(original),
+            });
         }
     }
     let scores = entrants
         .iter()
-        .map(|(_, _, map)| candidate_score(a, b, problem, map, options, reference))
+        .map(|e| candidate_score(a, b, problem, &e.map, options, reference))
         .collect::<Result<Vec<_>, PipelineError>>()?;
+    let competing: Vec<usize> = (0..entrants.len())
+        .filter(|&i| {
+            entrants[i]
+                .original
+                .map_or(true, |o| repair_competes(&scores[i], &scores[o]))
+        })
+        .collect();
+    let competing_scores: Vec<CandidateScore> = competing.iter().map(|&i| scores[i]).collect();
     // The screened choice (the first entrant) keeps its place unless another final map
     // ranks clearly lower and keeps the orientation about as well.
-    let winner = search.choose(&scores).unwrap_or(0);
+    let winner = search.choose(&competing_scores).map_or(0, |w| competing[w]);
     let replaces = |i: usize| {
         let (new, old) = (&scores[i], &scores[0]);
         rank.key(new) < (1.0 - search.final_margin) * rank.key(old)
@@ -122,15 +142,48 @@ pub fn final_round(
     let finalists: Vec<(Start, CandidateScore)> = entrants
         .iter()
         .zip(&scores)
-        .map(|((start, _, _), score)| (start.clone(), *score))
+        .map(|(e, score)| (e.start.clone(), *score))
         .collect();
-    let (start, fmap, map) = entrants.swap_remove(chosen);
+    let Entrant {
+        start,
+        c: fmap,
+        map,
+        ..
+    } = entrants.swap_remove(chosen);
     Ok(FinalRound {
         start,
         fmap,
         map,
         finalists,
     })
+}
+
+/// A finalist's final map, or a repaired finalist's.
+struct Entrant {
+    start: Start,
+    c: Array2<f64>,
+    map: Vec<usize>,
+    /// For a repaired entrant, the index of the entrant it was repaired from.
+    original: Option<usize>,
+}
+
+/// How much less of B a repaired finalist's final map may cover than the final map of the
+/// finalist it was repaired from and still compete ([`repair_competes`]). Refinements of
+/// nearly the same map differ in coverage by at most about 0.003 on FAUST, so a drop
+/// beyond this is a fold, not noise.
+pub const REPAIR_COVERAGE_SLACK: f64 = 0.01;
+
+/// Whether a repaired finalist's final map (score `repaired`) competes in the final round
+/// against the final map of the finalist it was repaired from (score `original`): only if
+/// it covers at least as much of B, up to [`REPAIR_COVERAGE_SLACK`].
+///
+/// A correct repair unfolds a part that was mapped onto its mirror image, so the map
+/// covers more of B. Composing a correct part with the symmetry folds it onto the image
+/// of its twin instead (one hand onto the other), and the coverage drops — while the
+/// orientation agreement, which the repair raises by construction, and the detail
+/// residual can both improve (docs/results.md, "Coverage guard").
+pub fn repair_competes(repaired: &CandidateScore, original: &CandidateScore) -> bool {
+    repaired.coverage >= original.coverage - REPAIR_COVERAGE_SLACK
 }
 
 /// Whether the screening's choice `chosen` among `screened` (the descriptor solve first)
@@ -187,6 +240,27 @@ mod tests {
                 coverage: 0.5,
             },
         }
+    }
+
+    #[test]
+    fn a_repair_that_covers_less_of_b_does_not_compete() {
+        let original = screened(Vec::new(), 0.8).score;
+        let with = |coverage: f64| CandidateScore {
+            coverage,
+            agreement: 0.95,
+            detail: 0.05,
+            ..original
+        };
+        assert!(repair_competes(&with(0.55), &original));
+        assert!(repair_competes(&with(0.5), &original));
+        assert!(repair_competes(
+            &with(0.5 - REPAIR_COVERAGE_SLACK / 2.0),
+            &original
+        ));
+        assert!(!repair_competes(
+            &with(0.5 - 2.0 * REPAIR_COVERAGE_SLACK),
+            &original
+        ));
     }
 
     #[test]

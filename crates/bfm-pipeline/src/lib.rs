@@ -65,7 +65,10 @@ mod symmetry;
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use detail::detail_residual;
 pub use error::PipelineError;
-pub use final_round::{final_round, needs_final_round, FinalRound, DUPLICATE_MAP_OVERLAP};
+pub use final_round::{
+    final_round, needs_final_round, repair_competes, FinalRound, DUPLICATE_MAP_OVERLAP,
+    REPAIR_COVERAGE_SLACK,
+};
 pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
@@ -80,4 +83,6 @@ pub use starts::{
     candidate_score, choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start,
     StartOrigin, DUPLICATE_START_DISTANCE,
 };
-pub use symmetry::{intrinsic_symmetry, repair_flips, repaired_start, REVERSING_AGREEMENT};
+pub use symmetry::{
+    intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,
+};

@@ -210,9 +210,10 @@ pub struct StartSearch {
     /// test, lowest [`StartSearch::rank`] first (≥ 1).
     pub finalists: usize,
     /// In the final round, another candidate replaces the screened choice only when its
-    /// final map ranks lower by more than this fraction (in `[0, 1)`): the final
-    /// refinement matches the shell detail, which narrows the rank's spread between
-    /// candidates.
+    /// final map ranks lower by more than this fraction (in `[0, 1)`; 0, the default: any
+    /// lower rank). Session 11 set 0.05 against good choices replaced by repairs that fold;
+    /// the coverage guard ([`crate::repair_competes`]) now keeps those out, and without the
+    /// margin both benchmarks do better (docs/results.md, "Coverage guard").
     pub final_margin: f64,
     /// Whether the final round also refines each finalist's screened map with its flipped
     /// parts composed with B's left/right symmetry ([`crate::repair_flips`],
@@ -284,7 +285,7 @@ impl Default for StartSearch {
             final_below: 0.95,
             confirm_overlap: 0.8,
             finalists: 8,
-            final_margin: 0.05,
+            final_margin: 0.0,
             repair: true,
             repair_k: 20,
             orientation_tolerance: 0.1,

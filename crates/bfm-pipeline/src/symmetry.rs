@@ -74,6 +74,16 @@ pub fn intrinsic_symmetry(
     Ok(reversing.then_some(map))
 }
 
+/// A point map with its flipped parts repaired ([`repair_flips`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlipRepair {
+    /// The repaired map A → B.
+    pub map: Vec<usize>,
+    /// The fraction of A's area found flipped and sent through the symmetry (barycentric
+    /// vertex areas; 0 when nothing was repaired).
+    pub flipped_area: f64,
+}
+
 /// `map` (A → B) with its flipped parts composed with `symmetry` (B → B): where the
 /// orientation of A's mapped triangles, averaged per vertex (area-weighted, +1 kept, −1
 /// turned inside out) and low-passed to A's first `smooth_k` basis functions, is
@@ -84,7 +94,7 @@ pub fn repair_flips(
     map: &[usize],
     symmetry: &[usize],
     smooth_k: usize,
-) -> Result<Vec<usize>, PipelineError> {
+) -> Result<FlipRepair, PipelineError> {
     let n = a.mesh.n_vertices();
     let (mut signed, mut total) = (vec![0.0; n], vec![0.0; n]);
     let orientations = face_orientations(a.mesh, b.mesh, map);
@@ -118,17 +128,23 @@ pub fn repair_flips(
         .project_first(local.view(), k)
         .map_err(|source| PipelineError::Spectral { shape: 'A', source })?;
     let smooth = a.basis.eigenvectors().slice(s![.., ..k]).dot(&coefficients);
-    Ok(map
+    let mut flipped_area = 0.0;
+    let map = map
         .iter()
         .enumerate()
-        .map(|(v, &w)| {
-            let flipped = smooth[[v, 0]] < 0.0;
-            match symmetry.get(w) {
-                Some(&mirrored) if flipped => mirrored,
-                _ => w,
+        .map(|(v, &w)| match symmetry.get(w) {
+            Some(&mirrored) if smooth[[v, 0]] < 0.0 => {
+                flipped_area += total[v];
+                mirrored
             }
+            _ => w,
         })
-        .collect())
+        .collect();
+    let area: f64 = total.iter().sum();
+    Ok(FlipRepair {
+        map,
+        flipped_area: if area > 0.0 { flipped_area / area } else { 0.0 },
+    })
 }
 
 /// The start of [`StartOrigin::Repaired`]: the `k_fmap × k_fmap` functional map of the
@@ -219,7 +235,8 @@ mod tests {
         let flipped: Vec<usize> = (0..points.len())
             .map(|v| if points[v].x > 0.2 { mirror[v] } else { v })
             .collect();
-        let repaired = repair_flips(&shape, &shape, &flipped, &mirror, 20).unwrap();
+        let repair = repair_flips(&shape, &shape, &flipped, &mirror, 20).unwrap();
+        let repaired = repair.map;
         let wrong = |map: &[usize]| map.iter().enumerate().filter(|&(v, &w)| v != w).count();
         assert!(wrong(&flipped) > points.len() / 5);
         assert!(
@@ -228,11 +245,16 @@ mod tests {
             wrong(&repaired),
             points.len()
         );
+        // About the area of the cap x > 0.2 was found flipped.
+        assert!(
+            (0.3..0.5).contains(&repair.flipped_area),
+            "flipped area {}",
+            repair.flipped_area
+        );
         // A map without flips is left alone.
         let identity: Vec<usize> = (0..points.len()).collect();
-        assert_eq!(
-            repair_flips(&shape, &shape, &identity, &mirror, 20).unwrap(),
-            identity
-        );
+        let untouched = repair_flips(&shape, &shape, &identity, &mirror, 20).unwrap();
+        assert_eq!(untouched.map, identity);
+        assert_eq!(untouched.flipped_area, 0.0);
     }
 }
