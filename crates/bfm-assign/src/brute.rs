@@ -14,7 +14,7 @@
 //! index on ties, as a pure `f64` search would give.
 
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Par};
+use faer::{Accum, Mat, MatRef, Par};
 use ndarray::{concatenate, ArrayView2, Axis, CowArray, Ix2};
 use rayon::prelude::*;
 
@@ -49,15 +49,6 @@ impl<'a> Rows<'a> {
         self.head.ncols() + self.tail.map_or(0, |t| t.ncols())
     }
 
-    /// Entry `(i, l)`.
-    fn get(&self, i: usize, l: usize) -> f64 {
-        let k = self.head.ncols();
-        match self.tail {
-            Some(tail) if l >= k => tail[[i, l - k]],
-            _ => self.head[[i, l]],
-        }
-    }
-
     /// The rows as one matrix (borrowed when nothing is appended).
     pub(crate) fn matrix(&self) -> CowArray<'a, f64, Ix2> {
         match self.tail {
@@ -82,37 +73,45 @@ const BLOCK: usize = 256;
 /// For each row of `queries`, the index of the nearest row of `targets`.
 pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> Vec<usize> {
     let (n, d) = (targets.nrows(), targets.ncols());
-    // Targets as a column-major f32 matrix padded to whole lanes (zero rows of infinite norm,
-    // which never come near the minimum), queries transposed (d × n_q) so that a block of
-    // queries is a block of columns and its scores are contiguous per query.
+    // Targets as a row-major f32 matrix padded to whole lanes (zero rows of infinite norm,
+    // which never come near the minimum), queries as columns (d × n_q) so that a block of
+    // queries is a block of columns and its scores are contiguous per query. Both are
+    // filled one contiguous row (query) at a time, in parallel.
     let rows = n.next_multiple_of(LANES);
     // The product computes the scores whole: targets get their squared norm as a last
     // column (infinite on the padding rows), queries are scaled by −2 and get a 1.
-    let mut x = Mat::<f32>::from_fn(rows, d + 1, |i, l| {
-        if i < n && l < d {
-            targets.get(i, l) as f32
-        } else {
-            0.0
-        }
-    });
-    for i in 0..rows {
-        x[(i, d)] = if i < n {
-            (0..d).map(|l| x[(i, l)] * x[(i, l)]).sum()
-        } else {
-            f32::INFINITY
-        };
-    }
-    let qt = Mat::<f32>::from_fn(d + 1, queries.nrows(), |l, i| {
-        if l < d {
-            -2.0 * queries.get(i, l) as f32
-        } else {
-            1.0
-        }
-    });
-    let x_max = (0..n)
-        .map(|i| targets.row(i).map(|x| x * x).sum::<f64>())
-        .fold(0.0f64, f64::max)
+    let mut x = vec![0.0f32; rows * (d + 1)];
+    let x_max = x
+        .par_chunks_mut(d + 1)
+        .with_min_len(64)
+        .enumerate()
+        .map(|(i, row)| {
+            if i >= n {
+                row[d] = f32::INFINITY;
+                return 0.0;
+            }
+            let mut exact = 0.0f64;
+            for (slot, v) in row.iter_mut().zip(targets.row(i)) {
+                *slot = v as f32;
+                exact += v * v;
+            }
+            row[d] = row[..d].iter().map(|v| v * v).sum();
+            exact
+        })
+        .reduce(|| 0.0f64, f64::max)
         .sqrt();
+    let x = MatRef::from_column_major_slice(&x, d + 1, rows).transpose();
+    let mut qt = vec![0.0f32; queries.nrows() * (d + 1)];
+    qt.par_chunks_mut(d + 1)
+        .with_min_len(64)
+        .enumerate()
+        .for_each(|(i, column)| {
+            for (slot, v) in column.iter_mut().zip(queries.row(i)) {
+                *slot = -2.0 * v as f32;
+            }
+            column[d] = 1.0;
+        });
+    let qt = MatRef::from_column_major_slice(&qt, d + 1, queries.nrows());
     let unit = f64::from(f32::EPSILON) / 2.0;
     let slack = 2.0 * (d as f64 + 3.0) * unit;
     let n_blocks = queries.nrows().div_ceil(BLOCK);
@@ -126,8 +125,8 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
                 matmul(
                     products.as_mut().subcols_mut(0, len),
                     Accum::Replace,
-                    x.as_ref(),
-                    qt.as_ref().subcols(start, len),
+                    x,
+                    qt.subcols(start, len),
                     1.0,
                     Par::Seq,
                 );

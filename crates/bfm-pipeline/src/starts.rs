@@ -185,13 +185,21 @@ pub fn screen(
     method: &dyn PointMapRecovery,
     reference: Option<&[usize]>,
 ) -> Result<Screened, PipelineError> {
-    let (c_refined, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
+    let (c, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
+    scored(a, b, problem, (c, map), options, reference)
+}
+
+/// The screened candidate of a screening refinement `(c, map)`.
+fn scored(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    problem: &FmapProblem,
+    (c, map): (Array2<f64>, Vec<usize>),
+    options: &MatchOptions,
+    reference: Option<&[usize]>,
+) -> Result<Screened, PipelineError> {
     let score = candidate_score(a, b, problem, &map, options, reference)?;
-    Ok(Screened {
-        c: c_refined,
-        map,
-        score,
-    })
+    Ok(Screened { c, map, score })
 }
 
 /// The score of the point map `map` (A → B); `reference` is the descriptor solve's
@@ -233,10 +241,17 @@ pub(crate) fn screen_and_choose(
     method: &dyn PointMapRecovery,
 ) -> Result<(Vec<Screened>, usize), PipelineError> {
     let search = &options.start_search;
+    // The refinements are independent and small (500 samples), so they run side by side;
+    // the scores need the descriptor solve's screened map, the first.
+    let screening = options.screening();
     let screen_all = |starts: &[Start], screened: &mut Vec<Screened>| {
-        for start in starts {
+        let refined = starts
+            .par_iter()
+            .map(|start| refine(a, b, start.c.view(), &screening, method))
+            .collect::<Result<Vec<_>, PipelineError>>()?;
+        for candidate in refined {
             let reference = screened.first().map(|s| s.map.as_slice());
-            screened.push(screen(a, b, problem, start, options, method, reference)?);
+            screened.push(scored(a, b, problem, candidate, options, reference)?);
         }
         Ok::<_, PipelineError>(())
     };
