@@ -5,6 +5,7 @@
 use bfm_fmap::FmapProblem;
 use bfm_mesh::TriMesh;
 use ndarray::Array2;
+use rayon::prelude::*;
 
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, StartSearch};
@@ -89,34 +90,43 @@ pub fn final_round(
         None
     };
     let reference = screened.first().map(|s| s.map.as_slice());
-    let mut entrants: Vec<Entrant> = Vec::new();
-    for &i in &distinct {
-        let (c, map) = refine_chosen(a, b, &starts[i], Some(&screened[i]), options, method)?;
-        entrants.push(Entrant {
-            start: starts[i].clone(),
-            c,
-            map,
-            original: None,
-        });
-    }
-    if let Some(symmetry) = &symmetry {
-        for (original, &i) in distinct.iter().enumerate() {
-            let repaired = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?.map;
-            if distinct
-                .iter()
-                .any(|&j| same_map(b, &repaired, &screened[j].map, search))
-            {
-                continue;
-            }
-            let start = repaired_start(a, b, &repaired, options)?;
-            let (c, map) = refine(a, b, start.c.view(), options, method)?;
-            entrants.push(Entrant {
-                start,
+    // The refinements are independent: they run side by side, in the finalists' order.
+    let mut entrants = distinct
+        .par_iter()
+        .map(|&i| {
+            let (c, map) = refine_chosen(a, b, &starts[i], Some(&screened[i]), options, method)?;
+            Ok(Entrant {
+                start: starts[i].clone(),
                 c,
                 map,
-                original: Some(original),
-            });
+                original: None,
+            })
+        })
+        .collect::<Result<Vec<_>, PipelineError>>()?;
+    if let Some(symmetry) = &symmetry {
+        let mut repaired = Vec::new();
+        for (original, &i) in distinct.iter().enumerate() {
+            let map = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?.map;
+            if !distinct
+                .iter()
+                .any(|&j| same_map(b, &map, &screened[j].map, search))
+            {
+                repaired.push((original, repaired_start(a, b, &map, options)?));
+            }
         }
+        let refined = repaired
+            .into_par_iter()
+            .map(|(original, start)| {
+                let (c, map) = refine(a, b, start.c.view(), options, method)?;
+                Ok(Entrant {
+                    start,
+                    c,
+                    map,
+                    original: Some(original),
+                })
+            })
+            .collect::<Result<Vec<_>, PipelineError>>()?;
+        entrants.extend(refined);
     }
     let scores = entrants
         .iter()
