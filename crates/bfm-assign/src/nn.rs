@@ -4,7 +4,7 @@ use ndarray::{Array2, ArrayView2};
 
 use crate::brute::Rows;
 use crate::error::AssignError;
-use crate::recovery::{target_embedding, PointMapRecovery};
+use crate::recovery::{all_finite, target_embedding, PointMapRecovery};
 use crate::search::{nearest_rows, nearest_rows_of, Search};
 
 /// Each vertex `i` of N goes to the vertex `v` of M minimizing `‖(Φ_M Cᵀ)[v] − Φ_N[i]‖`
@@ -74,7 +74,7 @@ impl PointMapRecovery for AugmentedNearestNeighbor {
                 phi_n.nrows()
             )));
         }
-        if fm.iter().chain(fn_.iter()).any(|v| !v.is_finite()) {
+        if !(all_finite(fm.view()) && all_finite(fn_.view())) {
             return Err(AssignError::NonFinite("features"));
         }
         let targets = target_embedding(phi_m, phi_n, c)?;

@@ -55,11 +55,22 @@ pub(crate) fn target_embedding(
         (phi_n, "basis of N"),
         (c, "functional map"),
     ] {
-        if a.iter().any(|v| !v.is_finite()) {
+        if !all_finite(a) {
             return Err(AssignError::NonFinite(what));
         }
     }
     Ok(bfm_spectral::par_dot(phi_m, c.t()))
+}
+
+/// Whether every entry of `a` is finite. Row by row, without stopping early, so that the
+/// test vectorizes: the recoveries run it on both embeddings at every ZoomOut iteration,
+/// where the element-wise iterator over a column slice cost as much as the product.
+pub(crate) fn all_finite(a: ArrayView2<'_, f64>) -> bool {
+    let finite = |values: &[f64]| values.iter().fold(true, |ok, v| ok & v.is_finite());
+    a.rows().into_iter().all(|row| match row.as_slice() {
+        Some(values) => finite(values),
+        None => row.iter().all(|v| v.is_finite()),
+    })
 }
 
 /// Number of entries of a point map that share their image with another entry:
@@ -86,4 +97,27 @@ pub fn coverage(t: &[usize], n: usize) -> f64 {
         hit[v] = true;
     }
     hit.iter().filter(|&&h| h).count() as f64 / n as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::s;
+
+    #[test]
+    fn all_finite_finds_a_bad_entry_in_any_layout() {
+        let mut a = Array2::from_shape_fn((7, 5), |(i, j)| (i * 5 + j) as f64);
+        assert!(all_finite(a.view()));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            a[[4, 3]] = bad;
+            // Contiguous rows, a column slice (rows contiguous, strided apart), the
+            // transpose (no contiguous row) and a slice that leaves the entry out.
+            assert!(!all_finite(a.view()));
+            assert!(!all_finite(a.slice(s![.., 1..4])));
+            assert!(!all_finite(a.t()));
+            assert!(all_finite(a.slice(s![.., ..3])));
+            a[[4, 3]] = 0.0;
+        }
+        assert!(all_finite(Array2::<f64>::zeros((0, 3)).view()));
+    }
 }

@@ -55,22 +55,41 @@ impl Subsample {
 pub fn euclidean_farthest_points(mesh: &TriMesh, count: usize) -> Vec<usize> {
     let points = mesh.vertices();
     let count = count.min(points.len());
+    // One coordinate per array, so that the distance update vectorizes.
+    let coordinate = |axis: usize| points.iter().map(|p| p[axis]).collect::<Vec<f64>>();
+    let (xs, ys, zs) = (coordinate(0), coordinate(1), coordinate(2));
     let mut nearest = vec![f64::INFINITY; points.len()];
     let mut samples = Vec::with_capacity(count);
     let mut next = 0;
     while samples.len() < count {
         samples.push(next);
-        let p = points[next];
-        let mut farthest = (0, -1.0);
-        for (v, (q, d)) in points.iter().zip(nearest.iter_mut()).enumerate() {
-            *d = d.min((q - p).norm_squared());
-            if *d > farthest.1 {
-                farthest = (v, *d);
-            }
+        let (px, py, pz) = (xs[next], ys[next], zs[next]);
+        for (((d, &x), &y), &z) in nearest.iter_mut().zip(&xs).zip(&ys).zip(&zs) {
+            let (dx, dy, dz) = (x - px, y - py, z - pz);
+            *d = d.min(dx * dx + dy * dy + dz * dz);
         }
-        next = farthest.0;
+        next = first_max(&nearest);
     }
     samples
+}
+
+/// The index of the first largest of `values` (finite, non-negative; 0 when empty): the
+/// largest by lanes (vectorized), then its first position.
+fn first_max(values: &[f64]) -> usize {
+    const LANES: usize = 8;
+    let mut lanes = [f64::NEG_INFINITY; LANES];
+    let chunks = values.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane = if v > *lane { v } else { *lane };
+        }
+    }
+    let largest = lanes
+        .iter()
+        .chain(rest)
+        .fold(f64::NEG_INFINITY, |m, &v| if v > m { v } else { m });
+    values.iter().position(|&v| v == largest).unwrap_or(0)
 }
 
 /// The nearest orthonormal map `U I Vᵀ` of `C = U Σ Vᵀ` (Procrustes).
@@ -90,12 +109,10 @@ mod tests {
     use super::*;
     use bfm_mesh::Point3;
 
-    #[test]
-    fn farthest_points_are_nested_and_spread() {
-        // A 6 × 6 grid in the plane.
-        let m = 6;
+    /// An `m × m` grid in the plane, its heights `z` given per vertex index.
+    fn grid_mesh(m: usize, z: impl Fn(usize) -> f64) -> TriMesh {
         let vertices = (0..m * m)
-            .map(|i| Point3::new((i % m) as f64, (i / m) as f64, 0.0))
+            .map(|i| Point3::new((i % m) as f64, (i / m) as f64, z(i)))
             .collect();
         let id = |x: usize, y: usize| (y * m + x) as u32;
         let faces = (0..(m - 1) * (m - 1))
@@ -107,7 +124,13 @@ mod tests {
                 ]
             })
             .collect();
-        let mesh = TriMesh::new(vertices, faces).unwrap();
+        TriMesh::new(vertices, faces).unwrap()
+    }
+
+    #[test]
+    fn farthest_points_are_nested_and_spread() {
+        let m = 6;
+        let mesh = grid_mesh(m, |_| 0.0);
         let all = euclidean_farthest_points(&mesh, 100);
         assert_eq!(all.len(), m * m, "at most every vertex");
         let mut sorted = all.clone();
@@ -119,5 +142,47 @@ mod tests {
         }
         // From corner 0 the farthest vertex is the opposite corner.
         assert_eq!(all[..2], [0, m * m - 1]);
+    }
+
+    /// The plain definition: each new sample is the first vertex farthest from the samples
+    /// so far.
+    fn plain_farthest_points(mesh: &TriMesh, count: usize) -> Vec<usize> {
+        let points = mesh.vertices();
+        let mut nearest = vec![f64::INFINITY; points.len()];
+        let mut samples = vec![0];
+        while samples.len() < count.min(points.len()) {
+            let p = points[*samples.last().unwrap()];
+            let mut farthest = (0, -1.0);
+            for (v, (q, d)) in points.iter().zip(nearest.iter_mut()).enumerate() {
+                *d = d.min((q - p).norm_squared());
+                if *d > farthest.1 {
+                    farthest = (v, *d);
+                }
+            }
+            samples.push(farthest.0);
+        }
+        samples
+    }
+
+    #[test]
+    fn farthest_points_follow_the_plain_definition() {
+        // A flat grid (many ties) and a bumpy one (irregular distances).
+        let mut state = 12345u64;
+        let heights: Vec<f64> = (0..400)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .collect();
+        for mesh in [grid_mesh(20, |_| 0.0), grid_mesh(20, |i| heights[i])] {
+            for count in [1, 7, 100, mesh.n_vertices()] {
+                assert_eq!(
+                    euclidean_farthest_points(&mesh, count),
+                    plain_farthest_points(&mesh, count)
+                );
+            }
+        }
     }
 }
