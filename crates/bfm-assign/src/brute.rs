@@ -14,7 +14,7 @@
 //! index on ties, as a pure `f64` search would give.
 
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatRef, Par};
+use faer::{Accum, MatMut, MatRef, Par};
 use ndarray::{concatenate, ArrayView2, Axis, CowArray, Ix2};
 use rayon::prelude::*;
 
@@ -102,14 +102,19 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
         .sqrt();
     let x = MatRef::from_column_major_slice(&x, d + 1, rows).transpose();
     let mut qt = vec![0.0f32; queries.nrows() * (d + 1)];
+    let mut q_norms = vec![0.0f64; queries.nrows()];
     qt.par_chunks_mut(d + 1)
+        .zip(q_norms.par_iter_mut())
         .with_min_len(64)
         .enumerate()
-        .for_each(|(i, column)| {
+        .for_each(|(i, (column, norm))| {
+            let mut squared = 0.0f64;
             for (slot, v) in column.iter_mut().zip(queries.row(i)) {
                 *slot = -2.0 * v as f32;
+                squared += v * v;
             }
             column[d] = 1.0;
+            *norm = squared.sqrt();
         });
     let qt = MatRef::from_column_major_slice(&qt, d + 1, queries.nrows());
     let unit = f64::from(f32::EPSILON) / 2.0;
@@ -117,13 +122,17 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
     let n_blocks = queries.nrows().div_ceil(BLOCK);
     let blocks: Vec<Vec<usize>> = (0..n_blocks)
         .into_par_iter()
-        .map_init(
-            || Mat::<f32>::zeros(rows, BLOCK),
-            |products, b| {
-                let start = b * BLOCK;
-                let len = BLOCK.min(queries.nrows() - start);
+        .map(|b| {
+            let start = b * BLOCK;
+            let len = BLOCK.min(queries.nrows() - start);
+            PRODUCTS.with_borrow_mut(|buffer| {
+                // Every score is overwritten: the buffer only grows, and is never cleared.
+                if buffer.len() < rows * len {
+                    buffer.resize(rows * BLOCK, 0.0);
+                }
+                let products = &mut buffer[..rows * len];
                 matmul(
-                    products.as_mut().subcols_mut(0, len),
+                    MatMut::from_column_major_slice_mut(products, rows, len),
                     Accum::Replace,
                     x,
                     qt.subcols(start, len),
@@ -131,13 +140,13 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
                     Par::Seq,
                 );
                 let mut candidates = Vec::new();
-                (0..len)
-                    .map(|c| {
+                products
+                    .chunks_exact(rows)
+                    .enumerate()
+                    .map(|(c, scores)| {
                         let query = start + c;
-                        let scores = products.col_as_slice(c);
                         let lowest = min_score(scores);
-                        let q_norm = queries.row(query).map(|x| x * x).sum::<f64>().sqrt();
-                        let bound = slack * (2.0 * q_norm * x_max + x_max * x_max);
+                        let bound = slack * (2.0 * q_norms[query] * x_max + x_max * x_max);
                         let cut = f64::from(lowest) + 2.0 * bound;
                         candidates.clear();
                         collect_below(scores, cut, &mut candidates);
@@ -145,10 +154,17 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
                             .unwrap_or(0)
                     })
                     .collect()
-            },
-        )
+            })
+        })
         .collect();
     blocks.concat()
+}
+
+thread_local! {
+    /// Each thread's block of scores (`n_targets × BLOCK` single-precision values), kept
+    /// between searches: zeroing a fresh block for every search cost as much as a tenth of
+    /// the products.
+    static PRODUCTS: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Lane width of the vectorized loops.
