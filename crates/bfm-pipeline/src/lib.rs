@@ -26,7 +26,8 @@
 //!    [`StartSearch::final_below`] and no independent start confirms it
 //!    ([`needs_final_round`]), the [`final_round`] refines the best candidates fully, each
 //!    also with its left/right flips repaired through B's intrinsic symmetry
-//!    ([`repair_flips`], [`intrinsic_symmetry`]), and chooses among the final maps;
+//!    ([`repair_flips`], [`intrinsic_symmetry`]; a repaired map competes only if it covers
+//!    as much of B, [`repair_competes`]), and chooses among the final maps;
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
 //! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
