@@ -140,8 +140,9 @@ pub fn final_round(
         })
         .collect();
     let competing_scores: Vec<CandidateScore> = competing.iter().map(|&i| scores[i]).collect();
-    // The screened choice (the first entrant) keeps its place unless another final map
-    // ranks clearly lower and keeps the orientation about as well.
+    // The screened choice (the first entrant) keeps its place unless another competing
+    // final map ranks lower (by more than the margin) and keeps the orientation about as
+    // well.
     let winner = search.choose(&competing_scores).map_or(0, |w| competing[w]);
     let replaces = |i: usize| {
         let (new, old) = (&scores[i], &scores[0]);
