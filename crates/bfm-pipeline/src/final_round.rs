@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, StartSearch};
-use crate::pointmap::{recovery, refine, refine_chosen};
+use crate::pointmap::{recovery, refine_chosen};
 use crate::shape::PreparedShape;
 use crate::starts::{candidate_score, map_overlap, CandidateScore, Screened, Start};
 use crate::symmetry::{intrinsic_symmetry, repair_flips, repaired_start};
@@ -90,44 +90,36 @@ pub fn final_round(
         None
     };
     let reference = screened.first().map(|s| s.map.as_slice());
-    // The refinements are independent: they run side by side, in the finalists' order.
-    let mut entrants = distinct
-        .par_iter()
-        .map(|&i| {
-            let (c, map) = refine_chosen(a, b, &starts[i], Some(&screened[i]), options, method)?;
-            Ok(Entrant {
-                start: starts[i].clone(),
-                c,
-                map,
-                original: None,
-            })
-        })
-        .collect::<Result<Vec<_>, PipelineError>>()?;
+    // Each finalist resumes from its screened map; each repaired one starts from its
+    // repaired map and remembers the finalist (by position) it came from.
+    let mut jobs: Vec<(Start, Option<&Screened>, Option<usize>)> = distinct
+        .iter()
+        .map(|&i| (starts[i].clone(), Some(&screened[i]), None))
+        .collect();
     if let Some(symmetry) = &symmetry {
-        let mut repaired = Vec::new();
         for (original, &i) in distinct.iter().enumerate() {
             let map = repair_flips(a, b, &screened[i].map, symmetry, search.repair_k)?.map;
             if !distinct
                 .iter()
                 .any(|&j| same_map(b, &map, &screened[j].map, search))
             {
-                repaired.push((original, repaired_start(a, b, &map, options)?));
+                jobs.push((repaired_start(a, b, &map, options)?, None, Some(original)));
             }
         }
-        let refined = repaired
-            .into_par_iter()
-            .map(|(original, start)| {
-                let (c, map) = refine(a, b, start.c.view(), options, method)?;
-                Ok(Entrant {
-                    start,
-                    c,
-                    map,
-                    original: Some(original),
-                })
-            })
-            .collect::<Result<Vec<_>, PipelineError>>()?;
-        entrants.extend(refined);
     }
+    // The refinements are independent: they run side by side, in the order above.
+    let mut entrants = jobs
+        .into_par_iter()
+        .map(|(start, screened, original)| {
+            let (c, map) = refine_chosen(a, b, &start, screened, options, method)?;
+            Ok(Entrant {
+                start,
+                c,
+                map,
+                original,
+            })
+        })
+        .collect::<Result<Vec<_>, PipelineError>>()?;
     let scores = entrants
         .iter()
         .map(|e| candidate_score(a, b, problem, &e.map, options, reference))
