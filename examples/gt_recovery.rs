@@ -122,7 +122,7 @@ fn run(args: Args) -> Result<(), String> {
         .filter(|p| in_class(&p.a, &args.class) && in_class(&p.b, &args.class))
         .cloned()
         .collect();
-    let pairs = args.pairs.apply(&class_pairs);
+    let pairs = args.pairs.select(&class_pairs);
     if pairs.is_empty() {
         return Err(format!(
             "no test pair of {} has two shapes of class {:?}",

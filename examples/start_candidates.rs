@@ -91,7 +91,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let nn = NearestNeighbor::default();
     let mut pairs: Vec<(String, Vec<Candidate>)> = Vec::new();
-    for pair in args.pairs.apply(dataset.pairs()) {
+    for pair in args.pairs.select(dataset.pairs()) {
         let (a, b) = (dataset.load_shape(&pair.a)?, dataset.load_shape(&pair.b)?);
         let rows = cache.rows(&b)?;
         let (pa, pb) = PreparedShape::pair(&a.mesh, &b.mesh, &options)?;

@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = Instant::now();
     let dataset = Dataset::open(&args[0])?;
     let selection: PairSelection = args[2].parse()?;
-    let pairs = selection.apply(dataset.pairs());
+    let pairs = selection.select(dataset.pairs());
     let folders = discover_map_folders(&args[1])?;
     let mut cache = GeodesicCache::new(&args[3])?;
     let out = PathBuf::from(&args[4]);

@@ -61,7 +61,7 @@ pub enum EvalError {
         problem: String,
     },
     /// A pair selection string that does not parse.
-    #[error("invalid pair selection `{input}`: {problem} (expected `all`, `every:N` or `first:N` with N ≥ 1)")]
+    #[error("invalid pair selection `{input}`: {problem} (expected `all`, `every:N` or `first:N` with N ≥ 1, or `tuning:FILE` / `validation:FILE`)")]
     BadSelection {
         /// The string given.
         input: String,

@@ -98,5 +98,5 @@ pub use score::{
     curve_radii, matching_rate, point_errors, score_map, validate_map, ErrorSummary, PairScore,
     PointErrors, CURVE_MAX, CURVE_POINTS, MR_RADII,
 };
-pub use selection::PairSelection;
+pub use selection::{PairSelection, Split, SplitPart};
 pub use summary::{mean, median, summarize, summary_table, MethodSummary};

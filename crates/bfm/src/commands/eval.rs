@@ -21,7 +21,9 @@ pub struct Args {
     /// Dataset folder (test_pairs.txt, vtx_5k/*.off, vtx_5k/corres/*.vts).
     #[arg(long)]
     dataset: PathBuf,
-    /// Pairs to run: all, every:N or first:N.
+    /// Pairs to run: all, every:N, first:N, or a part of a split of the shapes:
+    /// tuning:FILE (both shapes listed in FILE) or validation:FILE (every other pair);
+    /// bench/splits/ holds the declared splits of the shared benchmarks.
     #[arg(long, default_value = "all")]
     pairs: PairSelection,
     /// Methods to run, comma-separated: bfm (the pipeline as configured by the options
@@ -55,7 +57,7 @@ pub struct Args {
 /// Runs the evaluation and writes its reports.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let dataset = Dataset::open(&args.dataset)?;
-    let pairs = args.pairs.apply(dataset.pairs());
+    let pairs = args.pairs.select(dataset.pairs());
     if pairs.is_empty() {
         return Err(CliError::Invalid(format!(
             "--pairs {} selects no pair of {}",
