@@ -16,7 +16,7 @@
 //!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE] \
 //!     [--rank detail-coverage|detail|energy] [--detail-k 20] [--repair] [--screened-only]
 //! ```
-//! Pipeline options are the defaults (docs/results.md, "Start search").
+//! Pipeline options are the defaults (docs/experiments.md, "Start search").
 
 use std::io::Write;
 use std::path::PathBuf;

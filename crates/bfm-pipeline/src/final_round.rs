@@ -47,7 +47,7 @@ pub struct FinalRound {
 /// The screening refines on 500 samples and compares candidates before the last
 /// refinement has settled them: on the FAUST pairs the screening gets wrong, the best
 /// final map among the finalists is far better than the screened choice, and the rule
-/// finds it more often on final maps than on screened ones (docs/results.md, "Final
+/// finds it more often on final maps than on screened ones (docs/experiments.md, "Final
 /// round").
 pub fn final_round(
     a: &PreparedShape<'_>,
@@ -184,7 +184,7 @@ pub const REPAIR_COVERAGE_SLACK: f64 = 0.01;
 /// covers more of B. Composing a correct part with the symmetry folds it onto the image
 /// of its twin instead (one hand onto the other), and the coverage drops — while the
 /// orientation agreement, which the repair raises by construction, and the detail
-/// residual can both improve (docs/results.md, "Coverage guard").
+/// residual can both improve (docs/experiments.md, "Coverage guard").
 pub fn repair_competes(repaired: &CandidateScore, original: &CandidateScore) -> bool {
     repaired.coverage >= original.coverage - REPAIR_COVERAGE_SLACK
 }

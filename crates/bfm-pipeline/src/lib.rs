@@ -32,8 +32,9 @@
 //! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
 //! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
-//! chosen by measurement on the benchmarks (docs/results.md). The output map goes from A
-//! to B: `map[v]` is the vertex of B for vertex `v` of A.
+//! chosen by measurement on the benchmarks (docs/experiments.md; current numbers in
+//! docs/results.md). The output map goes from A to B: `map[v]` is the vertex of B for
+//! vertex `v` of A.
 //!
 //! ```
 //! use bfm_pipeline::{match_shapes, MatchOptions, Silent, Stage};

@@ -1,5 +1,5 @@
 //! Every choice of the pipeline, with the defaults chosen by measurement
-//! (docs/results.md).
+//! (docs/experiments.md; current numbers in docs/results.md).
 
 use std::fmt;
 use std::str::FromStr;
@@ -121,8 +121,8 @@ pub enum FmapSolverKind {
 
 named_choice!(FmapSolverKind, "functional-map solver", { Direct => "direct", Lbfgs => "lbfgs" });
 
-/// Weights of the functional-map energy (defaults chosen on TOSCA and FAUST: docs/results.md,
-/// "Energy weights").
+/// Weights of the functional-map energy (defaults chosen on TOSCA and FAUST:
+/// docs/experiments.md, "Energy weights").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyWeights {
     /// Descriptor preservation `‖CA − B‖²`.
@@ -158,9 +158,9 @@ impl Default for EnergyWeights {
 /// descriptor solve's map, and shell-detail residual (or energy, [`StartSearch::rank`]);
 /// only the chosen start gets the full refinement.
 ///
-/// Measured on all test pairs (docs/results.md, "Start search", "Shell detail" and "Full
-/// benchmarks"): TOSCA's mean error 0.0505 → 0.0381, FAUST's 0.0874 → 0.0486 with the
-/// shell detail, for ≈ 0.3 s more per pair (`sign_functions = 0` turns it off).
+/// Measured on all test pairs (docs/experiments.md, "Start search", "Shell detail" and
+/// "The defaults over time"): TOSCA's mean error 0.0505 → 0.0381, FAUST's 0.0874 → 0.0486
+/// with the shell detail, for ≈ 0.3 s more per pair (`sign_functions = 0` turns it off).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StartSearch {
     /// Eigenfunctions after the constant one whose signs are enumerated (`2^m` starts;
@@ -173,7 +173,7 @@ pub struct StartSearch {
     pub step: usize,
     /// Size the screening's ZoomOut grows the maps to (between `k_fmap` and `k_basis`;
     /// `None`: `k_basis`, as the final refinement). 50 screens twice as fast but chose
-    /// worse on FAUST (docs/results.md, "Speed").
+    /// worse on FAUST (docs/experiments.md, "Two distinct sign starts").
     pub screen_k: Option<usize>,
     /// Sign starts of lowest energy screened beside the descriptor solve, distinct from
     /// each other ([`crate::DUPLICATE_START_DISTANCE`]).
@@ -185,13 +185,14 @@ pub struct StartSearch {
     /// turned inside out), the next sign starts by energy are screened too, up to
     /// [`StartSearch::kept_widened`], and the choice is made again among all (in `[0, 1]`;
     /// 0: never). Correct maps agree at 0.84–0.95 on TOSCA, 0.89–0.98 on FAUST (5th to
-    /// 95th percentile), so the widening runs on few pairs (docs/results.md, "Widening").
+    /// 95th percentile), so the widening runs on few pairs (docs/experiments.md,
+    /// "Widening").
     pub widen_below: f64,
     /// When the search widens, the descriptor solve is tried again with the
     /// orientation-preserving term at this weight ([`crate::StartOrigin::Oriented`]; ≥ 0,
     /// 0: not tried; ignored when [`MatchOptions::orientation`] is off). 1 weighs it like
     /// the descriptor term: on the pairs that widen it repairs more TOSCA flips than the
-    /// default 0.1 (docs/results.md, "Widening"), but as the weight of every solve it
+    /// default 0.1 (docs/experiments.md, "Widening"), but as the weight of every solve it
     /// breaks FAUST.
     pub widen_orientation: f64,
     /// When the chosen candidate's orientation agreement lies below this (after the
@@ -211,9 +212,9 @@ pub struct StartSearch {
     pub finalists: usize,
     /// In the final round, another candidate replaces the screened choice only when its
     /// final map ranks lower by more than this fraction (in `[0, 1)`; 0, the default: any
-    /// lower rank). Session 11 set 0.05 against good choices replaced by repairs that fold;
+    /// lower rank). A margin of 0.05 once protected good choices from repairs that fold;
     /// the coverage guard ([`crate::repair_competes`]) now keeps those out, and without the
-    /// margin both benchmarks do better (docs/results.md, "Coverage guard").
+    /// margin both benchmarks do better (docs/experiments.md, "Coverage guard").
     pub final_margin: f64,
     /// Whether the final round also refines each finalist's screened map with its flipped
     /// parts composed with B's left/right symmetry ([`crate::repair_flips`],
@@ -310,7 +311,7 @@ pub enum CandidateRank {
     /// The detail residual divided by the fraction of B the point map covers
     /// ([`bfm_assign::coverage`]): a map that folds part of A onto the image of another
     /// part, as partial flips do, leaves part of B uncovered and ranks lower
-    /// (docs/results.md, "Coverage in the rank").
+    /// (docs/experiments.md, "Coverage in the rank").
     #[default]
     DetailPerCoverage,
 }
@@ -348,7 +349,7 @@ pub struct MatchOptions {
     pub k_fmap: usize,
     /// Descriptor families used as constraints, each column at unit norm. The default, WKS
     /// and the shell detail ([`MatchOptions::detail_k`] functions), was chosen on TOSCA and
-    /// FAUST (docs/results.md, "The detail as a constraint").
+    /// FAUST (docs/experiments.md, "The detail as a constraint").
     pub descriptors: Vec<DescriptorKind>,
     /// WKS energies kept as constraints: every `wks_stride`-th of the 100.
     pub wks_stride: usize,
@@ -375,14 +376,15 @@ pub struct MatchOptions {
     pub refine: RefineKind,
     /// Functions added per ZoomOut iteration of the final refinement. 2 (35 iterations from
     /// 30 to 100) is as accurate as 1 on TOSCA and FAUST in half the time
-    /// (docs/results.md, "ZoomOut step").
+    /// (docs/experiments.md, "ZoomOut step 2").
     pub zoomout_step: usize,
     /// ZoomOut and ICP iterate on this many Euclidean farthest-point samples per shape
     /// (`None`: on all vertices); the final point map is always on all vertices.
     pub refine_samples: Option<usize>,
     /// With ZoomOut after a start search: the chosen start resumes from its screened map
     /// and grows only its last `regrow` functions again on the refinement sample
-    /// ([`crate::refine_chosen`]); `None` refines it from `k_fmap` (docs/results.md).
+    /// ([`crate::refine_chosen`]); `None` refines it from `k_fmap` (docs/experiments.md,
+    /// "Two distinct sign starts").
     pub regrow: Option<usize>,
     /// Basis functions of the smooth shell of the extrinsic shell detail
     /// ([`bfm_descriptors::ShellDetail`]; 1 ≤ `detail_k` ≤ `k_basis`), which
@@ -439,7 +441,7 @@ impl MatchOptions {
     /// `start_search.samples` points, `start_search.step` functions at a time, up to
     /// `start_search.screen_k` functions, without the shell detail (a cheap version of the
     /// final refinement that only has to tell good starts from bad ones; with the detail it
-    /// told them apart worse, docs/results.md, "Shell detail").
+    /// told them apart worse, docs/experiments.md, "Shell detail").
     pub fn screening(&self) -> MatchOptions {
         MatchOptions {
             refine_samples: Some(self.start_search.samples),

@@ -22,7 +22,7 @@ fn main() -> ExitCode {
 /// Keeps OpenBLAS (behind the remaining ndarray products and LAPACK calls) on the calling
 /// thread unless `OPENBLAS_NUM_THREADS` says otherwise: bfm parallelizes with rayon, and
 /// OpenBLAS's own threads spin in `sched_yield` between calls, taking the cores from
-/// rayon's workers (docs/results.md, "Start search", for the measurement).
+/// rayon's workers (docs/experiments.md, "Start search", for the measurement).
 #[allow(unsafe_code)]
 fn single_threaded_blas() {
     if std::env::var_os("OPENBLAS_NUM_THREADS").is_some() {

@@ -62,7 +62,7 @@ pub struct PipelineArgs {
     /// Start search: screen the lowest-energy distinct ones of the 2^N sign starts on the
     /// first N eigenfunctions (--sign-starts) beside the descriptor solve and refine the
     /// chosen candidate (0: off, the descriptor solve alone, ≈ 0.3 s faster a pair;
-    /// docs/results.md, "Start search").
+    /// docs/experiments.md, "Start search").
     #[arg(long, default_value_t = StartSearch::default().sign_functions)]
     pub sign_functions: usize,
     /// Farthest-point samples per shape on which the sign starts are upsampled and the
@@ -79,7 +79,7 @@ pub struct PipelineArgs {
     #[arg(long, default_value_t = StartSearch::default().kept_widened)]
     pub sign_starts_widened: usize,
     /// Widen the search when the chosen candidate's orientation agreement lies below this
-    /// (0: never; docs/results.md, "Widening").
+    /// (0: never; docs/experiments.md, "Widening").
     #[arg(long, default_value_t = StartSearch::default().widen_below)]
     pub widen_below: f64,
     /// When the search widens, also try the descriptor solve with the orientation term at
@@ -87,7 +87,7 @@ pub struct PipelineArgs {
     #[arg(long, default_value_t = StartSearch::default().widen_orientation)]
     pub widen_orientation: f64,
     /// When the chosen candidate agrees below this (after the widening), refine the best
-    /// candidates fully and choose among their final maps (0: never; docs/results.md,
+    /// candidates fully and choose among their final maps (0: never; docs/experiments.md,
     /// "Final round").
     #[arg(long, default_value_t = StartSearch::default().final_below)]
     pub final_below: f64,
