@@ -12,7 +12,7 @@
 # the load average; per-source times are best of 3, wall-clock and CPU.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mesh=${1:-/work/shared/data/TOSCA_Isometric/vtx_5k/cat0.off}
+mesh=${1:-../shared/data/TOSCA_Isometric/vtx_5k/cat0.off}
 levels=${2:-1}
 sources=${3:-100}
 matrix=${4:-1}

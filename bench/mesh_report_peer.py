@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Peer timing for `TriMesh::report`: trimesh's comparable checks on the same OFF mesh.
 
-    cargo run --release -p bfm-mesh --example report_bench -- 600 500 /tmp/torus.off
-    python3 bench/mesh_report_peer.py /tmp/torus.off
+    mkdir -p bench/out
+    cargo run --release -p bfm-mesh --example report_bench -- 600 500 bench/out/torus.off
+    python3 bench/mesh_report_peer.py bench/out/torus.off
 
 Checks timed (a subset of what `report` computes): watertight, winding consistency, Euler
 number, body count, zero-area faces, duplicate faces, boundary outline. On first run a venv

@@ -22,8 +22,8 @@ import numpy as np
 
 # Loading follows the README quickstart; `preprocess` keeps the README's arguments (n_descr
 # and k_process at their defaults: 100 WKS energies from k_descr = 128 eigenpairs, 200
-# eigenpairs computed); K = 30 then ZoomOut 30 → 100 (nit = 70, step = 1) is the
-# configuration measured in issue 7.
+# eigenpairs computed); K = 30 then ZoomOut 30 → 100 (nit = 70, step = 1, pyFM's default
+# schedule) is the configuration bfm is compared against (docs/results.md).
 LOAD = dict(area_normalize=True, center=True)
 PREPROCESS = dict(n_descr=100, descr_type="WKS", subsample_step=2, k_process=200)
 FITS = {

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# bfm against pyFM on the same benchmark pairs, same run (issue 7): pyFM's best configuration
+# bfm against pyFM on the same benchmark pairs, same run: pyFM's best configuration
 # (pyfmaps 1.3.1: WKS, descriptor commutativity, orientation-preserving term, K = 30, then
 # ZoomOut 30 → 100; see bench/pyfm_compare.py for every argument) and `bfm eval`'s default
 # method, both scored by `bfm eval` (mean geodesic error / sqrt(area)).
 #
 #   bench/pyfm_compare.sh [DATASET_DIR] [PAIRS]
 #
-# Defaults: /work/shared/data/TOSCA_Isometric, every:10 (the 29 pairs 0, 10, ..., 280 of
-# test_pairs.txt, the selection of `bfm eval --pairs every:10`).
+# Defaults: ../shared/data/TOSCA_Isometric beside the project root, every:10 (the 29 pairs
+# 0, 10, ..., 280 of test_pairs.txt, the selection of `bfm eval --pairs every:10`).
 # Environment: PYFM_CONFIGS (space-separated fit configurations of pyfm_compare.py, default
 # "readme"; "readme legacy" runs both), PYFM_THREADS (BLAS/OpenMP threads of pyFM, default 1:
 # on the shared 2-core machine 2 threads made pyFM slower, see bench/README.md),
@@ -16,7 +16,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
-dataset="$(cd "${1:-/work/shared/data/TOSCA_Isometric}" && pwd)"
+dataset="$(cd "${1:-$root/../shared/data/TOSCA_Isometric}" && pwd)"
 pairs="${2:-every:10}"
 out="$here/out/pyfm"
 configs="${PYFM_CONFIGS:-readme}"

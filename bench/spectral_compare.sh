@@ -7,7 +7,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
 levels="${1:-0 1 2 3}"
 k="${2:-100}"
-mesh="${BFM_CAT0:-/work/shared/data/TOSCA_Isometric/vtx_5k/cat0.off}"
+mesh="${BFM_CAT0:-$root/../shared/data/TOSCA_Isometric/vtx_5k/cat0.off}"
 out="$here/out/spectral"
 mkdir -p "$out"
 

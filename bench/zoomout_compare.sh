@@ -6,7 +6,8 @@
 #
 #   bench/zoomout_compare.sh [DATASET_DIR] [A] [B] [MORE_PAIRS...]
 #
-# Defaults: /work/shared/data/TOSCA_Isometric cat0 cat1; extra pairs as A:B (e.g. cat2:cat5).
+# Defaults: ../shared/data/TOSCA_Isometric beside the project root, cat0 cat1; extra pairs as
+# A:B (e.g. cat2:cat5).
 # Environment: PYFM_THREADS (BLAS/OpenMP threads of the Python side, default 1: on the shared
 # 2-core machine OpenBLAS with 2 threads made pyFM's ZoomOut 2.6× slower, see bench/README.md),
 # BFM_GEODESIC_CACHE (geodesic cache folder, default bfm's ~/.cache/bfm/geodesics/DATASET),
@@ -15,7 +16,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(dirname "$here")"
-dataset="$(cd "${1:-/work/shared/data/TOSCA_Isometric}" && pwd)"
+dataset="$(cd "${1:-$root/../shared/data/TOSCA_Isometric}" && pwd)"
 pairs=("${2:-cat0}:${3:-cat1}" "${@:4}")
 out="$here/out/zoomout"
 export ZOOMOUT_REPEAT="${ZOOMOUT_REPEAT:-3}"

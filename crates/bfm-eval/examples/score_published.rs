@@ -3,7 +3,7 @@
 //! ```sh
 //! cargo run --release -p bfm-eval --example score_published -- \
 //!     DATASET_DIR MAPS_DIR SELECTION CACHE_DIR OUT_DIR [BASE]
-//! # e.g. ../shared/data/TOSCA_Isometric /tmp/wks_maps every:10 /tmp/geo-cache /tmp/eval-out 1
+//! # e.g. ../shared/data/TOSCA_Isometric out/wks_maps every:10 out/geo-cache out/eval-out 1
 //! ```
 //!
 //! `MAPS_DIR` holds `A_B.map` files or one subfolder per method; `BASE` is the index base
