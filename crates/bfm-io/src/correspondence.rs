@@ -4,10 +4,15 @@
 //! come 0- or 1-based depending on their producer, so reading takes an explicit
 //! [`IndexBase`]; this crate writes them 0-based. `.vts` files (benchmark ground truth)
 //! are 1-based. In memory a correspondence is always 0-based (`Vec<u32>`).
+//!
+//! A leading UTF-8 byte-order mark is skipped and lines may end in `\n`, `\r\n` or `\r`.
+//! If the first entry cannot be read and the file looks like something else (a mesh,
+//! a `.npy` matrix, binary data), the message says so.
 
 use std::io::{BufWriter, Read, Write};
 
 use crate::error::{IoError, IoErrorKind};
+use crate::sniff;
 use crate::text::Cursor;
 
 /// How the vertex numbers in a correspondence file are counted.
@@ -47,9 +52,16 @@ pub fn parse(bytes: &[u8], base: IndexBase, n_target: Option<usize>) -> Result<V
     let mut map = Vec::with_capacity(bytes.len() / 5);
     let mut cursor = Cursor::new(bytes, None);
     while cursor.next_line() {
-        let index = cursor.u64("a vertex number")?;
+        let first = map.is_empty();
+        let index = cursor
+            .u64("a vertex number")
+            .map_err(|e| with_hint(e, first, bytes))?;
         if let Some(extra) = cursor.token() {
-            return Err(cursor.bad("one vertex number per line", extra));
+            return Err(with_hint(
+                cursor.bad("one vertex number per line", extra),
+                first,
+                bytes,
+            ));
         }
         let entry = map.len();
         let zero_based = index.checked_sub(offset).ok_or_else(|| {
@@ -73,6 +85,23 @@ pub fn parse(bytes: &[u8], base: IndexBase, n_target: Option<usize>) -> Result<V
         )));
     }
     Ok(map)
+}
+
+/// An error on the `first` entry, extended by what the file `bytes` look like if they
+/// look like something else.
+fn with_hint(error: IoError, first: bool, bytes: &[u8]) -> IoError {
+    let hint = if first {
+        sniff::hint(bytes, None)
+    } else {
+        String::new()
+    };
+    if hint.is_empty() {
+        return error;
+    }
+    IoError {
+        kind: IoErrorKind::Malformed(format!("{}{hint}", error.kind)),
+        ..error
+    }
 }
 
 /// Writes a 0-based correspondence, one vertex number per line, counted from `base`.

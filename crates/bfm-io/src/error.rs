@@ -87,13 +87,25 @@ pub enum IoErrorKind {
         /// Its number of corners.
         corners: usize,
     },
-    /// The mesh has no vertices or no faces.
-    #[error("empty mesh: {vertices} vertices, {faces} faces")]
+    /// The mesh has no vertices or no faces, e.g.
+    /// `the file has 1234 vertices and no faces (point clouds are not read)`.
+    #[error("{}", empty_message(*vertices, *faces))]
     Empty {
         /// Number of vertices.
         vertices: usize,
         /// Number of faces.
         faces: usize,
+    },
+    /// A polygon face cannot be split into triangles (it crosses itself, or it is a
+    /// very large non-convex polygon).
+    #[error("face {face} ({corners} corners) cannot be triangulated: {reason}")]
+    BadPolygon {
+        /// 0-based face number, counting polygons as written in the file.
+        face: usize,
+        /// Its number of corners.
+        corners: usize,
+        /// Why, e.g. "it crosses or touches itself".
+        reason: &'static str,
     },
     /// A correspondence entry names a vertex outside the target mesh.
     #[error(
@@ -172,6 +184,23 @@ impl From<MeshError> for IoError {
     }
 }
 
+/// `1 vertex`, `2 vertices`: a count with its noun.
+pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// The message of [`IoErrorKind::Empty`].
+fn empty_message(vertices: usize, faces: usize) -> String {
+    match (vertices, faces) {
+        (0, 0) => "the file has no vertices and no faces".to_string(),
+        (0, f) => format!("the file has {} but no vertices", count(f, "face", "faces")),
+        (v, _) => format!(
+            "the file has {} and no faces (point clouds are not read)",
+            count(v, "vertex", "vertices")
+        ),
+    }
+}
+
 /// `path:line`, `path` or `<input>:line`.
 struct Location<'a> {
     path: Option<&'a Path>,
@@ -204,14 +233,4 @@ pub(crate) fn show_token(token: &[u8]) -> String {
         out.push('…');
     }
     out
-}
-
-/// A message from another library, flattened to one line.
-pub(crate) fn one_line(message: &str) -> String {
-    message
-        .split(|c: char| c.is_control())
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .collect::<Vec<_>>()
-        .join("; ")
 }

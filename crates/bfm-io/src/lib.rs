@@ -21,6 +21,28 @@
 //!
 //! Vertex order is always the file's, so correspondences stay valid.
 //!
+//! The text formats (OFF, OBJ, the PLY header and ASCII payload, `.map`/`.vts`) skip a
+//! leading UTF-8 byte-order mark and accept `\n`, `\r\n` and lone `\r` line breaks. A
+//! file that is not in the format its name says gets a message saying what it looks
+//! like (`cat.obj: the file has no `v` (vertex) or `f` (face) lines, so it is not an
+//! OBJ mesh; it looks like an OFF mesh`). Bytes already in memory are parsed with
+//! [`parse_mesh`], [`parse_map`], [`parse_vts`] and [`parse_npy`], which take the path
+//! only to choose the format and to name it in errors.
+//!
+//! # Polygon faces
+//!
+//! Faces with more than three corners are triangulated in the polygon's best-fit plane
+//! (perpendicular to its Newell normal), keeping its orientation:
+//!
+//! - a convex polygon becomes a fan from its first corner (`[0, 1, 2]`, `[0, 2, 3]`, ...);
+//! - a simple non-convex polygon (an L, a star) is ear-clipped, so the triangles cover
+//!   it exactly once and their areas add up to its area;
+//! - a polygon whose corners all lie on one line has no area and becomes a fan of
+//!   zero-area triangles (its vertices stay connected);
+//! - a polygon that crosses or touches itself, or a non-convex polygon of more than
+//!   1000 corners, is an error naming the face:
+//!   `bowtie.off:9: face 1 (4 corners) cannot be triangulated: it crosses or touches itself`.
+//!
 //! ```
 //! use bfm_io::{read_mesh, read_vts, write_mesh, write_vts, IoErrorKind};
 //! use bfm_mesh::{Point3, TriMesh};
@@ -67,14 +89,16 @@ pub mod obj;
 pub mod off;
 pub mod ply;
 mod polygons;
+mod sniff;
 mod text;
+mod triangulate;
 
 pub use bfm_mesh::TriMesh;
 pub use correspondence::IndexBase;
 pub use error::{IoError, IoErrorKind};
 pub use files::{
-    read_map, read_mesh, read_npy, read_vts, write_map, write_mesh, write_npy, write_ply,
-    write_vts, MeshFormat,
+    parse_map, parse_mesh, parse_npy, parse_vts, read_map, read_mesh, read_npy, read_vts,
+    write_map, write_mesh, write_npy, write_ply, write_vts, MeshFormat,
 };
 pub use npy::{DenseMatrix, NpyDtype};
 pub use ply::PlyEncoding;

@@ -11,6 +11,7 @@
 use std::io::{BufWriter, Read, Write};
 
 use crate::error::{show_token, IoError, IoErrorKind};
+use crate::sniff;
 
 /// A dense row-major matrix of `f64`.
 #[derive(Debug, Clone, PartialEq)]
@@ -182,10 +183,14 @@ fn malformed(message: &str) -> IoError {
 
 /// Splits a file into its header dict text and its data bytes.
 fn split_header(bytes: &[u8]) -> Result<(&str, &[u8]), IoErrorKind> {
-    if bytes.len() < MAGIC.len() + 2 || &bytes[..MAGIC.len()] != MAGIC {
-        return Err(IoErrorKind::Malformed(
-            "not a .npy file (missing \\x93NUMPY magic)".into(),
-        ));
+    if !bytes.starts_with(MAGIC) {
+        return Err(IoErrorKind::Malformed(format!(
+            "not a .npy file (missing \\x93NUMPY magic){}",
+            sniff::hint(bytes, Some(sniff::Kind::Npy))
+        )));
+    }
+    if bytes.len() < MAGIC.len() + 2 {
+        return Err(IoErrorKind::Truncated("the format version".into()));
     }
     let (major, minor) = (bytes[6], bytes[7]);
     let (len_bytes, rest) = match major {

@@ -2,9 +2,12 @@
 //!
 //! Reading keeps the file's vertex order, so vertex `i` of the mesh is the `i`-th `v`
 //! statement: correspondence files stay valid. Faces may use `v`, `v/vt`, `v//vn` or
-//! `v/vt/vn` corners and negative (relative) indices; polygons are fan-triangulated.
-//! Statements without triangle geometry (`vt`, `vn`, `g`, `o`, `s`, `usemtl`, `l`, `p`,
-//! ...) are skipped. Extra per-vertex values (`w`, colors) are ignored.
+//! `v/vt/vn` corners and negative (relative) indices; polygons are
+//! [triangulated](crate#polygon-faces). Statements without triangle geometry (`vt`,
+//! `vn`, `g`, `o`, `s`, `usemtl`, `l`, `p`, ...) are skipped. Extra per-vertex values
+//! (`w`, colors) are ignored. A leading UTF-8 byte-order mark is skipped and lines may
+//! end in `\n`, `\r\n` or `\r`. A file without any `v` or `f` line is reported as not
+//! being OBJ, saying what it looks like (an OFF or PLY mesh, binary data, ...).
 //!
 //! This is a small dedicated parser rather than `tobj`, because `tobj` renumbers
 //! vertices in order of first use by a face and drops unreferenced ones, which would
@@ -17,6 +20,7 @@ use bfm_mesh::TriMesh;
 use crate::error::{IoError, IoErrorKind};
 use crate::number::{parse_i64, write_values};
 use crate::polygons::{finite_vertex, Polygons};
+use crate::sniff;
 use crate::text::Cursor;
 
 /// Reads an OBJ mesh from `reader`.
@@ -62,6 +66,12 @@ pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
             }
             _ => {}
         }
+    }
+    if vertices.is_empty() && polygons.len() == 0 {
+        return Err(IoError::new(IoErrorKind::Malformed(format!(
+            "the file has no `v` (vertex) or `f` (face) lines, so it is not an OBJ mesh{}",
+            sniff::hint(bytes, Some(sniff::Kind::Obj))
+        ))));
     }
     polygons.into_mesh(vertices)
 }

@@ -3,9 +3,10 @@
 //! Reading accepts `#` comments and blank lines anywhere, the `OFF`, `COFF`, `NOFF`,
 //! `CNOFF`, `STOFF`, ... keywords (extra per-vertex columns such as normals or colors are
 //! skipped), a missing keyword, counts on the keyword's line or on the next one,
-//! polygon faces (fan-triangulated) and trailing per-face color values (ignored). It
-//! rejects binary OFF and dimensions other than 3. Writing produces plain `OFF` with
-//! exact (round-trip) coordinates.
+//! polygon faces ([triangulated](crate#polygon-faces)) and trailing per-face
+//! color values (ignored), a leading UTF-8 byte-order mark and `\n`, `\r\n` or `\r`
+//! line breaks. It rejects binary OFF and dimensions other than 3. Writing produces
+//! plain `OFF` with exact (round-trip) coordinates.
 
 use std::io::{BufWriter, Read, Write};
 
@@ -14,6 +15,7 @@ use bfm_mesh::TriMesh;
 use crate::error::{show_token, IoError, IoErrorKind};
 use crate::number::{parse_u64, write_values};
 use crate::polygons::{finite_vertex, Polygons};
+use crate::sniff;
 use crate::text::Cursor;
 
 /// Reads an OFF mesh from `reader`.
@@ -26,7 +28,7 @@ pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
 /// Parses an OFF mesh held in memory.
 pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
     let mut cursor = Cursor::new(bytes, Some(b'#'));
-    let (n_vertices, n_faces) = header(&mut cursor)?;
+    let (n_vertices, n_faces) = header(&mut cursor, bytes)?;
     let mut vertices = Vec::with_capacity(n_vertices.min(bytes.len() / 6));
     for v in 0..n_vertices {
         next_line(&mut cursor, || format!("vertex {v} of {n_vertices}"))?;
@@ -57,13 +59,13 @@ pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
     polygons.into_mesh(vertices)
 }
 
-/// Parses the keyword and the vertex and face counts.
-fn header(cursor: &mut Cursor<'_>) -> Result<(usize, usize), IoError> {
+/// Parses the keyword and the vertex and face counts of the file `bytes`.
+fn header(cursor: &mut Cursor<'_>, bytes: &[u8]) -> Result<(usize, usize), IoError> {
     next_line(cursor, || "the OFF header".to_string())?;
     let keyword = cursor.clone().token().unwrap_or_default();
     // Without a keyword the first line holds the counts.
     if parse_u64(keyword).is_none() {
-        check_keyword(cursor, keyword)?;
+        check_keyword(cursor, keyword, bytes)?;
         cursor.token();
         if cursor.clone().token().is_none() {
             next_line(cursor, || "the vertex and face counts".to_string())?;
@@ -74,12 +76,14 @@ fn header(cursor: &mut Cursor<'_>) -> Result<(usize, usize), IoError> {
     Ok((n_vertices, n_faces))
 }
 
-/// Accepts `[ST][C][N]OFF` keywords; rejects `4OFF`, `nOFF` and anything else.
-fn check_keyword(cursor: &Cursor<'_>, keyword: &[u8]) -> Result<(), IoError> {
+/// Accepts `[ST][C][N]OFF` keywords; rejects `4OFF`, `nOFF` and anything else (saying
+/// what the file `bytes` look like instead).
+fn check_keyword(cursor: &Cursor<'_>, keyword: &[u8], bytes: &[u8]) -> Result<(), IoError> {
     let Some(prefix) = keyword.strip_suffix(b"OFF") else {
         return Err(cursor.error(IoErrorKind::Malformed(format!(
-            "expected an `OFF` header, found `{}`",
-            show_token(keyword)
+            "expected an `OFF` header, found `{}`{}",
+            show_token(keyword),
+            sniff::hint(bytes, Some(sniff::Kind::Off))
         ))));
     };
     if prefix.iter().all(|b| b"STCN".contains(b)) {

@@ -1,4 +1,4 @@
-//! Polygon faces as read from a file, validated and fan-triangulated into a [`TriMesh`].
+//! Polygon faces as read from a file, validated and triangulated into a [`TriMesh`].
 //!
 //! Parsers collect vertices (checking finiteness as they go, where the line is known)
 //! and polygons with the line each came from; [`Polygons::into_mesh`] then checks every
@@ -8,6 +8,7 @@
 use bfm_mesh::{Point3, TriMesh};
 
 use crate::error::{IoError, IoErrorKind};
+use crate::triangulate::Triangulator;
 
 /// Polygons with 0-based (possibly invalid) vertex indices.
 #[derive(Default)]
@@ -59,7 +60,8 @@ impl Polygons {
         Ok(())
     }
 
-    /// Validates indices against the vertices, fan-triangulates and builds the mesh.
+    /// Validates indices against the vertices, triangulates (see
+    /// [`crate::triangulate`]) and builds the mesh.
     pub(crate) fn into_mesh(self, vertices: Vec<Point3<f64>>) -> Result<TriMesh, IoError> {
         let n_vertices = vertices.len();
         if n_vertices == 0 || self.len() == 0 {
@@ -70,6 +72,7 @@ impl Polygons {
         }
         let mut triangles = Vec::with_capacity(self.indices.len() - 2 * self.len());
         let mut corners = Vec::new();
+        let mut triangulator = Triangulator::default();
         for face in 0..self.len() {
             let line = self.lines.get(face).copied();
             let fail = |kind| IoError {
@@ -96,7 +99,15 @@ impl Polygons {
                     return Err(fail(IoErrorKind::RepeatedVertex { face, index: c }));
                 }
             }
-            triangles.extend(corners.windows(2).skip(1).map(|w| [corners[0], w[0], w[1]]));
+            triangulator
+                .triangulate(&vertices, &corners, &mut triangles)
+                .map_err(|reason| {
+                    fail(IoErrorKind::BadPolygon {
+                        face,
+                        corners: corners.len(),
+                        reason,
+                    })
+                })?;
         }
         Ok(TriMesh::new(vertices, triangles)?)
     }
@@ -135,7 +146,7 @@ mod tests {
     }
 
     #[test]
-    fn fan_triangulates_polygons() {
+    fn fan_triangulates_convex_polygons() {
         let mut p = Polygons::with_capacity(1);
         p.push(&[0, 1, 2, 3], Some(1)).unwrap();
         let mesh = p.into_mesh(square()).unwrap();
@@ -165,5 +176,13 @@ mod tests {
         assert_eq!(e.line, Some(3));
         let e = Polygons::with_capacity(0).into_mesh(square()).unwrap_err();
         assert!(matches!(e.kind, IoErrorKind::Empty { faces: 0, .. }));
+        let mut p = Polygons::with_capacity(2);
+        p.push(&[0, 1, 2], Some(7)).unwrap();
+        p.push(&[0, 2, 1, 3], Some(9)).unwrap();
+        let e = p.into_mesh(square()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "<input>:9: face 1 (4 corners) cannot be triangulated: it crosses itself (its signed area is zero)"
+        );
     }
 }

@@ -4,6 +4,10 @@
 //! comment-only lines) and hands out the line's whitespace-separated tokens; numbers
 //! are parsed in place, so typical files are scanned once, byte by byte, without UTF-8
 //! validation or allocation.
+//!
+//! Every text format reads through this cursor, so they all share its conventions: a
+//! leading UTF-8 byte-order mark is skipped, and lines may end in `\n` (Unix), `\r\n`
+//! (Windows) or a lone `\r` (classic Mac OS), even mixed within one file.
 
 use crate::error::{show_token, IoError, IoErrorKind};
 use crate::number::{fast_f64_prefix, parse_f64, u64_prefix};
@@ -19,16 +23,39 @@ pub(crate) struct Cursor<'a> {
     comment: Option<u8>,
 }
 
-/// Space, tab, carriage return, vertical tab, form feed: whitespace within a line.
+/// The UTF-8 encoding of U+FEFF, which some editors put at the start of text files.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// `text` without a leading UTF-8 byte-order mark.
+pub(crate) fn strip_bom(text: &[u8]) -> &[u8] {
+    text.strip_prefix(BOM).unwrap_or(text)
+}
+
+/// Space, tab, vertical tab, form feed: whitespace within a line.
 fn is_inline_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\r' | b'\x0b' | b'\x0c')
+    matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c')
+}
+
+/// Line feed or carriage return: the start of a line break.
+fn is_line_break(b: u8) -> bool {
+    matches!(b, b'\n' | b'\r')
+}
+
+/// The length of the line break at the start of `bytes`: 2 for `\r\n`, 1 for a lone
+/// `\n` or `\r`, 0 if `bytes` does not start with one.
+fn line_break_len(bytes: &[u8]) -> usize {
+    match bytes {
+        [b'\r', b'\n', ..] => 2,
+        [b, ..] if is_line_break(*b) => 1,
+        _ => 0,
+    }
 }
 
 impl<'a> Cursor<'a> {
-    /// A cursor before the first line of `text`.
+    /// A cursor before the first line of `text` (after its byte-order mark, if any).
     pub(crate) fn new(text: &'a [u8], comment: Option<u8>) -> Self {
         Self {
-            bytes: text,
+            bytes: strip_bom(text),
             pos: 0,
             line: 0,
             comment,
@@ -50,7 +77,7 @@ impl<'a> Cursor<'a> {
             self.skip_inline_space();
             match self.bytes.get(self.pos) {
                 None => return false,
-                Some(b'\n') => self.pos += 1,
+                Some(&b) if is_line_break(b) => self.pos += line_break_len(&self.bytes[self.pos..]),
                 Some(&b) if Some(b) == self.comment => self.skip_past_newline(),
                 Some(_) => return true,
             }
@@ -59,11 +86,16 @@ impl<'a> Cursor<'a> {
     }
 
     fn skip_past_newline(&mut self) {
+        self.pos = self.next_line_start();
+    }
+
+    /// Where the line after the current position starts (the end of the text if none).
+    fn next_line_start(&self) -> usize {
         let rest = &self.bytes[self.pos..];
-        self.pos += rest
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(rest.len(), |i| i + 1);
+        match rest.iter().position(|&b| is_line_break(b)) {
+            Some(i) => self.pos + i + line_break_len(&rest[i..]),
+            None => self.bytes.len(),
+        }
     }
 
     fn skip_inline_space(&mut self) {
@@ -80,7 +112,7 @@ impl<'a> Cursor<'a> {
     fn is_delimiter(&self, b: Option<&u8>) -> bool {
         match b {
             None => true,
-            Some(&b) => b == b'\n' || is_inline_space(b) || Some(b) == self.comment,
+            Some(&b) => is_line_break(b) || is_inline_space(b) || Some(b) == self.comment,
         }
     }
 
@@ -94,25 +126,24 @@ impl<'a> Cursor<'a> {
         (self.pos > start).then(|| &self.bytes[start..self.pos])
     }
 
-    /// The rest of the current line (up to the line break or comment), consumed.
-    pub(crate) fn rest_of_line(&mut self) -> &'a [u8] {
-        let start = self.pos;
-        while self
-            .bytes
-            .get(self.pos)
-            .is_some_and(|&b| b != b'\n' && Some(b) != self.comment)
-        {
-            self.pos += 1;
-        }
-        &self.bytes[start..self.pos]
-    }
-
     /// The bytes after the current line's line break.
+    ///
+    /// A `\r\n` counts as one break, unless the text's first line ends in a lone `\r`:
+    /// then only the `\r` does, so that binary data following a header written with
+    /// classic Mac OS line breaks may start with a `\n` byte.
     pub(crate) fn after_line(&self) -> &'a [u8] {
-        let rest = &self.bytes[self.pos..];
-        rest.iter()
-            .position(|&b| b == b'\n')
-            .map_or(&[][..], |i| &rest[i + 1..])
+        let start = self.next_line_start();
+        let lone_cr_text = {
+            let first_break = self.bytes.iter().position(|&b| is_line_break(b));
+            first_break
+                .is_some_and(|i| line_break_len(&self.bytes[i..]) == 1 && self.bytes[i] == b'\r')
+        };
+        let crlf = start >= 2 && &self.bytes[start - 2..start] == b"\r\n";
+        if lone_cr_text && crlf {
+            &self.bytes[start - 1..]
+        } else {
+            &self.bytes[start..]
+        }
     }
 
     /// The next token, or an error naming what was `expected`.
@@ -215,12 +246,48 @@ mod tests {
     }
 
     #[test]
+    fn accepts_bom_and_every_line_ending() {
+        let expected = vec![(1, vec![&b"a"[..], b"b"]), (3, vec![&b"c"[..]])];
+        for text in [
+            &b"a b\n\nc\n"[..],
+            b"a b\r\n\r\nc\r\n",
+            b"a b\r\rc\r",
+            b"a b\r\n\rc",
+            b"\xEF\xBB\xBFa b\n\nc",
+            b"\xEF\xBB\xBFa b\r\rc",
+        ] {
+            assert_eq!(lines(text), expected, "{:?}", String::from_utf8_lossy(text));
+        }
+        // Only a leading mark is skipped.
+        assert_eq!(
+            lines(b"a\n\xEF\xBB\xBFb"),
+            vec![(1, vec![&b"a"[..]]), (2, vec![&b"\xEF\xBB\xBFb"[..]])]
+        );
+        assert_eq!(
+            lines(b"a#x\rb"),
+            vec![(1, vec![&b"a"[..]]), (2, vec![&b"b"[..]])]
+        );
+    }
+
+    #[test]
+    fn after_line_takes_one_line_break() {
+        let after = |text: &'static [u8]| {
+            let mut c = Cursor::new(text, None);
+            assert!(c.next_line() && c.next_line());
+            c.after_line()
+        };
+        assert_eq!(after(b"h\nend\n\nX"), b"\nX");
+        assert_eq!(after(b"h\r\nend\r\n\nX"), b"\nX");
+        assert_eq!(after(b"h\rend\r\nX"), b"\nX");
+        assert_eq!(after(b"h\rend\rX"), b"X");
+        assert_eq!(after(b"\xEF\xBB\xBFh\nend"), b"");
+    }
+
+    #[test]
     fn line_slices() {
         let mut c = Cursor::new(b"head 1\nrest of it\nbody", None);
         assert!(c.next_line());
         assert_eq!(c.token(), Some(&b"head"[..]));
         assert_eq!(c.after_line(), b"rest of it\nbody");
-        assert!(c.next_line());
-        assert_eq!(c.rest_of_line(), b"rest of it");
     }
 }

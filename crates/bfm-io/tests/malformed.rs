@@ -128,11 +128,11 @@ fn off_errors_name_line_and_problem() {
     );
     assert_eq!(
         message(off::parse(b"OFF\n0 0 0\n")),
-        "<input>: empty mesh: 0 vertices, 0 faces"
+        "<input>: the file has no vertices and no faces"
     );
     assert_eq!(
         message(off::parse(b"OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")),
-        "<input>: empty mesh: 3 vertices, 0 faces"
+        "<input>: the file has 3 vertices and no faces (point clouds are not read)"
     );
 }
 
@@ -402,9 +402,13 @@ fn obj_errors() {
         ),
         (
             "v 0 0 0\nv 1 0 0\nv 0 1 0\n",
-            "<input>: empty mesh: 3 vertices, 0 faces",
+            "<input>: the file has 3 vertices and no faces (point clouds are not read)",
         ),
-        ("", "<input>: empty mesh: 0 vertices, 0 faces"),
+        ("f 1 2 3\n", "<input>: the file has 1 face but no vertices"),
+        (
+            "",
+            "<input>: the file has no `v` (vertex) or `f` (face) lines, so it is not an OBJ mesh",
+        ),
     ];
     for (text, expected) in cases {
         assert_eq!(message(obj::parse(text.as_bytes())), expected, "{text}");
@@ -444,7 +448,8 @@ fn npy_errors() {
     npy::write(&mut good, &m, NpyDtype::F64).unwrap();
     assert_eq!(
         message(npy::parse(b"PK\x03\x04")),
-        "<input>: not a .npy file (missing \\x93NUMPY magic)"
+        "<input>: not a .npy file (missing \\x93NUMPY magic); it looks like a ZIP archive \
+         (such as a NumPy .npz file)"
     );
     assert_eq!(
         message(npy::parse(&good[..good.len() - 3])),
@@ -522,4 +527,174 @@ fn npy_errors() {
         message(DenseMatrix::from_row_major(2, 3, vec![0.0; 5])),
         "<input>: matrix data has 5 entries, expected 6"
     );
+}
+
+#[test]
+fn ply_payload_errors_name_entry_property_and_value() {
+    let cases = [
+        (
+            "0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n",
+            "<input>:11: vertex 1 of 3: property `y`: expected a number (float), found `x`",
+        ),
+        (
+            "0 0 0\n1 0\n0 1 0\n3 0 1 2\n",
+            "<input>:11: vertex 1 of 3: the line ends before property `z`",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
+            "<input>:13: face 0 of 1: property `vertex_indices` has 3 entries, but the line \
+             ends after 2",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n",
+            "<input>:13: face 0 of 1: property `vertex_indices`: expected an integer from \
+             -2147483648 to 2147483647 (int), found `2.5`",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n",
+            "<input>:13: face 0 of 1: property `vertex_indices`: expected a list length from 0 \
+             to 255 (uchar), found `300`",
+        ),
+    ];
+    for (body, expected) in cases {
+        let text = message(ascii_ply(body));
+        assert_eq!(text, expected, "{body}");
+        for debug in ["Error", "{", "kind:", "\t"] {
+            assert!(!text.contains(debug), "{text}");
+        }
+    }
+    let signed = PLY_HEAD
+        .replace("list uchar int", "list char int")
+        .replace("ascii", "binary_little_endian");
+    let mut bytes = signed.into_bytes();
+    for c in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        bytes.extend(c.to_le_bytes());
+    }
+    let face_at = bytes.len();
+    bytes.push(0xff);
+    assert_eq!(
+        message(bfm_io::parse_mesh("m.ply", &bytes)),
+        format!(
+            "m.ply: face 0 of 1 (byte {}): property `vertex_indices` has a negative list \
+             length, -1",
+            face_at + 1
+        )
+    );
+}
+
+#[test]
+fn files_in_the_wrong_format_say_what_they_look_like() {
+    let tri_off = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    let tri_ply = format!("{PLY_HEAD}0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    let tri_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let cases = [
+        (
+            "cat.obj",
+            tri_off.as_bytes(),
+            "cat.obj: the file has no `v` (vertex) or `f` (face) lines, so it is not an OBJ \
+             mesh; it looks like an OFF mesh",
+        ),
+        (
+            "cat.obj",
+            tri_ply.as_bytes(),
+            "cat.obj: the file has no `v` (vertex) or `f` (face) lines, so it is not an OBJ \
+             mesh; it looks like a PLY mesh",
+        ),
+        (
+            "cat.obj",
+            b"\x00\x01\x02\x03binary",
+            "cat.obj: the file has no `v` (vertex) or `f` (face) lines, so it is not an OBJ \
+             mesh; it looks like binary data, not text",
+        ),
+        (
+            "cat.off",
+            tri_ply.as_bytes(),
+            "cat.off:1: expected an `OFF` header, found `ply`; it looks like a PLY mesh",
+        ),
+        (
+            "cat.off",
+            tri_obj.as_bytes(),
+            "cat.off:1: expected an `OFF` header, found `v`; it looks like an OBJ mesh",
+        ),
+        (
+            "cat.ply",
+            tri_off.as_bytes(),
+            "cat.ply:1: expected `ply` on the first line; it looks like an OFF mesh",
+        ),
+        (
+            "cat.ply",
+            b"solid cube\nfacet normal 0 0 1\n",
+            "cat.ply:1: expected `ply` on the first line; it looks like an STL mesh (not \
+             supported)",
+        ),
+    ];
+    for (name, bytes, expected) in cases {
+        assert_eq!(message(bfm_io::parse_mesh(name, bytes)), expected);
+    }
+    assert_eq!(
+        message(bfm_io::parse_map(
+            "cat.map",
+            tri_off.as_bytes(),
+            IndexBase::Zero,
+            None
+        )),
+        "cat.map:1: expected a vertex number, found `OFF`; it looks like an OFF mesh"
+    );
+    assert_eq!(
+        message(bfm_io::parse_vts("cat.vts", b"\x93NUMPY\x01\x00", None)),
+        "cat.vts:1: expected a vertex number, found `\u{fffd}NUMPY??`; it looks like a NumPy .npy file"
+    );
+    assert_eq!(
+        message(bfm_io::parse_npy("cat.npy", tri_off.as_bytes())),
+        "cat.npy: not a .npy file (missing \\x93NUMPY magic); it looks like an OFF mesh"
+    );
+}
+
+#[test]
+fn meshes_without_faces_say_so() {
+    let mut cloud = "OFF\n1234 0 0\n".to_string();
+    for i in 0..1234 {
+        cloud += &format!("{i} 0 0\n");
+    }
+    assert_eq!(
+        message(bfm_io::parse_mesh("scan.off", cloud.as_bytes())),
+        "scan.off: the file has 1234 vertices and no faces (point clouds are not read)"
+    );
+    let ply_cloud = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
+        property float y\nproperty float z\nelement face 0\n\
+        property list uchar int vertex_indices\nend_header\n0 0 0\n";
+    assert_eq!(
+        message(bfm_io::parse_mesh("scan.ply", ply_cloud.as_bytes())),
+        "scan.ply: the file has 1 vertex and no faces (point clouds are not read)"
+    );
+}
+
+#[test]
+fn every_error_names_the_file() {
+    let dir = std::env::temp_dir().join(format!("bfm-io-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: [(&str, &[u8]); 6] = [
+        ("a.off", b"OFF\n3 1 0\n0 0 0\n"),
+        ("a.obj", b"v 0 0 0\nf 1 2 3\n"),
+        ("a.ply", b"ply\nformat ascii 1.0\n"),
+        ("a.map", b"1\nx\n"),
+        ("a.vts", b"0\n"),
+        ("a.npy", b"\x93NUMPY\x01\x00\x05\x00{'de"),
+    ];
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let err = match name.rsplit('.').next() {
+            Some("map") => bfm_io::read_map(&path, IndexBase::Zero, None).map(|_| ()),
+            Some("vts") => bfm_io::read_vts(&path, None).map(|_| ()),
+            Some("npy") => bfm_io::read_npy(&path).map(|_| ()),
+            _ => read_mesh(&path).map(|_| ()),
+        };
+        let text = message(err);
+        assert!(
+            text.starts_with(&format!("{}:", path.display())),
+            "{name}: {text}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
 }
