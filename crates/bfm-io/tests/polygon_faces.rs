@@ -3,6 +3,7 @@
 
 use bfm_io::{parse_mesh, IoErrorKind, TriMesh};
 use bfm_mesh::Vector3;
+use proptest::prelude::*;
 
 /// An L-shaped hexagon of area 3 (a 2 × 2 square without its top right quarter),
 /// counter-clockwise seen from +z, starting next to its reflex corner so that a fan
@@ -143,4 +144,71 @@ fn self_intersecting_polygons_are_refused_with_file_and_face() {
         "bowtie.obj:5: face 0 (4 corners) cannot be triangulated: it crosses itself (its \
          signed area is zero)"
     );
+}
+
+/// A random polygon that is star-shaped around the origin (so simple, and often
+/// concave): corners at increasing angles, no gap wider than 0.8 π (the steps differ by
+/// at most a factor 2 and there are at least 4), at random radii.
+fn star_shaped() -> impl Strategy<Value = Vec<[f64; 2]>> {
+    prop::collection::vec((0.5..1.0f64, 0.2..2.0f64), 4..40).prop_map(|steps| {
+        let total: f64 = steps.iter().map(|(s, _)| s).sum();
+        let mut angle = 0.0;
+        steps
+            .iter()
+            .map(|&(step, r)| {
+                angle += step / total * std::f64::consts::TAU;
+                [r * angle.cos(), r * angle.sin()]
+            })
+            .collect()
+    })
+}
+
+/// Twice the signed area of a planar polygon (shoelace formula).
+fn shoelace(points: &[[f64; 2]]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| {
+            let ([x0, y0], [x1, y1]) = (points[i], points[(i + 1) % n]);
+            x0 * y1 - x1 * y0
+        })
+        .sum()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Tilted into any plane and written in either direction, a simple polygon becomes
+    /// `n - 2` triangles that cover its area once and all face the polygon's way.
+    #[test]
+    fn simple_polygons_are_covered_once(
+        polygon in star_shaped(),
+        clockwise in any::<bool>(),
+        (yaw, pitch) in (0.0..6.3f64, -1.5..1.5f64),
+    ) {
+        let mut polygon = polygon;
+        if clockwise {
+            polygon.reverse();
+        }
+        let area = shoelace(&polygon) / 2.0;
+        let n = polygon.len();
+        // The plane's axes: u horizontal, v tilted by `pitch`; its normal u × v.
+        let u = Vector3::new(yaw.cos(), yaw.sin(), 0.0);
+        let v = Vector3::new(-yaw.sin() * pitch.cos(), yaw.cos() * pitch.cos(), pitch.sin());
+        let normal = u.cross(&v);
+        let mut text = format!("OFF\n{n} 1 0\n");
+        for [x, y] in &polygon {
+            let p = u * *x + v * *y + Vector3::new(10.0, -3.0, 0.5);
+            text += &format!("{} {} {}\n", p.x, p.y, p.z);
+        }
+        text += &format!("{n}");
+        for i in 0..n {
+            text += &format!(" {i}");
+        }
+        let mesh = parse_mesh("p.off", text.as_bytes()).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        prop_assert_eq!(mesh.n_faces(), n - 2);
+        prop_assert!((mesh.total_area() - area.abs()).abs() < 1e-9 * area.abs().max(1.0));
+        for t in normals(&mesh) {
+            prop_assert!(t.dot(&normal) * area.signum() > -1e-9, "{} against {}", t, normal);
+        }
+    }
 }
