@@ -185,7 +185,7 @@ impl From<MeshError> for IoError {
 }
 
 /// `1 vertex`, `2 vertices`: a count with its noun.
-pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
+pub(crate) fn plural(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
@@ -193,10 +193,13 @@ pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
 fn empty_message(vertices: usize, faces: usize) -> String {
     match (vertices, faces) {
         (0, 0) => "the file has no vertices and no faces".to_string(),
-        (0, f) => format!("the file has {} but no vertices", count(f, "face", "faces")),
+        (0, f) => format!(
+            "the file has {} but no vertices",
+            plural(f, "face", "faces")
+        ),
         (v, _) => format!(
             "the file has {} and no faces (point clouds are not read)",
-            count(v, "vertex", "vertices")
+            plural(v, "vertex", "vertices")
         ),
     }
 }
@@ -220,14 +223,19 @@ impl fmt::Display for Location<'_> {
     }
 }
 
-/// A token for an error message: lossy UTF-8, at most 40 characters, control
-/// characters replaced so the message stays on one line.
+/// A token for an error message, where it is shown between backticks: lossy UTF-8, at
+/// most 40 characters, control characters replaced by `?` so the message stays on one
+/// line and backticks by `'` so the quoted text ends where it seems to.
 pub(crate) fn show_token(token: &[u8]) -> String {
     let text = String::from_utf8_lossy(token);
     let mut out: String = text
         .chars()
         .take(40)
-        .map(|c| if c.is_control() { '?' } else { c })
+        .map(|c| match c {
+            '`' => '\'',
+            c if c.is_control() => '?',
+            c => c,
+        })
         .collect();
     if text.chars().count() > 40 {
         out.push('…');

@@ -10,7 +10,7 @@
 
 use std::io::{BufWriter, Read, Write};
 
-use crate::error::{show_token, IoError, IoErrorKind};
+use crate::error::{plural, show_token, IoError, IoErrorKind};
 use crate::sniff;
 
 /// A dense row-major matrix of `f64`.
@@ -114,8 +114,9 @@ pub fn parse(bytes: &[u8]) -> Result<DenseMatrix, IoError> {
     }
     if data.len() > n * header.size {
         return Err(malformed(&format!(
-            "{} bytes of unexpected data after the {n} values",
-            data.len() - n * header.size
+            "{} of unexpected data after the {}",
+            plural(data.len() - n * header.size, "byte", "bytes"),
+            plural(n, "value", "values")
         )));
     }
     let values: Vec<f64> = data

@@ -12,7 +12,7 @@ use std::io::{BufWriter, Read, Write};
 
 use bfm_mesh::TriMesh;
 
-use crate::error::{show_token, IoError, IoErrorKind};
+use crate::error::{plural, show_token, IoError, IoErrorKind};
 use crate::number::{parse_u64, write_values};
 use crate::polygons::{finite_vertex, Polygons};
 use crate::sniff;
@@ -53,7 +53,8 @@ pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
     }
     if cursor.next_line() {
         return Err(cursor.error(IoErrorKind::Malformed(format!(
-            "unexpected data after the {n_faces} faces announced in the header"
+            "unexpected data after the {} announced in the header",
+            plural(n_faces, "face", "faces")
         ))));
     }
     polygons.into_mesh(vertices)

@@ -10,10 +10,11 @@
 //! must survive an OFF round trip unchanged. A failing input is printed as an escaped
 //! byte string, ready to paste into a regression test.
 
+mod fuzz_check;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
-use bfm_io::{off, parse_map, parse_mesh, parse_npy, parse_vts, IndexBase, IoError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -26,7 +27,10 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .expect("tests/corpus exists")
         .map(|entry| entry.expect("readable directory").path())
-        .filter(|p| extension(p).is_some())
+        .filter(|p| {
+            let ext = p.extension().and_then(|e| e.to_str()).unwrap_or_default();
+            fuzz_check::EXTENSIONS.contains(&ext)
+        })
         .collect();
     files.sort();
     files
@@ -38,60 +42,19 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
         .collect()
 }
 
-/// The reader a file name selects, if any.
-fn extension(path: &Path) -> Option<&'static str> {
-    let ext = path.extension()?.to_str()?;
-    ["off", "obj", "ply", "map", "vts", "npy"]
-        .into_iter()
-        .find(|e| *e == ext)
-}
-
-/// Parses `bytes` as the file `name` with the readers its extension selects: for
-/// `.map` files both index bases, the first being the seed file's.
-fn parse(name: &str, bytes: &[u8]) -> Vec<Result<(), IoError>> {
-    match extension(Path::new(name)) {
-        Some("map") => vec![
-            parse_map(name, bytes, IndexBase::Zero, Some(4)).map(|_| ()),
-            parse_map(name, bytes, IndexBase::One, None).map(|_| ()),
-        ],
-        Some("vts") => vec![parse_vts(name, bytes, Some(4)).map(|_| ())],
-        Some("npy") => vec![parse_npy(name, bytes).map(|_| ())],
-        _ => vec![parse_mesh(name, bytes).map(|mesh| {
-            let mut text = Vec::new();
-            off::write(&mut text, &mesh).expect("an accepted mesh can be written");
-            let again = off::parse(&text).expect("a written mesh reads back");
-            assert_eq!(again, mesh, "OFF round trip of an accepted mesh");
-        })],
-    }
-}
-
-/// Runs the readers of `name` on `bytes`: no panic, and any error names the file.
+/// Runs [`fuzz_check::check`] on `bytes` as the file `name`, failing with the input
+/// on a panic or a violation.
 fn check(name: &str, bytes: &[u8], what: &str) {
-    let outcome = catch_unwind(AssertUnwindSafe(|| parse(name, bytes)));
-    let shown = || format!("{what} of {name}: b\"{}\"", bytes.escape_ascii());
-    let Ok(results) = outcome else {
-        panic!("panic on {}", shown());
+    let outcome = catch_unwind(AssertUnwindSafe(|| fuzz_check::check(name, bytes)));
+    let problem = match outcome {
+        Ok(Ok(())) => return,
+        Ok(Err(problem)) => problem,
+        Err(_) => "panic".to_string(),
     };
-    for e in results.into_iter().filter_map(Result::err) {
-        let text = e.to_string();
-        assert!(
-            text.starts_with(&format!("{name}:")) && text.len() > name.len() + 2,
-            "error does not name the file: {text:?} on {}",
-            shown()
-        );
-        assert!(
-            !text.contains('\n'),
-            "multi-line error {text:?} on {}",
-            shown()
-        );
-        for debug in ["{ ", "Error {", "kind:", "Custom"] {
-            assert!(
-                !text.contains(debug),
-                "debug text in {text:?} on {}",
-                shown()
-            );
-        }
-    }
+    panic!(
+        "{problem} on {what} of {name}: b\"{}\"",
+        bytes.escape_ascii()
+    );
 }
 
 /// Splits `bytes` into alternating runs of whitespace and non-whitespace.
@@ -136,9 +99,10 @@ fn seeds_are_valid() {
     let seeds = seeds();
     assert!(seeds.len() >= 10, "{} seed files", seeds.len());
     for (name, bytes) in &seeds {
-        if let Err(e) = &parse(name, bytes)[0] {
+        if let Err(e) = &fuzz_check::read(name, bytes)[0] {
             panic!("seed {e}");
         }
+        check(name, bytes, "seed");
     }
 }
 

@@ -38,7 +38,7 @@ fn off_errors_name_line_and_problem() {
         (
             "4 2 0",
             "4 1 0",
-            "<input>:8: unexpected data after the 1 faces announced in the header",
+            "<input>:8: unexpected data after the 1 face announced in the header",
         ),
         (
             "1 0 0",
@@ -69,6 +69,11 @@ fn off_errors_name_line_and_problem() {
             "3 0 2 3",
             "3 0 2 -3",
             "<input>:8: expected a vertex index, found `-3`",
+        ),
+        (
+            "3 0 2 3",
+            "3 0 2 `rm`",
+            "<input>:8: expected a vertex index, found `'rm'`",
         ),
         (
             "3 0 2 3",
@@ -459,7 +464,7 @@ fn npy_errors() {
     extra.push(0);
     assert_eq!(
         message(npy::parse(&extra)),
-        "<input>: 1 bytes of unexpected data after the 4 values"
+        "<input>: 1 byte of unexpected data after the 4 values"
     );
     let data = [0u8; 32];
     let swap = |from: &str, to: &str| {

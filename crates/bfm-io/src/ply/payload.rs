@@ -7,7 +7,7 @@
 use std::fmt;
 
 use super::header::{self, ElementDef, Encoding, PropertyType, ScalarType, FACE_LISTS};
-use crate::error::{show_token, IoError, IoErrorKind};
+use crate::error::{plural, show_token, IoError, IoErrorKind};
 use crate::number::{parse_f64, parse_i64};
 use crate::polygons::{finite_vertex, Polygons};
 use crate::text::Cursor;
@@ -319,8 +319,8 @@ impl Body<'_> {
             },
             Body::Binary { data, pos, .. } if *pos < data.len() => {
                 Err(IoError::new(IoErrorKind::Malformed(format!(
-                    "{} bytes of unexpected data after the last element",
-                    data.len() - *pos
+                    "{} of unexpected data after the last element",
+                    plural(data.len() - *pos, "byte", "bytes")
                 ))))
             }
             Body::Binary { .. } => Ok(()),
