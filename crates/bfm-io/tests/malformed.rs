@@ -582,7 +582,7 @@ fn ply_payload_errors_name_entry_property_and_value() {
         format!(
             "m.ply: face 0 of 1 (byte {}): property `vertex_indices` has a negative list \
              length, -1",
-            face_at + 1
+            face_at
         )
     );
 }

@@ -24,6 +24,7 @@ pub(crate) fn read_mesh(bytes: &[u8]) -> Result<TriMesh, IoError> {
             Body::Binary {
                 data,
                 pos: 0,
+                last: 0,
                 start: bytes.len() - data.len(),
                 big_endian: header.encoding == Encoding::BinaryBigEndian,
             }
@@ -183,6 +184,8 @@ enum Body<'a> {
         data: &'a [u8],
         /// Bytes of `data` already read.
         pos: usize,
+        /// Where in `data` the last value read starts.
+        last: usize,
         /// Offset of `data` in the file.
         start: usize,
         big_endian: bool,
@@ -198,15 +201,16 @@ impl Body<'_> {
         }
     }
 
-    /// An error about `entry`: at its line (ASCII) or byte offset (binary).
+    /// An error about `entry`: at its line (ASCII) or at the 0-based file offset of the
+    /// last value read (binary).
     fn error(&self, entry: &Entry<'_>, message: String) -> IoError {
         match self {
             Body::Ascii(cursor) => {
                 cursor.error(IoErrorKind::Malformed(format!("{entry}: {message}")))
             }
-            Body::Binary { pos, start, .. } => IoError::new(IoErrorKind::Malformed(format!(
+            Body::Binary { last, start, .. } => IoError::new(IoErrorKind::Malformed(format!(
                 "{entry} (byte {}): {message}",
-                start + pos
+                start + last
             ))),
         }
     }
@@ -295,6 +299,7 @@ impl Body<'_> {
             Body::Binary {
                 data,
                 pos,
+                last,
                 big_endian,
                 ..
             } => {
@@ -302,6 +307,7 @@ impl Body<'_> {
                 let Some(bytes) = data.get(*pos..*pos + size) else {
                     return Err(IoError::new(IoErrorKind::Truncated(entry.to_string())));
                 };
+                *last = *pos;
                 *pos += size;
                 Ok(binary_value(bytes, t, *big_endian))
             }
