@@ -26,7 +26,7 @@ pub(crate) const MAX_NON_CONVEX_CORNERS: usize = 1000;
 /// squared size counts as zero.
 const EPS: f64 = 1e-12;
 
-/// Why a polygon cannot be triangulated.
+/// A polygon that crosses or touches itself.
 pub(crate) const SELF_INTERSECTING: &str = "it crosses or touches itself";
 /// The parts of a polygon cancel out (a symmetric bow tie or figure eight).
 pub(crate) const CANCELLING: &str = "it crosses itself (its signed area is zero)";
@@ -49,7 +49,8 @@ pub(crate) struct Triangulator {
 
 impl Triangulator {
     /// Appends the triangles of the polygon `corners` (vertex indices into `vertices`,
-    /// all valid and distinct) to `out`, or says why it cannot be triangulated.
+    /// all valid and distinct, coordinates finite) to `out`, or says why it cannot be
+    /// triangulated.
     pub(crate) fn triangulate(
         &mut self,
         vertices: &[Point3<f64>],
@@ -64,7 +65,17 @@ impl Triangulator {
             fan(out);
             return Ok(());
         }
-        let at = |i: usize| vertices[corners[i] as usize].coords;
+        // Scaled into [-1, 1] so that no product overflows, whatever the coordinates.
+        let scale = corners
+            .iter()
+            .map(|&c| vertices[c as usize].coords.amax())
+            .fold(0.0, f64::max);
+        if !(scale > 0.0 && scale.is_finite()) {
+            // All corners at the origin (no area), or not finite (not measurable).
+            fan(out);
+            return Ok(());
+        }
+        let at = |i: usize| vertices[corners[i] as usize].coords / scale;
         let origin = at(0);
         let mut normal = Vector3::zeros();
         let mut size2 = 0.0_f64;
@@ -387,12 +398,29 @@ mod tests {
             })
             .collect();
         assert_eq!(triangulate(&flat(&pentagram)), Err(SELF_INTERSECTING));
-        let nan = flat(&[[0.0, 0.0], [1.0, 0.0], [f64::NAN, 1.0], [0.0, 1.0]]);
-        assert!(triangulate(&nan).is_err());
+        // Huge coordinates are measured as well as small ones.
+        let huge: Vec<[f64; 3]> = [
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+            [0.0, 0.0],
+        ]
+        .iter()
+        .map(|&[x, y]| [x * 1e300 - 1e300, y * 1e300, 0.0])
+        .collect();
+        assert_eq!(triangulate(&huge).unwrap().len(), 4);
+        let tiny: Vec<[f64; 3]> = huge
+            .iter()
+            .map(|p| p.map(|c| c * 1e-300 * 1e-300))
+            .collect();
+        assert_eq!(triangulate(&tiny), triangulate(&huge));
     }
 
     #[test]
     fn large_non_convex_polygons_are_refused() {
+        assert!(TOO_LARGE.contains(&format!("more than {MAX_NON_CONVEX_CORNERS} corners")));
         let n = MAX_NON_CONVEX_CORNERS + 1;
         let comb: Vec<[f64; 2]> = (0..n)
             .map(|i| {
