@@ -126,6 +126,16 @@ impl<'a> Cursor<'a> {
         (self.pos > start).then(|| &self.bytes[start..self.pos])
     }
 
+    /// The rest of the current line, from the cursor to the line break (or comment).
+    pub(crate) fn rest_of_line(&self) -> &'a [u8] {
+        let rest = &self.bytes[self.pos..];
+        let end = rest
+            .iter()
+            .position(|&b| is_line_break(b) || Some(b) == self.comment)
+            .unwrap_or(rest.len());
+        &rest[..end]
+    }
+
     /// The bytes after the current line's line break.
     ///
     /// A `\r\n` counts as one break, unless the text's first line ends in a lone `\r`:
@@ -289,5 +299,20 @@ mod tests {
         assert!(c.next_line());
         assert_eq!(c.token(), Some(&b"head"[..]));
         assert_eq!(c.after_line(), b"rest of it\nbody");
+    }
+
+    #[test]
+    fn rest_of_line_stops_at_the_break() {
+        let mut c = Cursor::new(b"head 1\rrest of it\nbody", None);
+        assert!(c.next_line());
+        assert_eq!(c.token(), Some(&b"head"[..]));
+        assert_eq!(c.rest_of_line(), b" 1");
+        assert!(c.next_line());
+        assert_eq!(c.rest_of_line(), b"rest of it");
+        let mut c = Cursor::new(b"  a b # c\r\nd", Some(b'#'));
+        assert!(c.next_line());
+        assert_eq!(c.rest_of_line(), b"a b ");
+        assert!(c.next_line());
+        assert_eq!(c.rest_of_line(), b"d");
     }
 }

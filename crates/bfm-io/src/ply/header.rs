@@ -1,5 +1,7 @@
-//! The PLY header, parsed line by line with checked numbers into element definitions,
-//! and validated for what a triangle mesh needs.
+//! The PLY header, parsed here (line by line, with checked numbers) into `ply-rs` element
+//! definitions, and validated for what a triangle mesh needs.
+
+use ply_rs::ply::{Addable, ElementDef, Encoding, PropertyDef, PropertyType, ScalarType};
 
 use crate::error::{show_token, IoError, IoErrorKind};
 use crate::sniff;
@@ -7,55 +9,6 @@ use crate::text::Cursor;
 
 /// Names accepted for the face index list.
 pub(crate) const FACE_LISTS: [&str; 2] = ["vertex_indices", "vertex_index"];
-
-/// How the payload is encoded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Encoding {
-    Ascii,
-    BinaryLittleEndian,
-    BinaryBigEndian,
-}
-
-/// A PLY number type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum ScalarType {
-    Char,
-    UChar,
-    Short,
-    UShort,
-    Int,
-    UInt,
-    Float,
-    Double,
-}
-
-/// The type of a property: one number, or a list of numbers preceded by its length.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum PropertyType {
-    Scalar(ScalarType),
-    /// Length type, item type.
-    List(ScalarType, ScalarType),
-}
-
-/// A property of an element.
-pub(crate) struct PropertyDef {
-    pub(crate) name: String,
-    pub(crate) data_type: PropertyType,
-}
-
-/// An element: its name, number of entries and properties in file order.
-pub(crate) struct ElementDef {
-    pub(crate) name: String,
-    pub(crate) count: usize,
-    pub(crate) properties: Vec<PropertyDef>,
-}
-
-impl ElementDef {
-    /// The property called `name`, if any.
-    fn property(&self, name: &str) -> Option<&PropertyDef> {
-        self.properties.iter().find(|p| p.name == name)
-    }
-}
 
 /// A parsed header: payload encoding and elements in file order.
 pub(crate) struct Header {
@@ -90,13 +43,10 @@ pub(crate) fn parse(cursor: &mut Cursor<'_>, bytes: &[u8]) -> Result<Header, IoE
                 if elements.iter().any(|e| e.name == name) {
                     return Err(malformed(cursor, format!("element `{name}` defined twice")));
                 }
-                let count = usize::try_from(cursor.u64("an element count")?)
+                let mut element = ElementDef::new(name);
+                element.count = usize::try_from(cursor.u64("an element count")?)
                     .map_err(|_| malformed(cursor, "element count too large".into()))?;
-                elements.push(ElementDef {
-                    name,
-                    count,
-                    properties: Vec::new(),
-                });
+                elements.push(element);
             }
             b"property" => {
                 let Some(element) = elements.last_mut() else {
@@ -116,13 +66,13 @@ pub(crate) fn parse(cursor: &mut Cursor<'_>, bytes: &[u8]) -> Result<Header, IoE
                     other => PropertyType::Scalar(scalar(cursor, Some(other))?),
                 };
                 let name = name(cursor, cursor.clone().token())?;
-                if element.property(&name).is_some() {
+                if element.properties.contains_key(&name) {
                     return Err(malformed(
                         cursor,
                         format!("property `{name}` defined twice"),
                     ));
                 }
-                element.properties.push(PropertyDef { name, data_type });
+                element.properties.add(PropertyDef::new(name, data_type));
             }
             b"end_header" => break,
             other => {
@@ -150,7 +100,7 @@ fn validate(header: &Header) -> Result<(), IoErrorKind> {
     };
     let vertex = element("vertex")?;
     for axis in ["x", "y", "z"] {
-        match vertex.property(axis).map(|p| p.data_type) {
+        match vertex.properties.get(axis).map(|p| &p.data_type) {
             Some(PropertyType::Scalar(_)) => {}
             _ => {
                 return Err(IoErrorKind::MissingProperty {
@@ -161,7 +111,10 @@ fn validate(header: &Header) -> Result<(), IoErrorKind> {
         }
     }
     let face = element("face")?;
-    let lists: Vec<_> = FACE_LISTS.iter().filter_map(|n| face.property(n)).collect();
+    let lists: Vec<_> = FACE_LISTS
+        .iter()
+        .filter_map(|n| face.properties.get(*n))
+        .collect();
     match lists.as_slice() {
         [p] => match p.data_type {
             PropertyType::List(_, ScalarType::Float | ScalarType::Double)

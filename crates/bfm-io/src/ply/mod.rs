@@ -5,12 +5,15 @@
 //! `vertex_index`, of any integer type; polygons are [triangulated](crate#polygon-faces)
 //! and other properties and elements are skipped (but checked: every value must fit its
 //! declared type). The header may start with a UTF-8 byte-order mark and its lines may
-//! end in `\n`, `\r\n` or `\r`. Header and payload are decoded here, with errors naming
-//! the line (header, ASCII payload) or byte offset (binary payload), the element entry,
-//! the property and the offending value, e.g.
+//! end in `\n`, `\r\n` or `\r`. The header is parsed here, with checked numbers and line
+//! numbers, into `ply-rs` element definitions; `ply-rs` decodes the payload. An entry it
+//! rejects is walked again here, so that errors name the line (header, ASCII payload) or
+//! byte offset (binary payload), the element entry, the property and the offending
+//! value, e.g.
 //! `cat.ply:11: vertex 1 of 3: property `y`: expected a number (float), found `1,5``.
-//! Writing produces `double` coordinates, optional `uchar` `red`/`green`/`blue` colors
-//! and `uchar`/`uint` index lists, in any of the three encodings.
+//! Writing (done here, because the binary list writer of `ply-rs` 0.1.3 writes wrong
+//! list lengths) produces `double` coordinates, optional `uchar` `red`/`green`/`blue`
+//! colors and `uchar`/`uint` index lists, in any of the three encodings.
 
 mod header;
 mod payload;
