@@ -4,7 +4,7 @@
 //! ```text
 //! cargo run --release --example zoomout_bench -- [DATASET_DIR] [A] [B] [K0] [NIT]
 //! ```
-//! Defaults: /work/shared/data/TOSCA_Isometric, cat0, cat1, K0 = 20, NIT = 70 (pyFM's
+//! Defaults: ../shared/data/TOSCA_Isometric, cat0, cat1, K0 = 20, NIT = 70 (pyFM's
 //! `zoomout_refine(FM, nit=70, step=1)`: 20 → 90 functions). N = A, M = B; the start map
 //! is the least-squares fit of the ground-truth template pairs at K0 functions.
 
@@ -52,7 +52,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let dir = PathBuf::from(
         args.first()
-            .map_or("/work/shared/data/TOSCA_Isometric", String::as_str),
+            .map_or("../shared/data/TOSCA_Isometric", String::as_str),
     );
     let a = args.get(1).map_or("cat0", String::as_str);
     let b = args.get(2).map_or("cat1", String::as_str);

@@ -3,6 +3,7 @@
 use bfm_assign::AssignError;
 use bfm_fmap::FmapError;
 use bfm_geodesic::GeodesicError;
+use bfm_spectral::SpectralError;
 use thiserror::Error;
 
 /// Everything that can go wrong while refining a functional map.
@@ -14,6 +15,9 @@ pub enum RefineError {
     /// Recovering a point map failed.
     #[error(transparent)]
     Assign(#[from] AssignError),
+    /// Projecting onto a basis failed.
+    #[error(transparent)]
+    Spectral(#[from] SpectralError),
     /// Geodesic sampling failed.
     #[error(transparent)]
     Geodesic(#[from] GeodesicError),

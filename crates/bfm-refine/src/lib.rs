@@ -6,7 +6,10 @@
 //!
 //! - [`Icp`]: orthogonal ICP (Ovsjanikov et al. 2012) at fixed size;
 //! - [`ZoomOut`]: spectral upsampling from `k` to `k_final` functions, `step` at a time
-//!   (Melzi et al. 2019).
+//!   (Melzi et al. 2019);
+//! - [`ExtrinsicAlignment`]: matching in the spectral embedding beside the 3D positions,
+//!   N's positions carried onto M by a rigid motion and a smooth deformation fitted to the
+//!   current map (coarse to fine, in the spirit of Smooth Shells).
 //!
 //! Both can iterate on a [`Subsample`] of the vertices (e.g. geodesic farthest points,
 //! [`Subsample::farthest_point`]) and return the final point map on all vertices.
@@ -41,12 +44,14 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod align;
 mod domain;
 mod error;
 mod icp;
 mod subsample;
 mod zoomout;
 
+pub use align::{fit_positions, rigid_fit, ExtrinsicAlignment};
 pub use error::RefineError;
 pub use icp::Icp;
 pub use subsample::{euclidean_farthest_points, Subsample};

@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Defaults: `../shared/data/TOSCA_Isometric/vtx_5k`, `cat0`, `cat1`,
-//! `/tmp/render_check.png`. `DATA_DIR` holds `A.off`, `B.off` and `corres/A.vts`,
+//! `render_check.png`. `DATA_DIR` holds `A.off`, `B.off` and `corres/A.vts`,
 //! `corres/B.vts` (1-based, one line per template point: `A.vts[i]` ↔ `B.vts[i]`).
 //! Vertices of A that no template point reaches are dark gray. The view is `side` (looking
 //! along -x with z up, TOSCA's frame, one camera for both shapes) or `principal` (each
@@ -48,10 +48,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     );
     let name_a = args.next().unwrap_or_else(|| "cat0".into());
     let name_b = args.next().unwrap_or_else(|| "cat1".into());
-    let out = PathBuf::from(
-        args.next()
-            .unwrap_or_else(|| "/tmp/render_check.png".into()),
-    );
+    let out = PathBuf::from(args.next().unwrap_or_else(|| "render_check.png".into()));
 
     let a = read_mesh(dir.join(format!("{name_a}.off")))?;
     let b = read_mesh(dir.join(format!("{name_b}.off")))?;
