@@ -18,7 +18,8 @@ pub enum CacheSource {
     Disk,
     /// Computed, no cache file existed.
     Computed,
-    /// Computed because the cache file was stale or unreadable (the reason).
+    /// Computed because the cache file was stale, damaged or of an earlier format (the
+    /// reason).
     Recomputed(String),
 }
 
@@ -48,16 +49,30 @@ pub struct CacheEvent {
 }
 
 /// Geodesic rows of target shapes from every vertex of their ground truth (direct and
-/// symmetric), stored as `DIR/NAME.geodesic.bin` and checked on load against the mesh
-/// checksum, the source vertices and the solver options, so stale files are recomputed.
+/// symmetric), stored as `DIR/NAME.geodesic.bin` and checked on load against the file's
+/// own checksum, the mesh checksum, the source vertices and the solver options, and for
+/// distances no solver writes (NaN, negative, not zero at the source, infinite on the
+/// source's component or finite off it): stale or damaged files are recomputed
+/// ([`CacheSource::Recomputed`] with the reason).
 ///
 /// The rows of the last shape asked for stay in memory; asking for it again is free,
 /// asking for another shape reads its file (or computes and writes it).
-#[derive(Debug)]
 pub struct GeodesicCache {
     dir: PathBuf,
     current: Option<GeodesicRows>,
     events: Vec<CacheEvent>,
+    listener: Option<Box<dyn FnMut(&CacheEvent)>>,
+}
+
+impl fmt::Debug for GeodesicCache {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("GeodesicCache")
+            .field("dir", &self.dir)
+            .field("current", &self.current.as_ref().map(GeodesicRows::shape))
+            .field("events", &self.events)
+            .field("listener", &self.listener.is_some())
+            .finish()
+    }
 }
 
 impl GeodesicCache {
@@ -69,7 +84,14 @@ impl GeodesicCache {
             dir,
             current: None,
             events: Vec::new(),
+            listener: None,
         })
+    }
+
+    /// Calls `listener` with every request as it completes (for example to warn about a
+    /// recomputed file while an evaluation runs); replaces any earlier listener.
+    pub fn on_event(&mut self, listener: impl FnMut(&CacheEvent) + 'static) {
+        self.listener = Some(Box::new(listener));
     }
 
     /// The cache folder.
@@ -119,7 +141,11 @@ impl GeodesicCache {
             self.current = None;
             let path = self.path_for(&shape.name);
             let loaded = if path.is_file() {
-                Some(GeodesicRows::read(&path, &shape.name)?.and_then(|r| fits(&r).map(|()| r)))
+                Some(GeodesicRows::read(&path, &shape.name)?.and_then(|r| {
+                    fits(&r)?;
+                    r.check_reach(&shape.mesh)?;
+                    Ok(r)
+                }))
             } else {
                 None
             };
@@ -138,12 +164,16 @@ impl GeodesicCache {
             source
         };
         let rows = self.current.as_ref().map_or(0, |r| r.sources().len());
-        self.events.push(CacheEvent {
+        let event = CacheEvent {
             shape: shape.name.clone(),
             source,
             seconds: start.elapsed().as_secs_f64(),
             rows,
-        });
+        };
+        if let Some(listener) = self.listener.as_mut() {
+            listener(&event);
+        }
+        self.events.push(event);
         self.current
             .as_ref()
             .ok_or_else(|| EvalError::Empty("no rows in memory".into()))

@@ -28,7 +28,8 @@ pub fn load_pair_shapes(
 /// Scores the map of every pair in every folder (files counted from `base`), visiting
 /// pairs grouped by target so that each target's geodesic rows are loaded once. Returns
 /// the records ordered by folder, then by position in `pairs`; `progress` is called after
-/// each record.
+/// each record. Before anything is loaded or computed, every map file must exist
+/// ([`EvalError::MissingMap`] for the first one that does not, see [`check_map_files`]).
 pub fn score_map_folders(
     dataset: &Dataset,
     pairs: &[Pair],
@@ -37,6 +38,7 @@ pub fn score_map_folders(
     cache: &mut GeodesicCache,
     mut progress: impl FnMut(&PairRecord),
 ) -> Result<Vec<PairRecord>, EvalError> {
+    check_map_files(pairs, folders)?;
     let shapes = load_pair_shapes(dataset, pairs)?;
     let mut order: Vec<usize> = (0..pairs.len()).collect();
     order.sort_by(|&i, &j| pairs[i].b.cmp(&pairs[j].b).then(i.cmp(&j)));
@@ -59,4 +61,22 @@ pub fn score_map_folders(
         }
     }
     Ok(slots.into_iter().flatten().collect())
+}
+
+/// Fails with [`EvalError::MissingMap`] for the first pair (in folder order, then pair
+/// order) whose map file is not in its folder.
+pub fn check_map_files(pairs: &[Pair], folders: &[MapFolder]) -> Result<(), EvalError> {
+    for folder in folders {
+        for pair in pairs {
+            let path = folder.path(pair);
+            if !path.is_file() {
+                return Err(EvalError::MissingMap {
+                    pair_a: pair.a.clone(),
+                    pair_b: pair.b.clone(),
+                    path,
+                });
+            }
+        }
+    }
+    Ok(())
 }

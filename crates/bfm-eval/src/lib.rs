@@ -88,7 +88,7 @@ pub use bfm_io::IndexBase;
 pub use cache::{CacheEvent, CacheSource, GeodesicCache};
 pub use dataset::{read_pairs, Dataset, Pair, Shape, CORRES_DIR, MESH_DIR, PAIRS_FILE};
 pub use error::EvalError;
-pub use evaluate::{load_pair_shapes, score_map_folders};
+pub use evaluate::{check_map_files, load_pair_shapes, score_map_folders};
 pub use maps::{discover_map_folders, MapFolder};
 pub use plot::{plot_mr_curves, Curve, LegendCorner, LinePlot, PLOT_SIZE};
 pub use record::{method_names, stage_names, PairRecord};

@@ -1,9 +1,13 @@
 //! Geodesic distance rows of one shape from its ground-truth vertices, and their file
 //! format.
 //!
-//! File layout (all little endian): the magic `BFMGEOD1`; `u64` key of the solver options;
-//! `u64` [`mesh_key`]; `u64` vertex count; `u64` source count `s`; `s` × `u32` source
-//! vertices (ascending); `s × n` × `f32` distances, row `k` from source `k`.
+//! File layout (all little endian): the magic `BFMGEOD2`; `u64` key of the solver options;
+//! `u64` [`mesh_key`]; `u64` vertex count `n`; `u64` source count `s`; `u64` checksum;
+//! `s` × `u32` source vertices (ascending); `s × n` × `f32` distances, row `k` from
+//! source `k`. The checksum is a 64-bit FNV-1a over the four header words before it and
+//! every byte after it, taken 8 bytes (one little-endian word) at a time, so a file
+//! overwritten or damaged anywhere is detected on load. Files of the first version
+//! (`BFMGEOD1`, no checksum) are reported as stale and recomputed.
 
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -13,8 +17,13 @@ use bfm_mesh::TriMesh;
 
 use crate::error::EvalError;
 
-const MAGIC: &[u8; 8] = b"BFMGEOD1";
-const HEADER_BYTES: usize = 8 + 4 * 8;
+const MAGIC: &[u8; 8] = b"BFMGEOD2";
+/// The magics of earlier versions of the format, which are recomputed.
+const OLD_MAGICS: [&[u8; 8]; 1] = [b"BFMGEOD1"];
+/// Magic, four header words, checksum.
+const HEADER_BYTES: usize = 8 + 5 * 8;
+/// Where the checksum sits: after the magic and the four header words.
+const CHECKSUM_AT: usize = 8 + 4 * 8;
 const NO_ROW: u32 = u32::MAX;
 
 /// FNV-1a, 64 bits.
@@ -33,6 +42,24 @@ impl Fnv {
         }
         self
     }
+
+    /// Hashes `bytes` one little-endian 8-byte word at a time (the tail byte by byte):
+    /// eight times fewer multiplications than [`Fnv::bytes`] for the distance payload.
+    fn words(mut self, bytes: &[u8]) -> Self {
+        let mut chunks = bytes.chunks_exact(8);
+        for chunk in &mut chunks {
+            let mut word = [0u8; 8];
+            word.copy_from_slice(chunk);
+            self.0 ^= u64::from_le_bytes(word);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        self.bytes(chunks.remainder())
+    }
+}
+
+/// The checksum of a rows file: header words before the checksum, and the payload after it.
+fn file_checksum(header: &[u8], payload: &[u8]) -> u64 {
+    Fnv::new().words(header).words(payload).0
 }
 
 /// A checksum of a mesh (vertex count, exact coordinate bits, faces): cached rows of a
@@ -173,6 +200,62 @@ impl GeodesicRows {
         self.row(source)?.get(vertex as usize).copied()
     }
 
+    /// Checks that the distances are ones a solver writes: none NaN or negative, and each
+    /// row zero at its source vertex (`+∞` marks vertices no source reaches; see
+    /// [`GeodesicRows::check_reach`]).
+    pub fn check_values(&self) -> Result<(), String> {
+        for (k, &source) in self.sources.iter().enumerate() {
+            let row = &self.data[k * self.n_vertices..(k + 1) * self.n_vertices];
+            if let Some(v) = row.iter().position(|d| d.is_nan() || *d < 0.0) {
+                return Err(format!(
+                    "distance from vertex {source} to vertex {v} is {}",
+                    row[v]
+                ));
+            }
+            let at_source = row[source as usize];
+            if at_source != 0.0 {
+                return Err(format!(
+                    "distance from vertex {source} to itself is {at_source}, not 0"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that each row is finite exactly on the connected component of its source in
+    /// `mesh` (the mesh the rows are meant for): fast marching reaches every vertex of the
+    /// source's component and no other.
+    pub fn check_reach(&self, mesh: &TriMesh) -> Result<(), String> {
+        if mesh.n_vertices() != self.n_vertices {
+            return Err(format!(
+                "{} vertices, the mesh has {}",
+                self.n_vertices,
+                mesh.n_vertices()
+            ));
+        }
+        let components = mesh.components();
+        for (k, &source) in self.sources.iter().enumerate() {
+            let row = &self.data[k * self.n_vertices..(k + 1) * self.n_vertices];
+            let home = components.label(source as usize);
+            let wrong = row
+                .iter()
+                .enumerate()
+                .position(|(v, d)| d.is_finite() != (components.label(v) == home));
+            if let Some(v) = wrong {
+                return Err(format!(
+                    "distance from vertex {source} to vertex {v} is {}, but the vertices are {}",
+                    row[v],
+                    if components.label(v) == home {
+                        "connected"
+                    } else {
+                        "in different components"
+                    }
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Writes the rows to `path` (through a temporary file renamed into place, so a reader
     /// never sees half a file).
     pub fn write(&self, path: &Path) -> Result<(), EvalError> {
@@ -187,27 +270,35 @@ impl GeodesicRows {
     }
 
     fn write_to(&self, path: &Path) -> std::io::Result<()> {
-        let mut out = BufWriter::new(std::fs::File::create(path)?);
-        out.write_all(MAGIC)?;
+        let mut header = Vec::with_capacity(HEADER_BYTES);
+        header.extend_from_slice(MAGIC);
         for x in [
             solver_key(),
             self.mesh_key,
             self.n_vertices as u64,
             self.sources.len() as u64,
         ] {
-            out.write_all(&x.to_le_bytes())?;
+            header.extend_from_slice(&x.to_le_bytes());
         }
+        let mut payload = Vec::with_capacity(4 * (self.sources.len() + self.data.len()));
         for v in &self.sources {
-            out.write_all(&v.to_le_bytes())?;
+            payload.extend_from_slice(&v.to_le_bytes());
         }
         for d in &self.data {
-            out.write_all(&d.to_le_bytes())?;
+            payload.extend_from_slice(&d.to_le_bytes());
         }
+        let checksum = file_checksum(&header[8..], &payload);
+        header.extend_from_slice(&checksum.to_le_bytes());
+        let mut out = BufWriter::new(std::fs::File::create(path)?);
+        out.write_all(&header)?;
+        out.write_all(&payload)?;
         out.flush()
     }
 
     /// Reads rows written by [`GeodesicRows::write`], naming them `shape`. `Ok(Err(reason))`
-    /// when the file is readable but not a valid rows file of this format and solver.
+    /// when the file is readable but not a valid rows file of this format and solver: an
+    /// earlier format version, a checksum that does not match the bytes (a damaged file),
+    /// or distances that no solver writes (NaN, negative, or not zero at their source).
     pub fn read(path: &Path, shape: &str) -> Result<Result<Self, String>, EvalError> {
         let bytes = std::fs::read(path).map_err(|e| EvalError::file(path, e))?;
         Ok(parse(&bytes, shape))
@@ -215,6 +306,9 @@ impl GeodesicRows {
 }
 
 fn parse(bytes: &[u8], shape: &str) -> Result<GeodesicRows, String> {
+    if bytes.len() >= 8 && OLD_MAGICS.iter().any(|m| &bytes[..8] == *m) {
+        return Err("written by an earlier version of the cache format".into());
+    }
     if bytes.len() < HEADER_BYTES || &bytes[..8] != MAGIC {
         return Err("not a geodesic rows file of this version".into());
     }
@@ -236,6 +330,10 @@ fn parse(bytes: &[u8], shape: &str) -> Result<GeodesicRows, String> {
             bytes.len()
         ));
     }
+    let stored = word(4);
+    if file_checksum(&bytes[8..CHECKSUM_AT], &bytes[HEADER_BYTES..]) != stored {
+        return Err("checksum mismatch: the file is damaged".into());
+    }
     let (s, n) = (s as usize, n as usize);
     let words = |from: usize, count: usize| {
         bytes[from..from + 4 * count]
@@ -246,7 +344,9 @@ fn parse(bytes: &[u8], shape: &str) -> Result<GeodesicRows, String> {
     let data: Vec<f32> = words(HEADER_BYTES + 4 * s, s * n)
         .map(f32::from_le_bytes)
         .collect();
-    GeodesicRows::from_parts(shape, key, n, sources, data)
+    let rows = GeodesicRows::from_parts(shape, key, n, sources, data)?;
+    rows.check_values()?;
+    Ok(rows)
 }
 
 #[cfg(test)]
@@ -289,8 +389,51 @@ mod tests {
         assert!(parse(&bytes[..bytes.len() - 1], "sq")
             .unwrap_err()
             .contains("bytes"));
+        // Bytes overwritten in the distances, in the sources, in a header word.
+        for at in [bytes.len() - 7, HEADER_BYTES + 1, 8 + 8 * 2] {
+            let mut damaged = bytes.clone();
+            damaged[at] ^= 0x5a;
+            let why = parse(&damaged, "sq").unwrap_err();
+            assert!(
+                why.contains("checksum") || why.contains("bytes"),
+                "byte {at}: {why}"
+            );
+        }
+        let mut old = bytes.clone();
+        old[..8].copy_from_slice(b"BFMGEOD1");
+        assert!(parse(&old, "sq").unwrap_err().contains("earlier version"));
         bytes[0] = b'X';
         assert!(parse(&bytes, "sq").unwrap_err().contains("version"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn distances_no_solver_writes_are_rejected_despite_a_valid_checksum() {
+        let good = GeodesicRows::compute("sq", &square(), &[0, 2]).unwrap();
+        let dir = std::env::temp_dir().join(format!("bfm-eval-values-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("sq.bin");
+        let with = |k: usize, value: f32| {
+            let mut data = good.data.clone();
+            data[k] = value;
+            let rows = GeodesicRows::from_parts("sq", good.mesh_key, 4, good.sources.clone(), data)
+                .unwrap();
+            rows.write(&path).unwrap();
+            GeodesicRows::read(&path, "sq").unwrap().unwrap_err()
+        };
+        assert!(with(1, f32::NAN).contains("NaN"));
+        assert!(with(5, -1.0).contains("-1"));
+        assert!(with(0, 0.5).contains("not 0"));
+        // Infinite distances only off the source's component.
+        let mut data = good.data.clone();
+        data[3] = f32::INFINITY;
+        let rows =
+            GeodesicRows::from_parts("sq", good.mesh_key, 4, good.sources.clone(), data).unwrap();
+        assert!(rows.check_values().is_ok());
+        assert!(rows
+            .check_reach(&square())
+            .unwrap_err()
+            .contains("connected"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

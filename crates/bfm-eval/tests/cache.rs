@@ -96,6 +96,20 @@ fn stale_or_corrupt_files_are_recomputed() {
     assert_recomputed(&mut cache, &fewer, "bytes");
     std::fs::write(&path, b"hello").unwrap();
     assert_recomputed(&mut cache, &fewer, "not a geodesic rows file");
+
+    // Bytes overwritten inside the distances (a huge value in place of a distance): the
+    // checksum no longer matches.
+    let mut bytes = std::fs::read(&path).unwrap();
+    let at = bytes.len() - 4 * 5;
+    bytes[at..at + 4].copy_from_slice(&6.7e33f32.to_le_bytes());
+    std::fs::write(&path, &bytes).unwrap();
+    assert_recomputed(&mut cache, &fewer, "checksum");
+
+    // A file of the first format version (no checksum).
+    let mut bytes = std::fs::read(&path).unwrap();
+    bytes[..8].copy_from_slice(b"BFMGEOD1");
+    std::fs::write(&path, &bytes).unwrap();
+    assert_recomputed(&mut cache, &fewer, "earlier version");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -109,5 +123,25 @@ fn memory_copy_is_not_reused_for_a_changed_mesh() {
     let rows = cache.rows(&other_mesh).unwrap();
     assert!((rows.distance(0, 4).unwrap() - 8.0).abs() < 1e-6);
     assert!(matches!(last_source(&cache), CacheSource::Recomputed(_)));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_listener_hears_every_request_with_its_reason() {
+    use std::sync::{Arc, Mutex};
+    let dir = temp_dir("cache-listener");
+    let shape = grid_shape("l", 4, 3, 1.0);
+    GeodesicCache::new(&dir).unwrap().rows(&shape).unwrap();
+    std::fs::write(dir.join("l.geodesic.bin"), b"BFMGEOD1 and more").unwrap();
+    let heard = Arc::new(Mutex::new(Vec::new()));
+    let mut cache = GeodesicCache::new(&dir).unwrap();
+    let sink = Arc::clone(&heard);
+    cache.on_event(move |e| sink.lock().unwrap().push(e.source.clone()));
+    cache.rows(&shape).unwrap();
+    cache.rows(&shape).unwrap();
+    let heard = heard.lock().unwrap();
+    assert_eq!(heard.len(), 2);
+    assert!(matches!(&heard[0], CacheSource::Recomputed(why) if why.contains("earlier version")));
+    assert_eq!(heard[1], CacheSource::Memory);
     std::fs::remove_dir_all(&dir).unwrap();
 }

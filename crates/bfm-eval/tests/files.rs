@@ -187,6 +187,8 @@ fn malformed_map_files_name_the_file() {
     let err = run(&mut cache);
     assert!(matches!(err, EvalError::MissingMap { .. }), "{err}");
     assert!(err.to_string().contains("g0_g1.map"), "{err}");
+    // Found missing before any geodesic distance was computed.
+    assert!(cache.events().is_empty(), "{:?}", cache.events());
 
     let path = folder.path(&pair);
     for (text, expected) in [
