@@ -24,6 +24,15 @@ pub enum DescriptorError {
     /// The basis has no eigenvalue clearly above zero, so no diffusion time scale exists.
     #[error("the basis has no non-zero eigenvalue (eigenvalues {0:?}); use more basis functions")]
     NoPositiveEigenvalue(Vec<f64>),
+    /// The basis has fewer than two distinct non-zero eigenvalues, so a descriptor that
+    /// spreads over the spectrum has no range to spread over.
+    #[error("{family} needs at least two distinct non-zero eigenvalues, but the basis of {eigenvalues} eigenpairs has fewer; use more basis functions")]
+    NarrowSpectrum {
+        /// The descriptor family.
+        family: &'static str,
+        /// The eigenpairs of the basis.
+        eigenvalues: usize,
+    },
     /// An input array or field contains NaN or infinity.
     #[error("non-finite value (NaN or infinity) in {0}")]
     NonFinite(&'static str),

@@ -47,13 +47,19 @@ impl Wks {
         positive("variance", self.variance)?;
         let (first, max) = eigenvalue_range(eigenvalues)?;
         let (e_min, e_max) = (first.ln(), max.ln());
+        if e_max <= e_min {
+            return Err(DescriptorError::NarrowSpectrum {
+                family: "WKS",
+                eigenvalues: eigenvalues.len(),
+            });
+        }
         let sigma = self.variance * (e_max - e_min) / self.n_energies as f64;
         let (lo, hi) = (e_min + 2.0 * sigma, e_max - 2.0 * sigma);
         if !(sigma > 0.0 && hi > lo) {
             return Err(DescriptorError::InvalidParameter {
                 name: "n_energies",
                 value: self.n_energies as f64,
-                reason: "too few energies for the variance: [e_min + 2σ, e_max − 2σ] is empty (need n_energies > 4·variance and two distinct non-zero eigenvalues)",
+                reason: "too few energies for the variance: [e_min + 2σ, e_max − 2σ] is empty (need n_energies > 4·variance)",
             });
         }
         let m = self.n_energies;

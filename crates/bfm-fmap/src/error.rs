@@ -9,6 +9,9 @@ pub enum FmapError {
     /// Array shapes do not fit together.
     #[error("dimension mismatch: {0}")]
     DimensionMismatch(String),
+    /// The mesh cannot carry the operator (a vertex without a face of positive area).
+    #[error("degenerate mesh: {0}")]
+    DegenerateMesh(String),
     /// An input contains NaN or infinity.
     #[error("non-finite value (NaN or infinity) in {0}")]
     NonFinite(&'static str),

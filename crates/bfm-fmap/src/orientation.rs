@@ -60,6 +60,12 @@ pub fn orientation_operator<B: Basis + ?Sized>(
         if double_area <= 0.0 || !double_area.is_finite() {
             continue;
         }
+        let third = double_area / 6.0;
+        // The barycentric areas belong to the mesh, not to `f`: every face counts, also
+        // those where `f` is constant (as a region indicator is away from its region).
+        for &v in &idx {
+            areas[v] += third;
+        }
         let normal = cross / double_area;
         // ∇φ_c = n × e_c / (2a), e_c the edge opposite corner c, counter-clockwise.
         let hat: [Vector3<f64>; 3] =
@@ -72,20 +78,18 @@ pub fn orientation_operator<B: Basis + ?Sized>(
         let field = normal.cross(&(grad_f / length));
         let weights = hat.map(|h| field.dot(&h));
         let rows = idx.map(|v| &phi_rows[v * k..(v + 1) * k]);
-        let third = double_area / 6.0;
         for (l, x) in s.iter_mut().enumerate() {
             *x = third
                 * (weights[0] * rows[0][l] + weights[1] * rows[1][l] + weights[2] * rows[2][l]);
         }
         for &v in &idx {
-            areas[v] += third;
             for (dst, &x) in integrated[v * k..(v + 1) * k].iter_mut().zip(&s) {
                 *dst += x;
             }
         }
     }
     if let Some(vertex) = areas.iter().position(|&a| a <= 0.0) {
-        return Err(FmapError::DimensionMismatch(format!(
+        return Err(FmapError::DegenerateMesh(format!(
             "vertex {vertex} has no face of positive area"
         )));
     }

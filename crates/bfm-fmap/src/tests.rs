@@ -287,3 +287,33 @@ fn orientation_operator_differentiates_along_the_rotated_gradient() {
     assert!(orientation_operator(&mesh, &basis, y.view(), n + 1).is_err());
     assert!(orientation_operator(&mesh, &basis, y.slice(ndarray::s![..3]), n).is_err());
 }
+
+#[test]
+fn orientation_operator_of_a_function_constant_on_part_of_the_mesh() {
+    // An indicator of the x ≥ 3 columns, as a region indicator is: constant (0 or 1) on most
+    // faces. The operator still has a row for every vertex, zero where f is constant.
+    let mesh = flat_grid(5);
+    let n = mesh.n_vertices();
+    let basis = SpectralBasis::new(
+        (0..n).map(|i| i as f64).collect(),
+        Array2::eye(n),
+        Mass::identity(n),
+    )
+    .unwrap();
+    let f: Array1<f64> = mesh
+        .vertices()
+        .iter()
+        .map(|p| if p.x >= 3.0 { 1.0 } else { 0.0 })
+        .collect();
+    let op = orientation_operator(&mesh, &basis, f.view(), n).unwrap();
+    assert!(op.iter().all(|v| v.is_finite()));
+    let y: Array1<f64> = mesh.vertices().iter().map(|p| p.y).collect();
+    let moved = op.dot(&y);
+    // Far from the step (x = 0) nothing moves; along it the field points along ±y.
+    for (v, p) in mesh.vertices().iter().enumerate() {
+        if p.x < 1.0 {
+            assert_eq!(moved[v], 0.0, "vertex {v}");
+        }
+    }
+    assert!(moved.iter().any(|v| v.abs() > 0.1));
+}
