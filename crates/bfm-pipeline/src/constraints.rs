@@ -83,7 +83,9 @@ pub fn build_constraints(
     }
     if set.is_empty() {
         return Err(PipelineError::InvalidOption(
-            "no constraint functions: give at least one descriptor or landmark".into(),
+            "no constraint functions: the `descriptors` gave none (no keypoints or regions \
+             matched) and there are no `landmarks`; add a descriptor family or landmarks"
+                .into(),
         ));
     }
     normalize_columns(&mut set.a, &a.basis);

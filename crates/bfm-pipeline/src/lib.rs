@@ -62,6 +62,7 @@ mod shape;
 mod solve;
 mod starts;
 mod symmetry;
+mod validate;
 
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use detail::detail_residual;
@@ -87,3 +88,4 @@ pub use starts::{
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,
 };
+pub use validate::{check_options, OPTION_FIELDS};

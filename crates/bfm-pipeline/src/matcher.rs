@@ -16,6 +16,7 @@ use crate::progress::{timed, Progress, Stage, Timings};
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
 use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
+use crate::validate::check_options;
 
 /// The result of matching A to B.
 #[derive(Debug, Clone, PartialEq)]
@@ -186,120 +187,4 @@ pub fn oriented_start(
         c: minimize(&problem, &oriented)?,
         origin: StartOrigin::Oriented,
     }))
-}
-
-/// Rejects options that cannot work on these meshes before any work is done.
-fn check_options(a: &TriMesh, b: &TriMesh, options: &MatchOptions) -> Result<(), PipelineError> {
-    let n = a.n_vertices().min(b.n_vertices());
-    let invalid = |m: String| Err(PipelineError::InvalidOption(m));
-    if options.k_fmap == 0 || options.k_fmap > options.k_basis {
-        return invalid(format!(
-            "k_fmap = {} must lie in 1..={} (k_basis)",
-            options.k_fmap, options.k_basis
-        ));
-    }
-    if options.k_basis >= n {
-        return invalid(format!(
-            "k_basis = {} must be below the vertex count of both shapes ({n})",
-            options.k_basis
-        ));
-    }
-    if options.zoomout_step == 0 {
-        return invalid("the ZoomOut step must be at least 1".into());
-    }
-    if !(options.landmark_sigma.is_finite() && options.landmark_sigma > 0.0) {
-        return invalid(format!("landmark sigma {}", options.landmark_sigma));
-    }
-    let w = options.weights;
-    for (name, value) in [
-        ("descriptor", w.descriptors),
-        ("laplacian", w.laplacian),
-        ("commutativity", w.commutativity),
-        ("orientation", w.orientation),
-    ] {
-        if !(value.is_finite() && value >= 0.0) {
-            return invalid(format!("{name} weight {value}"));
-        }
-    }
-    let search = &options.start_search;
-    for (name, value) in [
-        ("start search detail weight", search.detail_weight),
-        ("widened orientation weight", search.widen_orientation),
-        ("refinement detail weight", options.detail_weight),
-    ] {
-        if !(value.is_finite() && value >= 0.0) {
-            return invalid(format!("{name} {value}"));
-        }
-    }
-    for (name, value) in [
-        ("orientation tolerance", search.orientation_tolerance),
-        ("minimum overlap", search.min_overlap),
-        ("widening agreement", search.widen_below),
-        ("final-round agreement", search.final_below),
-        ("confirming overlap", search.confirm_overlap),
-    ] {
-        if !(0.0..=1.0).contains(&value) {
-            return invalid(format!("start search {name} {value} outside [0, 1]"));
-        }
-    }
-    if !(search.overlap_radius > 0.0 && search.overlap_radius <= 1.0) {
-        return invalid(format!(
-            "start search overlap radius {} outside (0, 1]",
-            search.overlap_radius
-        ));
-    }
-    if search.sign_functions > 16 {
-        return invalid(format!(
-            "start search over {} sign functions (2^m starts; at most 16)",
-            search.sign_functions
-        ));
-    }
-    if let Some(k) = search.screen_k {
-        if k < options.k_fmap || k > options.k_basis {
-            return invalid(format!(
-                "screening to {k} functions, outside k_fmap..=k_basis ({}..={})",
-                options.k_fmap, options.k_basis
-            ));
-        }
-    }
-    if options.detail_k == 0 || options.detail_k > options.k_basis {
-        return invalid(format!(
-            "shell detail of {} functions, outside 1..={} (k_basis)",
-            options.detail_k, options.k_basis
-        ));
-    }
-    if !(0.0..1.0).contains(&search.final_margin) {
-        return invalid(format!(
-            "final-round margin {} outside [0, 1)",
-            search.final_margin
-        ));
-    }
-    if search.finalists == 0 {
-        return invalid("the final round needs at least one finalist".into());
-    }
-    if search.repair_k == 0 || search.repair_k > options.k_basis {
-        return invalid(format!(
-            "flip repair low-passed to {} functions, outside 1..={} (k_basis)",
-            search.repair_k, options.k_basis
-        ));
-    }
-    if search.step == 0 {
-        return invalid("the start search's ZoomOut step must be at least 1".into());
-    }
-    if search.is_on() && search.samples < options.k_fmap {
-        return invalid(format!(
-            "start search on {} samples, fewer than k_fmap = {}",
-            search.samples, options.k_fmap
-        ));
-    }
-    for &(i, j) in &options.landmarks {
-        if i >= a.n_vertices() || j >= b.n_vertices() {
-            return invalid(format!(
-                "landmark ({i}, {j}) outside the shapes ({} and {} vertices)",
-                a.n_vertices(),
-                b.n_vertices()
-            ));
-        }
-    }
-    Ok(())
 }

@@ -300,105 +300,105 @@ fn impossible_search_options_are_rejected() {
                     orientation_tolerance: 1.5,
                     ..base.clone()
                 },
-                "tolerance",
+                "`start_search.orientation_tolerance`",
             ),
             (
                 StartSearch {
                     orientation_tolerance: f64::NAN,
                     ..base.clone()
                 },
-                "tolerance",
+                "`start_search.orientation_tolerance`",
             ),
             (
                 StartSearch {
                     step: 0,
                     ..base.clone()
                 },
-                "step",
+                "`start_search.step`",
             ),
             (
                 StartSearch {
                     sign_functions: 17,
                     ..base.clone()
                 },
-                "sign functions",
+                "`start_search.sign_functions`",
             ),
             (
                 StartSearch {
                     samples: 10,
                     ..base.clone()
                 },
-                "samples",
+                "`start_search.samples`",
             ),
             (
                 StartSearch {
                     screen_k: Some(10),
                     ..base.clone()
                 },
-                "screening",
+                "`start_search.screen_k`",
             ),
             (
                 StartSearch {
                     screen_k: Some(41),
                     ..base.clone()
                 },
-                "screening",
+                "`start_search.screen_k`",
             ),
             (
                 StartSearch {
                     widen_orientation: -1.0,
                     ..base.clone()
                 },
-                "widened orientation weight",
+                "`start_search.widen_orientation`",
             ),
             (
                 StartSearch {
                     widen_below: 1.5,
                     ..base.clone()
                 },
-                "widening",
+                "`start_search.widen_below`",
             ),
             (
                 StartSearch {
                     detail_weight: -1.0,
                     ..base.clone()
                 },
-                "detail weight",
+                "`start_search.detail_weight`",
             ),
             (
                 StartSearch {
                     final_below: -0.1,
                     ..base.clone()
                 },
-                "final-round agreement",
+                "`start_search.final_below`",
             ),
             (
                 StartSearch {
                     confirm_overlap: 2.0,
                     ..base.clone()
                 },
-                "confirming overlap",
+                "`start_search.confirm_overlap`",
             ),
             (
                 StartSearch {
                     final_margin: 1.0,
                     ..base.clone()
                 },
-                "margin",
+                "`start_search.final_margin`",
             ),
             (
                 StartSearch {
                     finalists: 0,
                     ..base.clone()
                 },
-                "finalist",
+                "`start_search.finalists`",
             ),
             (
                 StartSearch {
                     repair_k: 41,
                     ..base.clone()
                 },
-                "flip repair",
+                "`start_search.repair_k`",
             ),
         ];
         for (search, expected) in cases {
@@ -410,8 +410,8 @@ fn impossible_search_options_are_rejected() {
             assert!(matches!(err, PipelineError::InvalidOption(_)), "{err}");
             assert!(err.to_string().contains(expected), "{err}");
         }
-        let shells = [(0, "shell detail"), (41, "shell detail")];
-        let weights = [(f64::NAN, "refinement detail weight")];
+        let shells = [(0, "`detail_k` = 0"), (41, "`detail_k` = 41")];
+        let weights = [(f64::NAN, "`detail_weight` = NaN")];
         let bad_options = shells
             .iter()
             .map(|&(k, e)| {
