@@ -71,7 +71,7 @@ fn malformed_inputs_fail_cleanly() {
             "--screen-k",
             "1",
         ],
-        "screening to 1 functions",
+        "--screen-k 1 is outside 2..=3 (--k-fmap..=--k)",
     );
     let tetra_with = |flag: &str, value: &str| {
         let args = [
@@ -82,13 +82,17 @@ fn malformed_inputs_fail_cleanly() {
         args
     };
     for (flag, value, needle) in [
-        ("--detail-weight", "-1", "refinement detail weight -1"),
+        (
+            "--detail-weight",
+            "-1",
+            "--detail-weight -1 must be finite and non-negative",
+        ),
         (
             "--start-detail-weight",
             "NaN",
-            "start search detail weight NaN",
+            "--start-detail-weight NaN must be finite and non-negative",
         ),
-        ("--detail-k", "0", "shell detail of 0 functions"),
+        ("--detail-k", "0", "--detail-k 0 is outside 1..=3 (1..=--k)"),
     ] {
         let args = tetra_with(flag, value);
         let args: Vec<&str> = args.iter().map(String::as_str).collect();

@@ -11,9 +11,9 @@ use bfm::mesh::TriMesh;
 use bfm::pipeline::match_shapes;
 use bfm::render::{position_colors, render_side_by_side, transfer_colors, RenderOptions};
 
-use super::create_dir;
 use super::info::describe;
-use super::pipeline_args::{PipelineArgs, StageSpinner};
+use super::paths::create_output_dir;
+use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs, StageSpinner};
 use crate::error::CliError;
 
 /// Every how many vertices of A a ground-truth point is scored.
@@ -38,10 +38,14 @@ pub struct Args {
 /// Generates the pose pair, matches it, scores and renders the result.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
+    let options = args.pipeline.options()?;
+    create_output_dir(&args.out, "--out")?;
     let pair = bfm::shapes::pose_pair(args.vertices, args.pose_seed)?;
     let generated = start.elapsed().as_secs_f64();
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    create_dir(&args.out)?;
+    // The shapes are matched as generated; their files name them in errors.
+    let (a_file, b_file) = (args.out.join("figure_a.off"), args.out.join("figure_b.off"));
+    check_pipeline((a, &a_file), (b, &b_file), &options)?;
     for (name, mesh) in [("figure_a", a), ("figure_b", b)] {
         let files = write_shape(&args.out, name, mesh)?;
         println!("{name}: {}", files.join(", "));
@@ -51,8 +55,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     write_map(&gt_file, &pair.a_to_b)?;
     println!("generated both poses and the ground truth in {generated:.2} s");
 
-    let options = args.pipeline.options()?;
-    let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))?;
+    let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))
+        .map_err(|e| pipeline_error(e, &a_file, &b_file))?;
     let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
     let map_file = args.out.join("figure_a_figure_b.map");
     write_map(&map_file, &map)?;

@@ -7,9 +7,9 @@ use std::time::Instant;
 use bfm::descriptors::{compute, detect_keypoints, DescriptorKind, DescriptorParams, ShapeContext};
 use bfm::geodesic::FastMarching;
 use bfm::pipeline::LaplacianKind;
-use bfm::spectral::{Eigensolver, ShiftInvertLanczos};
 
-use super::write_array;
+use super::paths::{check_output_file, require_file};
+use super::{assemble, check_k, eigenpairs, write_array};
 use crate::error::CliError;
 
 /// Arguments of `bfm descriptors`.
@@ -36,27 +36,32 @@ pub struct Args {
 /// Computes the family and writes it.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
+    require_file(&args.mesh, "mesh")?;
+    check_output_file(&args.out, "--out", &[&args.mesh])?;
     let mesh = bfm::io::read_mesh(&args.mesh)?;
-    let operator = args.laplacian.discretization().assemble(&mesh)?;
-    let basis = ShiftInvertLanczos::default().solve(&operator, args.k)?;
-    let fmm = FastMarching::from_mesh(&mesh)?;
+    check_k(args.k, &mesh, &args.mesh)?;
+    let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
+    let basis = eigenpairs(&operator, args.k, &args.mesh)?;
+    let fmm = FastMarching::from_mesh(&mesh)
+        .map_err(CliError::in_file(&args.mesh, "geodesic distances"))?;
+    let step = format!("{} descriptors (--k {})", args.kind, args.k);
+    let described = CliError::in_file(&args.mesh, &step);
     let context = ShapeContext::new(&mesh, &basis)
         .and_then(|c| c.with_geodesic(&fmm))
-        .map_err(|e| CliError::Invalid(format!("{}: {e}", args.mesh.display())))?;
+        .map_err(&described)?;
     let params = DescriptorParams::default();
-    let described = |e| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
     let summary = match args.kind {
         DescriptorKind::Keypoints => {
-            let list = detect_keypoints(&context, &params.keypoints).map_err(described)?;
+            let list = detect_keypoints(&context, &params.keypoints).map_err(&described)?;
             std::fs::write(&args.out, list.to_string())
-                .map_err(|e| CliError::Invalid(format!("{}: {e}", args.out.display())))?;
+                .map_err(|e| CliError::Invalid(format!("--out {}: {e}", args.out.display())))?;
             format!(
                 "{} keypoints (vertex, persistence, value per line)",
                 list.len()
             )
         }
         kind => {
-            let values = compute(kind, &context, &params).map_err(described)?;
+            let values = compute(kind, &context, &params).map_err(&described)?;
             write_array(&args.out, values.view())?;
             format!(
                 "{} × {} matrix (rows = vertices)",

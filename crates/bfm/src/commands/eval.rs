@@ -1,18 +1,19 @@
 //! `bfm eval --dataset DIR --out DIR`: runs the pipeline (or scores external maps) on a
 //! benchmark's test pairs and reports geodesic errors and matching rates.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 use bfm::eval::{
-    discover_map_folders, load_pair_shapes, plot_mr_curves, score_map, score_map_folders,
-    summarize, summary_table, write_csv, write_json, Dataset, GeodesicCache, IndexBase, Pair,
-    PairRecord, PairSelection,
+    check_map_files, discover_map_folders, load_pair_shapes, plot_mr_curves, score_map,
+    score_map_folders, summarize, summary_table, write_csv, write_json, CacheSource, Dataset,
+    GeodesicCache, IndexBase, Pair, PairRecord, PairSelection, Shape,
 };
 use bfm::io::write_map;
 use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
 
-use super::create_dir;
-use super::pipeline_args::PipelineArgs;
+use super::paths::create_output_dir;
+use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs};
 use crate::error::CliError;
 
 /// Arguments of `bfm eval`.
@@ -31,7 +32,8 @@ pub struct Args {
     /// families, balanced recovery, no orientation term, no refinement).
     #[arg(long, default_value = "bfm")]
     methods: String,
-    /// Output folder: maps/METHOD/A_B.map, pairs.csv, pairs.json, mr.png.
+    /// Output folder: maps/METHOD/A_B.map, pairs.csv, pairs.json, mr.png (created with its
+    /// parents if missing).
     #[arg(long)]
     out: PathBuf,
     /// Score the .map files of this folder (DIR/A_B.map or DIR/METHOD/A_B.map) instead of
@@ -45,15 +47,28 @@ pub struct Args {
     #[arg(long)]
     cache: Option<PathBuf>,
     /// Fail (non-zero exit) when a method's mean direct error exceeds this value
-    /// (regression check).
+    /// (regression check; finite and non-negative).
     #[arg(long)]
     max_mean_error: Option<f64>,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
 
-/// Runs the evaluation and writes its reports.
+/// Runs the evaluation and writes its reports. The options, the methods, every shape and
+/// map file of the selected pairs and the output folder are checked before any geodesic
+/// distance or match is computed.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if let Some(limit) = args.max_mean_error {
+        if !(limit.is_finite() && limit >= 0.0) {
+            return Err(CliError::Invalid(format!(
+                "--max-mean-error {limit} must be a finite non-negative error"
+            )));
+        }
+    }
+    let methods = match &args.maps {
+        Some(_) => Vec::new(),
+        None => methods(args)?,
+    };
     let dataset = Dataset::open(&args.dataset)?;
     let pairs = args.pairs.apply(dataset.pairs());
     if pairs.is_empty() {
@@ -63,29 +78,65 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             args.dataset.display()
         )));
     }
-    create_dir(&args.out)?;
+    let folders = match &args.maps {
+        Some(maps) => {
+            let folders = discover_map_folders(maps)?;
+            check_map_files(&pairs, &folders)?;
+            folders
+        }
+        None => Vec::new(),
+    };
+    // The maps' scoring loads its shapes itself (all before any distance).
+    let shapes = if methods.is_empty() {
+        HashMap::new()
+    } else {
+        load_pair_shapes(&dataset, &pairs)?
+    };
+    for (_, options) in &methods {
+        for pair in &pairs {
+            let (a, b) = (&shapes[&pair.a], &shapes[&pair.b]);
+            check_pipeline(
+                (&a.mesh, &dataset.mesh_path(&pair.a)),
+                (&b.mesh, &dataset.mesh_path(&pair.b)),
+                options,
+            )?;
+        }
+    }
+    create_output_dir(&args.out, "--out")?;
+    for (name, _) in &methods {
+        create_output_dir(&args.out.join("maps").join(name), "--out")?;
+    }
     let cache_dir = args
         .cache
         .clone()
         .unwrap_or_else(|| default_cache(&dataset));
     let mut cache = GeodesicCache::new(&cache_dir)?;
+    let warn_dir = cache_dir.clone();
+    cache.on_event(move |event| {
+        if let CacheSource::Recomputed(why) = &event.source {
+            eprintln!(
+                "bfm eval: warning: geodesic cache {}: {why}; recomputed",
+                warn_dir
+                    .join(format!("{}.geodesic.bin", event.shape))
+                    .display()
+            );
+        }
+    });
     eprintln!(
         "bfm eval: {} pairs of {} (geodesic cache: {})",
         pairs.len(),
         dataset.name(),
         cache_dir.display()
     );
-    let records = match &args.maps {
-        Some(maps) => {
-            let folders = discover_map_folders(maps)?;
-            let base = if args.base == 1 {
-                IndexBase::One
-            } else {
-                IndexBase::Zero
-            };
-            score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
-        }
-        None => run_methods(args, &dataset, &pairs, &mut cache)?,
+    let records = if args.maps.is_some() {
+        let base = if args.base == 1 {
+            IndexBase::One
+        } else {
+            IndexBase::Zero
+        };
+        score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
+    } else {
+        run_methods(args, &dataset, &pairs, &shapes, &methods, &mut cache)?
     };
     write_csv(args.out.join("pairs.csv"), &records)?;
     write_json(args.out.join("pairs.json"), &records)?;
@@ -97,6 +148,22 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(limit) => check_regression(&records, limit),
         None => Ok(()),
     }
+}
+
+/// The methods of `--methods` with their options.
+fn methods(args: &Args) -> Result<Vec<(String, MatchOptions)>, CliError> {
+    let base = args.pipeline.options()?;
+    let methods: Vec<(String, MatchOptions)> = args
+        .methods
+        .split(',')
+        .map(str::trim)
+        .filter(|m| !m.is_empty())
+        .map(|m| Ok((m.to_string(), preset(m, &base)?)))
+        .collect::<Result<_, CliError>>()?;
+    if methods.is_empty() {
+        return Err(CliError::Invalid("--methods names no method".into()));
+    }
+    Ok(methods)
 }
 
 /// Fails when some method's mean direct error is above `limit`.
@@ -116,33 +183,23 @@ fn check_regression(records: &[PairRecord], limit: f64) -> Result<(), CliError> 
     Ok(())
 }
 
-/// Runs every method of `--methods` on every pair and scores the maps.
+/// Runs every method on every pair and scores the maps.
 fn run_methods(
     args: &Args,
     dataset: &Dataset,
     pairs: &[Pair],
+    shapes: &HashMap<String, Shape>,
+    methods: &[(String, MatchOptions)],
     cache: &mut GeodesicCache,
 ) -> Result<Vec<PairRecord>, CliError> {
-    let base = args.pipeline.options()?;
-    let methods: Vec<(String, MatchOptions)> = args
-        .methods
-        .split(',')
-        .map(str::trim)
-        .filter(|m| !m.is_empty())
-        .map(|m| Ok((m.to_string(), preset(m, &base)?)))
-        .collect::<Result<_, CliError>>()?;
-    if methods.is_empty() {
-        return Err(CliError::Invalid("--methods names no method".into()));
-    }
-    let shapes = load_pair_shapes(dataset, pairs)?;
     let mut records = Vec::new();
-    for (name, options) in &methods {
+    for (name, options) in methods {
         let dir = args.out.join("maps").join(name);
-        create_dir(&dir)?;
         for pair in pairs {
             let (a, b) = (&shapes[&pair.a], &shapes[&pair.b]);
-            let result = match_shapes(&a.mesh, &b.mesh, options, &mut Silent)
-                .map_err(|e| CliError::Invalid(format!("{} → {} ({name}): {e}", pair.a, pair.b)))?;
+            let result = match_shapes(&a.mesh, &b.mesh, options, &mut Silent).map_err(|e| {
+                pipeline_error(e, &dataset.mesh_path(&pair.a), &dataset.mesh_path(&pair.b))
+            })?;
             let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
             let file = dir.join(pair.map_file_name());
             write_map(&file, &map)?;

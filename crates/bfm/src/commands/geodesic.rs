@@ -8,6 +8,7 @@ use bfm::geodesic::{distance_matrix, Dijkstra, DistanceSolver, FastMarching, Hea
 use bfm::io::{write_npy, DenseMatrix, NpyDtype};
 use bfm::mesh::TriMesh;
 
+use super::paths::{check_output_file, require_file};
 use crate::error::CliError;
 
 /// Distance solver (`--method`).
@@ -27,7 +28,8 @@ pub enum Method {
 pub struct Args {
     /// Mesh file (.off, .ply or .obj).
     mesh: PathBuf,
-    /// Source vertex (0-based): writes one distance per line.
+    /// Source vertex (0-based): writes one distance per line, each in the shortest text
+    /// that reads back as the same number (`1e-160`, `0.25`, `inf` where unreachable).
     #[arg(long)]
     source: Option<usize>,
     /// All pairs: writes the n×n matrix as .npy (f32).
@@ -46,28 +48,62 @@ pub struct Args {
 
 /// Computes and writes the distances.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    require_file(&args.mesh, "mesh")?;
+    check_output_file(&args.out, "--out", &[&args.mesh])?;
+    if !(args.max_memory_gib.is_finite() && args.max_memory_gib > 0.0) {
+        return Err(CliError::Invalid(format!(
+            "--max-memory-gib {} must be a positive number of GiB",
+            args.max_memory_gib
+        )));
+    }
     let mesh = bfm::io::read_mesh(&args.mesh)?;
+    if let Some(v) = args.source.filter(|&v| v >= mesh.n_vertices()) {
+        return Err(CliError::Invalid(format!(
+            "--source {v} is not a vertex of {} ({} vertices, numbered from 0)",
+            args.mesh.display(),
+            mesh.n_vertices()
+        )));
+    }
+    let failed = CliError::in_file(&args.mesh, "geodesic distances");
     match args.method {
-        Method::Fmm => compute(&FastMarching::from_mesh(&mesh)?, &mesh, args),
-        Method::Heat => compute(&HeatMethod::from_mesh(&mesh)?, &mesh, args),
-        Method::Dijkstra => compute(&Dijkstra::from_mesh(&mesh)?, &mesh, args),
+        Method::Fmm => compute(
+            &FastMarching::from_mesh(&mesh).map_err(&failed)?,
+            &mesh,
+            args,
+        ),
+        Method::Heat => compute(&HeatMethod::from_mesh(&mesh).map_err(&failed)?, &mesh, args),
+        Method::Dijkstra => compute(&Dijkstra::from_mesh(&mesh).map_err(&failed)?, &mesh, args),
+    }
+}
+
+/// The shortest text of `d` that reads back as the same `f64`: the plain decimal or the
+/// exponent form (`1e-160` rather than 160 zeros), whichever is shorter.
+pub fn shortest_text(d: f64) -> String {
+    let plain = format!("{d}");
+    let exponent = format!("{d:e}");
+    if exponent.len() < plain.len() {
+        exponent
+    } else {
+        plain
     }
 }
 
 fn compute<S: DistanceSolver>(solver: &S, mesh: &TriMesh, args: &Args) -> Result<(), CliError> {
     let t = Instant::now();
+    let failed = CliError::in_file(&args.mesh, "geodesic distances");
     if let Some(v) = args.source {
-        let distances = solver.distances(&[Source::vertex(v)])?;
+        let distances = solver.distances(&[Source::vertex(v)]).map_err(&failed)?;
         let mut text = String::with_capacity(distances.len() * 12);
-        for d in &distances {
-            text.push_str(&format!("{d}\n"));
+        for &d in &distances {
+            text.push_str(&shortest_text(d));
+            text.push('\n');
         }
         std::fs::File::create(&args.out)
             .and_then(|mut f| f.write_all(text.as_bytes()))
-            .map_err(|e| CliError::Invalid(format!("{}: {e}", args.out.display())))?;
+            .map_err(|e| CliError::Invalid(format!("--out {}: {e}", args.out.display())))?;
     } else {
         let limit = (args.max_memory_gib * (1u64 << 30) as f64) as u64;
-        let matrix = distance_matrix(solver, limit)?;
+        let matrix = distance_matrix(solver, limit).map_err(&failed)?;
         let n = matrix.rows();
         let data = matrix.into_vec().into_iter().map(f64::from).collect();
         write_npy(
@@ -89,4 +125,29 @@ fn compute<S: DistanceSolver>(solver: &S, mesh: &TriMesh, args: &Args) -> Result
         args.out.display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shortest_text;
+
+    #[test]
+    fn distances_are_written_short_and_read_back_exactly() {
+        for d in [
+            0.0,
+            0.25,
+            1.5e-160,
+            123456.75,
+            1e21,
+            f64::MIN_POSITIVE,
+            0.1 + 0.2,
+        ] {
+            let text = shortest_text(d);
+            assert_eq!(text.parse::<f64>().unwrap(), d, "{text}");
+            assert!(text.len() <= 25, "{text}");
+        }
+        assert_eq!(shortest_text(1e-160), "1e-160");
+        assert_eq!(shortest_text(0.5), "0.5");
+        assert_eq!(shortest_text(f64::INFINITY), "inf");
+    }
 }

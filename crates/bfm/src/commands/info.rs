@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use bfm::mesh::{MeshReport, TriMesh};
 
+use super::paths::require_file;
 use crate::error::CliError;
 
 /// Arguments of `bfm info`.
@@ -15,6 +16,7 @@ pub struct Args {
 
 /// Reads the mesh and prints its statistics and problems.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    require_file(&args.mesh, "mesh")?;
     let mesh = bfm::io::read_mesh(&args.mesh)?;
     println!("{}", args.mesh.display());
     print!("{}", describe(&mesh, &mesh.report()));

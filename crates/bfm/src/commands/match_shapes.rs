@@ -1,13 +1,14 @@
 //! `bfm match A B --out A_B.map`: the fully automatic pipeline between two meshes.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use bfm::descriptors::LandmarkPairs;
 use bfm::io::write_map;
 use bfm::pipeline::match_shapes;
 
-use super::pipeline_args::{PipelineArgs, StageSpinner};
+use super::paths::{check_output_file, default_map_name, require_file};
+use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs, StageSpinner};
 use crate::error::CliError;
 
 /// Arguments of `bfm match`.
@@ -18,7 +19,8 @@ pub struct Args {
     /// Target mesh B.
     b: PathBuf,
     /// Output map: line i = 0-based vertex of B for vertex i of A
-    /// (default: A_B.map in the current directory, from the file stems).
+    /// (default: A_B.map in the current directory, from the file stems). Its folder must
+    /// exist, and it must not be one of the inputs.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Landmark pairs `i j` per line (0-based vertex of A, of B), added as constraints.
@@ -31,23 +33,39 @@ pub struct Args {
     pipeline: PipelineArgs,
 }
 
-/// Matches A to B and writes the map.
+/// Matches A to B and writes the map. Every option, input and the output are checked
+/// before the matching starts.
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
+    let mut options = args.pipeline.options()?;
+    require_file(&args.a, "mesh A")?;
+    require_file(&args.b, "mesh B")?;
+    let mut inputs = vec![args.a.as_path(), args.b.as_path()];
+    if let Some(path) = &args.landmarks {
+        require_file(path, "--landmarks")?;
+        inputs.push(path);
+    }
+    let out = match &args.out {
+        Some(out) => {
+            check_output_file(out, "--out", &inputs)?;
+            out.clone()
+        }
+        None => {
+            let out = default_map_name(&args.a, &args.b);
+            check_output_file(&out, "the output map (default name; see --out)", &inputs)?;
+            out
+        }
+    };
     let a = bfm::io::read_mesh(&args.a)?;
     let b = bfm::io::read_mesh(&args.b)?;
-    let mut options = args.pipeline.options()?;
     if let Some(path) = &args.landmarks {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::Invalid(format!("{}: {e}", path.display())))?;
+            .map_err(|e| CliError::Invalid(format!("--landmarks {}: {e}", path.display())))?;
         options.landmarks = LandmarkPairs::parse(&text, a.n_vertices(), b.n_vertices())
-            .map_err(|e| CliError::Invalid(format!("{}: {e}", path.display())))?
+            .map_err(|e| CliError::Invalid(format!("--landmarks {}: {e}", path.display())))?
             .pairs;
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}_{}.map", stem(&args.a), stem(&args.b))));
+    check_pipeline((&a, &args.a), (&b, &args.b), &options)?;
     if !args.quiet {
         eprintln!(
             "bfm match: {} ({} vertices) → {} ({} vertices)",
@@ -57,7 +75,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             b.n_vertices()
         );
     }
-    let result = match_shapes(&a, &b, &options, &mut StageSpinner::new(args.quiet))?;
+    let result = match_shapes(&a, &b, &options, &mut StageSpinner::new(args.quiet))
+        .map_err(|e| pipeline_error(e, &args.a, &args.b))?;
     let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
     write_map(&out, &map)?;
     if !args.quiet {
@@ -70,10 +89,4 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     Ok(())
-}
-
-/// The file name without directory and extension.
-fn stem(path: &Path) -> String {
-    path.file_stem()
-        .map_or_else(|| "shape".into(), |s| s.to_string_lossy().into_owned())
 }

@@ -6,6 +6,7 @@ mod eval;
 mod geodesic;
 mod info;
 mod match_shapes;
+mod paths;
 mod pipeline_args;
 mod spectrum;
 
@@ -55,10 +56,47 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-/// Creates `dir` and its parents, with an error naming it.
-fn create_dir(dir: &std::path::Path) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::Invalid(format!("cannot create {}: {e}", dir.display())))
+/// Checks `--k K` eigenpairs of the mesh read from `path`: at least 1, fewer than its
+/// vertices.
+fn check_k(k: usize, mesh: &bfm::mesh::TriMesh, path: &std::path::Path) -> Result<(), CliError> {
+    let n = mesh.n_vertices();
+    if k == 0 {
+        return Err(CliError::Invalid(
+            "--k 0 is too small: ask for at least 1 eigenpair".into(),
+        ));
+    }
+    if k >= n {
+        return Err(CliError::Invalid(format!(
+            "--k {k} is too large: {} has {n} vertices, the eigenpairs must be fewer",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The Laplace–Beltrami operator of `mesh` (read from `path`), errors naming the file.
+fn assemble(
+    laplacian: bfm::pipeline::LaplacianKind,
+    mesh: &bfm::mesh::TriMesh,
+    path: &std::path::Path,
+) -> Result<bfm::laplace::LaplaceOperator, CliError> {
+    laplacian
+        .discretization()
+        .assemble(mesh)
+        .map_err(CliError::in_file(path, "Laplace–Beltrami operator"))
+}
+
+/// The first `k` eigenpairs of `operator` (of the mesh read from `path`), errors naming
+/// the file.
+fn eigenpairs(
+    operator: &bfm::laplace::LaplaceOperator,
+    k: usize,
+    path: &std::path::Path,
+) -> Result<bfm::spectral::SpectralBasis, CliError> {
+    use bfm::spectral::Eigensolver;
+    bfm::spectral::ShiftInvertLanczos::default()
+        .solve(operator, k)
+        .map_err(CliError::in_file(path, "eigenpairs"))
 }
 
 /// Writes an `n × d` array as a 2-D f64 .npy file.

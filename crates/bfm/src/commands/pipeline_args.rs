@@ -1,11 +1,15 @@
-//! The pipeline options shared by `bfm match`, `bfm eval` and `bfm demo`, and the
-//! progress display on stderr.
+//! The pipeline options shared by `bfm match`, `bfm eval` and `bfm demo`, the pipeline's
+//! errors in the words of the command line (flags for option fields, files for shapes A
+//! and B), and the progress display on stderr.
 
+use std::path::Path;
 use std::time::Duration;
 
+use bfm::mesh::TriMesh;
 use bfm::pipeline::{
-    parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
-    MatchOptions, Progress, RecoveryKind, RefineKind, Stage, StartSearch,
+    check_options, parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind,
+    LaplacianKind, MatchOptions, PipelineError, Progress, RecoveryKind, RefineKind, Stage,
+    StartSearch,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -106,6 +110,10 @@ pub struct PipelineArgs {
     /// through B's left/right symmetry.
     #[arg(long, value_enum, default_value_t = Switch::On)]
     pub repair: Switch,
+    /// Basis functions of A on which the final round's flip repair finds the flipped parts
+    /// (at most --k; used when --repair is on and --final-below above 0).
+    #[arg(long, default_value_t = StartSearch::default().repair_k)]
+    pub repair_k: usize,
     /// What ranks the screened candidates that keep the orientation: detail-coverage (the
     /// detail residual divided by the fraction of B the map covers; folds cover less),
     /// detail (how well the map carries the extrinsic shell detail over; sees front/back
@@ -186,7 +194,12 @@ impl PipelineArgs {
             refine: self.refine,
             orientation: self.orientation == Switch::On,
             seed: self.seed,
-            weights: self.weights()?,
+            weights: EnergyWeights {
+                descriptors: self.w_descr,
+                laplacian: self.w_lap,
+                commutativity: self.w_dcomm,
+                orientation: self.w_orient,
+            },
             fmap_method: self.fmap_solver,
             start_search: StartSearch {
                 sign_functions: self.sign_functions,
@@ -200,6 +213,7 @@ impl PipelineArgs {
                 confirm_overlap: self.confirm_overlap,
                 final_margin: self.final_margin,
                 repair: self.repair == Switch::On,
+                repair_k: self.repair_k,
                 screen_k: (self.screen_k > 0).then_some(self.screen_k),
                 rank: self.start_rank,
                 detail_weight: self.start_detail_weight,
@@ -215,26 +229,95 @@ impl PipelineArgs {
     }
 }
 
-impl PipelineArgs {
-    fn weights(&self) -> Result<EnergyWeights, CliError> {
-        let named = [
-            ("--w-descr", self.w_descr),
-            ("--w-lap", self.w_lap),
-            ("--w-dcomm", self.w_dcomm),
-            ("--w-orient", self.w_orient),
-        ];
-        if let Some((flag, w)) = named.iter().find(|(_, w)| !(w.is_finite() && *w >= 0.0)) {
-            return Err(CliError::Invalid(format!(
-                "{flag}: a weight must be finite and non-negative, got {w}"
-            )));
+/// The flag of every option field that the pipeline's messages name
+/// ([`bfm::pipeline::OPTION_FIELDS`]); the fields without a flag keep their defaults on
+/// the command line, except `landmarks` (the `--landmarks` file).
+pub const FIELD_FLAGS: &[(&str, &str)] = &[
+    ("k_basis", "--k"),
+    ("k_fmap", "--k-fmap"),
+    ("descriptors", "--descriptors"),
+    ("landmarks", "--landmarks"),
+    ("zoomout_step", "--zoomout-step"),
+    ("refine_samples", "--refine-samples"),
+    ("detail_k", "--detail-k"),
+    ("detail_weight", "--detail-weight"),
+    ("weights.descriptors", "--w-descr"),
+    ("weights.laplacian", "--w-lap"),
+    ("weights.commutativity", "--w-dcomm"),
+    ("weights.orientation", "--w-orient"),
+    ("start_search.sign_functions", "--sign-functions"),
+    ("start_search.samples", "--start-samples"),
+    ("start_search.screen_k", "--screen-k"),
+    ("start_search.widen_below", "--widen-below"),
+    ("start_search.widen_orientation", "--widen-orientation"),
+    ("start_search.final_below", "--final-below"),
+    ("start_search.confirm_overlap", "--confirm-overlap"),
+    ("start_search.finalists", "--finalists"),
+    ("start_search.final_margin", "--final-margin"),
+    ("start_search.repair_k", "--repair-k"),
+    ("start_search.detail_weight", "--start-detail-weight"),
+];
+
+/// `message` of the pipeline with each `` `field` `` in its flag's name, and
+/// `` `field` = value `` written `--flag value` (fields without a flag stay as they are).
+pub fn flag_message(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(length) = rest[open + 1..].find('`') else {
+            break;
+        };
+        let field = &rest[open + 1..open + 1 + length];
+        out.push_str(&rest[..open]);
+        rest = &rest[open + 2 + length..];
+        match FIELD_FLAGS.iter().find(|(f, _)| *f == field) {
+            Some((_, flag)) => {
+                out.push_str(flag);
+                if let Some(after) = rest.strip_prefix(" = ") {
+                    out.push(' ');
+                    rest = after;
+                }
+            }
+            None => {
+                out.push('`');
+                out.push_str(field);
+                out.push('`');
+            }
         }
-        Ok(EnergyWeights {
-            descriptors: self.w_descr,
-            laplacian: self.w_lap,
-            commutativity: self.w_dcomm,
-            orientation: self.w_orient,
-        })
     }
+    out.push_str(rest);
+    out
+}
+
+/// A pipeline error of matching the mesh file `a` to the mesh file `b`, in the words of
+/// the command line: option fields as flags, the failing shape as its file.
+pub fn pipeline_error(error: PipelineError, a: &Path, b: &Path) -> CliError {
+    let file = |shape: char| if shape == 'B' { b } else { a };
+    match error {
+        PipelineError::InvalidOption(message) => CliError::Invalid(flag_message(&message)),
+        PipelineError::Laplace { shape, source } => {
+            CliError::in_file(file(shape), "Laplace–Beltrami operator")(source)
+        }
+        PipelineError::Spectral { shape, source } => {
+            CliError::in_file(file(shape), "eigenpairs")(source)
+        }
+        other => CliError::Invalid(format!(
+            "matching {} to {}: {}",
+            a.display(),
+            b.display(),
+            flag_message(&other.to_string())
+        )),
+    }
+}
+
+/// [`check_options`] of `options` on the meshes read from `a_path` and `b_path`, in the
+/// words of the command line.
+pub fn check_pipeline(
+    (a, a_path): (&TriMesh, &Path),
+    (b, b_path): (&TriMesh, &Path),
+    options: &MatchOptions,
+) -> Result<(), CliError> {
+    check_options(a, b, options).map_err(|e| pipeline_error(e, a_path, b_path))
 }
 
 /// A spinner on stderr per stage, then one line with its time; nothing when quiet.
@@ -270,6 +353,36 @@ impl Progress for StageSpinner {
         }
         if !self.quiet {
             eprintln!("  {:<12} {seconds:>7.2} s", stage.name());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_become_flags_with_their_values() {
+        assert_eq!(
+            flag_message(
+                "`k_basis` = 2 is too small: the functional map needs `k_fmap` = 30 ≤ `k_basis`"
+            ),
+            "--k 2 is too small: the functional map needs --k-fmap 30 ≤ --k"
+        );
+        assert_eq!(
+            flag_message("`start_search.step` = 0: at least 1"),
+            "`start_search.step` = 0: at least 1"
+        );
+        assert_eq!(flag_message("no field, `unclosed"), "no field, `unclosed");
+    }
+
+    #[test]
+    fn every_flag_names_a_field_of_the_pipeline() {
+        for (field, flag) in FIELD_FLAGS {
+            assert!(
+                bfm::pipeline::OPTION_FIELDS.contains(field),
+                "{field} ({flag}) is no field the pipeline names"
+            );
         }
     }
 }

@@ -3,9 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm::spectral::{orthonormality_error, relative_residual, Basis, Eigensolver};
+use bfm::spectral::{orthonormality_error, relative_residual, Basis};
 
-use super::write_array;
+use super::paths::{check_output_file, require_file};
+use super::{assemble, check_k, eigenpairs, write_array};
 use crate::error::CliError;
 use bfm::pipeline::LaplacianKind;
 
@@ -27,16 +28,21 @@ pub struct Args {
 
 /// Computes and reports the spectrum.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    require_file(&args.mesh, "mesh")?;
+    if let Some(out) = &args.out {
+        check_output_file(out, "--out", &[&args.mesh])?;
+    }
     let t = Instant::now();
     let mesh = bfm::io::read_mesh(&args.mesh)?;
     let read = t.elapsed().as_secs_f64();
+    check_k(args.k, &mesh, &args.mesh)?;
 
     let t = Instant::now();
-    let operator = args.laplacian.discretization().assemble(&mesh)?;
+    let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
     let assemble = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
-    let basis = bfm::spectral::ShiftInvertLanczos::default().solve(&operator, args.k)?;
+    let basis = eigenpairs(&operator, args.k, &args.mesh)?;
     let solve = t.elapsed().as_secs_f64();
 
     let values = basis.eigenvalues();
