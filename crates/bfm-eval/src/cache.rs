@@ -61,8 +61,11 @@ pub struct GeodesicCache {
     dir: PathBuf,
     current: Option<GeodesicRows>,
     events: Vec<CacheEvent>,
-    listener: Option<Box<dyn FnMut(&CacheEvent)>>,
+    listener: Option<Listener>,
 }
+
+/// What [`GeodesicCache::on_event`] calls.
+type Listener = Box<dyn FnMut(&CacheEvent)>;
 
 impl fmt::Debug for GeodesicCache {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -293,7 +293,7 @@ fn eval_checks_first_and_recomputes_a_damaged_cache_with_a_warning() {
     );
     let file = cache.join("b.geodesic.bin");
     let mut bytes = std::fs::read(&file).unwrap();
-    let middle = bytes.len() / 2 & !3;
+    let middle = (bytes.len() / 2) & !3;
     bytes[middle..middle + 4].copy_from_slice(&6.7e33f32.to_le_bytes());
     std::fs::write(&file, &bytes).unwrap();
     let again = eval();

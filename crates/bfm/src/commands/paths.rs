@@ -55,7 +55,7 @@ pub fn check_output_file(out: &Path, flag: &str, inputs: &[&Path]) -> Result<(),
             folder.display()
         ));
     }
-    check_writable(&folder).or_else(|e| invalid(e))
+    check_writable(&folder).or_else(invalid)
 }
 
 /// Creates the output folder `dir` (given with `flag`) and its parents, and checks that it
@@ -73,7 +73,7 @@ pub fn create_output_dir(dir: &Path, flag: &str) -> Result<(), CliError> {
     if let Err(e) = std::fs::create_dir_all(dir) {
         return invalid(format!("cannot create the folder: {e}"));
     }
-    check_writable(dir).or_else(|e| invalid(e))
+    check_writable(dir).or_else(invalid)
 }
 
 /// The folder `path` lies in (`.` for a bare file name).
