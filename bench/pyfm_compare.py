@@ -2,7 +2,7 @@
 
     python pyfm_compare.py run DATASET_DIR PAIRS OUT_DIR [CONFIG]
         Runs pyFM on the pairs of DATASET_DIR/test_pairs.txt that `bfm eval --pairs PAIRS`
-        selects (all | every:N | first:N), writes OUT_DIR/maps/pyfm-CONFIG/A_B.map (one
+        selects (all | every:N | first:N | tuning:FILE | validation:FILE), writes OUT_DIR/maps/pyfm-CONFIG/A_B.map (one
         line per vertex of A: the 0-based vertex of B) and OUT_DIR/pyfm-CONFIG.seconds.csv.
     python pyfm_compare.py table OUT_DIR BFM_PAIRS_CSV PYFM_PAIRS_CSV
         Prints the side-by-side table from the two `bfm eval` reports (bfm's own run, and
@@ -48,12 +48,26 @@ def read_pairs(dataset):
     return pairs
 
 
+def split_shapes(path):
+    """The tuning shapes of a split file (one name per line, `#` starts a comment)."""
+    names = {line.split("#")[0].strip() for line in Path(path).read_text().splitlines()}
+    names.discard("")
+    if not names:
+        raise SystemExit(f"{path}: the split file lists no shape")
+    return names
+
+
 def select(pairs, spec):
-    """`bfm eval --pairs`: all, every:N (items 0, N, 2N, ...) or first:N."""
+    """`bfm eval --pairs`: all, every:N (items 0, N, 2N, ...), first:N, tuning:FILE (both
+    shapes listed in FILE) or validation:FILE (every other pair)."""
     spec = spec.strip()
     if spec == "all":
         return pairs
     kind, _, n = spec.partition(":")
+    if kind.strip() in ("tuning", "validation"):
+        tuning = split_shapes(n.strip())
+        keep = kind.strip() == "tuning"
+        return [(a, b) for a, b in pairs if (a in tuning and b in tuning) == keep]
     n = int(n)
     if n < 1 or kind.strip() not in ("every", "first"):
         raise SystemExit(f"bad pair selection {spec!r} (all, every:N, first:N)")

@@ -6,6 +6,10 @@
 #
 #   bench/pyfm_compare.sh [DATASET_DIR] [PAIRS]
 #
+# DATASET_DIR is any folder in the layout of ../shared/data (TOSCA_Isometric, FAUST,
+# SMAL_r_train, ...); PAIRS is any `bfm eval --pairs` selection, e.g.
+# validation:bench/splits/SMAL_r_train.tuning.txt.
+#
 # Defaults: ../shared/data/TOSCA_Isometric beside the project root, every:10 (the 29 pairs
 # 0, 10, ..., 280 of test_pairs.txt, the selection of `bfm eval --pairs every:10`).
 # Environment: PYFM_CONFIGS (space-separated fit configurations of pyfm_compare.py, default

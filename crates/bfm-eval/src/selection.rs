@@ -79,7 +79,9 @@ impl Split {
 
     /// Whether `shape` is a tuning shape.
     pub fn is_tuning(&self, shape: &str) -> bool {
-        self.tuning.binary_search_by(|s| s.as_str().cmp(shape)).is_ok()
+        self.tuning
+            .binary_search_by(|s| s.as_str().cmp(shape))
+            .is_ok()
     }
 
     /// The part of the split `pair` belongs to.
@@ -230,7 +232,11 @@ mod tests {
 
     #[test]
     fn a_split_selects_tuning_pairs_and_the_rest() {
-        let split = Split::parse(Path::new("s.txt"), "cat0\n# comment\n cat1 # same class\n\n").unwrap();
+        let split = Split::parse(
+            Path::new("s.txt"),
+            "cat0\n# comment\n cat1 # same class\n\n",
+        )
+        .unwrap();
         assert_eq!(split.tuning, ["cat0", "cat1"]);
         let pairs = [
             Pair::new("cat0", "cat1"),
@@ -254,13 +260,22 @@ mod tests {
         std::fs::write(&path, "a\nb\n").unwrap();
         let text = format!("validation:{}", path.display());
         let parsed: PairSelection = text.parse().unwrap();
-        assert!(matches!(&parsed, PairSelection::Split(s, SplitPart::Validation) if s.tuning == ["a", "b"]));
+        assert!(
+            matches!(&parsed, PairSelection::Split(s, SplitPart::Validation) if s.tuning == ["a", "b"])
+        );
         assert_eq!(parsed.to_string(), text);
         std::fs::write(&path, "# nothing\n").unwrap();
-        let err = format!("tuning:{}", path.display()).parse::<PairSelection>().unwrap_err();
+        let err = format!("tuning:{}", path.display())
+            .parse::<PairSelection>()
+            .unwrap_err();
         assert!(err.to_string().contains("lists no shape"), "{err}");
-        let missing = "tuning:/nonexistent/split.txt".parse::<PairSelection>().unwrap_err();
-        assert!(missing.to_string().contains("/nonexistent/split.txt"), "{missing}");
+        let missing = "tuning:/nonexistent/split.txt"
+            .parse::<PairSelection>()
+            .unwrap_err();
+        assert!(
+            missing.to_string().contains("/nonexistent/split.txt"),
+            "{missing}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 }
