@@ -29,7 +29,11 @@
 //!    ([`repair_flips`], [`intrinsic_symmetry`]; a repaired map competes only if it covers
 //!    as much of B, [`repair_competes`]), and chooses among the final maps;
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
-//! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
+//! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`;
+//! 7. **extrinsic alignment** — the refined map in the spectral embedding beside the 3D
+//!    positions of both unit-area shapes, A carried onto B by a proper rigid fit and a
+//!    smooth deformation fitted to the map ([`extrinsic_alignment`]; off with
+//!    `extrinsic_weight = 0`).
 //!
 //! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
 //! chosen by measurement on the benchmarks (docs/experiments.md; current numbers in
@@ -53,6 +57,7 @@
 mod constraints;
 mod detail;
 mod error;
+mod extrinsic;
 mod final_round;
 mod matcher;
 mod options;
@@ -68,6 +73,7 @@ mod validate;
 pub use constraints::{build_constraints, ConstraintSummary};
 pub use detail::detail_residual;
 pub use error::PipelineError;
+pub use extrinsic::extrinsic_alignment;
 pub use final_round::{
     final_round, needs_final_round, repair_competes, FinalRound, DUPLICATE_MAP_OVERLAP,
     REPAIR_COVERAGE_SLACK,

@@ -8,6 +8,7 @@ use ndarray::Array2;
 
 use crate::constraints::{build_constraints, ConstraintSummary};
 use crate::error::PipelineError;
+use crate::extrinsic::extrinsic_alignment;
 use crate::final_round::{final_round, needs_final_round};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
@@ -153,6 +154,10 @@ pub fn match_prepared(
         })?;
         (chosen, initial_map, fmap, map, Vec::new())
     };
+    let (fmap, map) = timed(Stage::Alignment, progress, &mut timings, || {
+        extrinsic_alignment(a, b, &map, options)
+    })?
+    .unwrap_or((fmap, map));
     Ok(MatchResult {
         many_to_one: many_to_one(&map),
         orientation_agreement: orientation_agreement(a.mesh, b.mesh, &map),

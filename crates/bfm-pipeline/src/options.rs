@@ -395,6 +395,13 @@ pub struct MatchOptions {
     /// spectral embedding alone; the screening never uses it). ICP and the balanced and
     /// exact recoveries do not use it.
     pub detail_weight: f64,
+    /// Weight of the 3D positions in the last stage, the extrinsic alignment of the
+    /// refined map ([`crate::extrinsic_alignment`], [`bfm_refine::ExtrinsicAlignment`]:
+    /// the spectral embedding of `k_basis` functions beside the positions of both unit-area
+    /// shapes, A carried onto B by a rigid fit and a smooth deformation; 0: off). Chosen on
+    /// the tuning splits of all three benchmarks (docs/experiments.md, "Extrinsic
+    /// alignment").
+    pub extrinsic_weight: f64,
     /// Seed of every randomized step (the eigensolver's start block).
     pub seed: u64,
 }
@@ -425,6 +432,7 @@ impl Default for MatchOptions {
             regrow: None,
             detail_k: ShellDetail::default().k,
             detail_weight: 3.0,
+            extrinsic_weight: 2.0,
             seed: 0,
         }
     }
@@ -448,6 +456,7 @@ impl MatchOptions {
             zoomout_step: self.start_search.step,
             k_basis: self.start_search.screen_k.unwrap_or(self.k_basis),
             detail_weight: 0.0,
+            extrinsic_weight: 0.0,
             ..self.clone()
         }
     }

@@ -21,11 +21,13 @@ pub enum Stage {
     /// ICP or ZoomOut of the chosen starting map (and the final point map); of every
     /// finalist when the final round runs ([`crate::final_round`]).
     Refinement,
+    /// The extrinsic alignment of the refined map ([`crate::extrinsic_alignment`]).
+    Alignment,
 }
 
 impl Stage {
     /// Every stage, in running order.
-    pub const ALL: [Stage; 7] = [
+    pub const ALL: [Stage; 8] = [
         Stage::Spectra,
         Stage::Descriptors,
         Stage::FunctionalMap,
@@ -33,6 +35,7 @@ impl Stage {
         Stage::Screening,
         Stage::PointMap,
         Stage::Refinement,
+        Stage::Alignment,
     ];
 
     /// Short name (column names of evaluation tables).
@@ -45,6 +48,7 @@ impl Stage {
             Stage::PointMap => "pointmap",
             Stage::Screening => "screening",
             Stage::Refinement => "refine",
+            Stage::Alignment => "align",
         }
     }
 }

@@ -24,6 +24,7 @@ pub const OPTION_FIELDS: &[&str] = &[
     "refine_samples",
     "detail_k",
     "detail_weight",
+    "extrinsic_weight",
     "weights.descriptors",
     "weights.laplacian",
     "weights.commutativity",
@@ -163,6 +164,7 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
         ("start_search.detail_weight", search.detail_weight),
         ("start_search.widen_orientation", search.widen_orientation),
         ("detail_weight", options.detail_weight),
+        ("extrinsic_weight", options.extrinsic_weight),
     ] {
         if !(value.is_finite() && value >= 0.0) {
             return invalid(format!(

@@ -133,6 +133,11 @@ pub struct PipelineArgs {
     /// alone).
     #[arg(long, default_value_t = MatchOptions::default().detail_weight)]
     pub detail_weight: f64,
+    /// Weight of the 3D positions in the last stage, the extrinsic alignment of the refined
+    /// map (spectral embedding beside the positions of both unit-area shapes, A carried
+    /// onto B by a rigid fit and a smooth deformation; 0: off).
+    #[arg(long, default_value_t = MatchOptions::default().extrinsic_weight)]
+    pub extrinsic_weight: f64,
     /// Functional-map solver: direct (exact minimizer) or lbfgs.
     #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
     pub fmap_solver: FmapSolverKind,
@@ -224,6 +229,7 @@ impl PipelineArgs {
             regrow: self.regrow.0,
             detail_k: self.detail_k,
             detail_weight: self.detail_weight,
+            extrinsic_weight: self.extrinsic_weight,
             ..MatchOptions::default()
         })
     }
@@ -241,6 +247,7 @@ pub const FIELD_FLAGS: &[(&str, &str)] = &[
     ("refine_samples", "--refine-samples"),
     ("detail_k", "--detail-k"),
     ("detail_weight", "--detail-weight"),
+    ("extrinsic_weight", "--extrinsic-weight"),
     ("weights.descriptors", "--w-descr"),
     ("weights.laplacian", "--w-lap"),
     ("weights.commutativity", "--w-dcomm"),

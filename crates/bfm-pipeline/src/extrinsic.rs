@@ -1,0 +1,46 @@
+//! The last stage: the chosen, refined map aligned extrinsically
+//! ([`bfm_refine::ExtrinsicAlignment`]).
+
+use bfm_refine::ExtrinsicAlignment;
+use ndarray::Array2;
+
+use crate::error::PipelineError;
+use crate::options::MatchOptions;
+use crate::shape::PreparedShape;
+
+/// The point map A → B after [`ExtrinsicAlignment`] from `map` (A → B) with weight
+/// `options.extrinsic_weight` on the first `k_basis` functions, and its `k_basis × k_basis`
+/// functional map; `None` when the weight is 0.
+///
+/// The positions are those of the prepared meshes scaled to unit area (the rigid fit
+/// takes care of any translation), so the weight means the same at every scale.
+pub fn extrinsic_alignment(
+    a: &PreparedShape<'_>,
+    b: &PreparedShape<'_>,
+    map: &[usize],
+    options: &MatchOptions,
+) -> Result<Option<(Array2<f64>, Vec<usize>)>, PipelineError> {
+    if options.extrinsic_weight <= 0.0 {
+        return Ok(None);
+    }
+    let positions = |shape: &PreparedShape<'_>| -> Vec<[f64; 3]> {
+        let area = shape.mesh.total_area();
+        let scale = if area > 0.0 { area.sqrt().recip() } else { 1.0 };
+        let s = |v: f64| v * scale;
+        shape
+            .mesh
+            .vertices()
+            .iter()
+            .map(|p| [s(p.x), s(p.y), s(p.z)])
+            .collect()
+    };
+    let defaults = ExtrinsicAlignment::default();
+    let align = ExtrinsicAlignment {
+        k: options.k_basis,
+        k_deform: defaults.k_deform.min(options.k_basis),
+        weight: options.extrinsic_weight,
+        ..defaults
+    };
+    let refined = align.refine(&b.basis, &a.basis, &positions(b), &positions(a), map)?;
+    Ok(Some((refined.c, refined.t)))
+}
