@@ -46,7 +46,7 @@
 //! let coarse = TriMesh::new(corners.iter().map(|c| Point3::from(*c)).collect(), faces)?;
 //! let a = coarse.subdivide_loop().subdivide_loop().subdivide_loop();
 //! // Shape B: the same surface moved rigidly.
-//! let b = a.transformed(&Isometry3::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.3, 0.1, -0.2)));
+//! let b = a.transformed(&Isometry3::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.3, 0.1, -0.2)))?;
 //!
 //! let basis = |m: &TriMesh| -> Result<_, Box<dyn std::error::Error>> {
 //!     Ok(DenseSolver::default().solve(&AreaNormalizedCotangent::default().assemble(m)?, 30)?)

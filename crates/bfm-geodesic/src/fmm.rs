@@ -5,7 +5,7 @@ use bfm_mesh::{IntrinsicMesh, TriMesh};
 
 use crate::error::GeodesicError;
 use crate::front::FrontWorkspace;
-use crate::solver::{check_index_range, check_output, DistanceSolver};
+use crate::solver::{check_index_range, check_output, check_scale, DistanceSolver};
 use crate::source::Source;
 use crate::stencil::{StencilTable, UnfoldStats, MAX_EDGES, MAX_TARGETS};
 use crate::update::{nan_unless, PlanarWave, PointWave, Wave};
@@ -71,6 +71,7 @@ impl FastMarching {
         options: FastMarchingOptions,
     ) -> Result<Self, GeodesicError> {
         check_index_range("fast marching", mesh)?;
+        check_scale("fast marching", mesh)?;
         Ok(Self {
             mesh: mesh.clone(),
             options,

@@ -15,7 +15,7 @@ use bfm_mesh::Components;
 use crate::components::shift_to_zero;
 use crate::error::GeodesicError;
 use crate::layout::{dot, layout_triangle, sub, P2};
-use crate::solver::{check_index_range, check_output, DistanceSolver};
+use crate::solver::{check_index_range, check_output, check_scale, DistanceSolver};
 use crate::source::{for_each_seed, Seed, Source};
 
 /// Regularization of the Poisson system `W + ε M`, relative to `tr W / tr M`: it only fixes
@@ -96,6 +96,7 @@ impl HeatMethod {
     /// A solver with the given options; factorizes both systems.
     pub fn with_options(mesh: &IntrinsicMesh, options: HeatOptions) -> Result<Self, GeodesicError> {
         check_index_range("heat method", mesh)?;
+        check_scale("heat method", mesh)?;
         if !(options.time_factor.is_finite() && options.time_factor > 0.0) {
             return Err(GeodesicError::InvalidMesh {
                 solver: "heat method",

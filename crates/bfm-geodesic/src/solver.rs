@@ -56,6 +56,16 @@ pub(crate) fn check_output(out: &[f64], n_vertices: usize) -> Result<(), Geodesi
     }
 }
 
+/// [`GeodesicError::InvalidMesh`] when the longest edge of `mesh` lies outside
+/// [`bfm_mesh::EDGE_LENGTH_RANGE`], where the solvers' squared lengths and areas stay
+/// within `f64`.
+pub(crate) fn check_scale(solver: &'static str, mesh: &IntrinsicMesh) -> Result<(), GeodesicError> {
+    mesh.check_scale().map_err(|e| GeodesicError::InvalidMesh {
+        solver,
+        reason: e.to_string(),
+    })
+}
+
 /// Rejects meshes whose vertex count does not fit the `u32` indices of the front.
 pub(crate) fn check_index_range(
     solver: &'static str,

@@ -1,22 +1,8 @@
-//! Cotangents of one triangle from its edge lengths, and the degeneracy rule.
+//! Cotangents of one triangle from its edge lengths, and the degeneracy rule (defined in
+//! `bfm_mesh`, which also repairs meshes by it).
 
 use bfm_mesh::triangle_area;
-
-/// A triangle is *degenerate* when its area is at most `DEGENERATE_AREA_RATIO · ℓ_max²`
-/// (`ℓ_max` its longest side), i.e. when its smallest angle or relative height is below
-/// about `2·10⁻⁶`.
-///
-/// The threshold sits well above the area that rounding alone gives three collinear points:
-/// lengths carrying a relative error `u` turn a flat triangle into one of area up to
-/// `≈ ½√u · ℓ_max² ≈ 10⁻⁸ ℓ_max²`, whose cotangents (`≈ 10⁸`) would be pure noise.
-/// Degenerate triangles (including those violating the triangle inequality) contribute
-/// nothing to the stiffness matrix nor to the lumped mass.
-pub const DEGENERATE_AREA_RATIO: f64 = 1e-6;
-
-/// Whether the triangle with side lengths `l` is degenerate (see [`DEGENERATE_AREA_RATIO`]).
-pub fn is_degenerate_triangle(l: [f64; 3]) -> bool {
-    is_degenerate_with_area(l, triangle_area(l))
-}
+pub use bfm_mesh::{is_degenerate_triangle, DEGENERATE_AREA_RATIO};
 
 /// [`is_degenerate_triangle`] given the triangle's area.
 fn is_degenerate_with_area(l: [f64; 3], area: f64) -> bool {

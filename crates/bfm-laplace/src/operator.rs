@@ -85,6 +85,10 @@ pub enum LaplaceError {
     /// The mesh cannot be processed by this discretization.
     #[error("{0}")]
     Unsupported(String),
+    /// The mesh is outside what the assembly handles in `f64`
+    /// ([`bfm_mesh::MeshError::Scale`], [`bfm_mesh::EDGE_LENGTH_RANGE`]).
+    #[error(transparent)]
+    Mesh(#[from] bfm_mesh::MeshError),
 }
 
 /// A discretization of the Laplace–Beltrami operator: the plug-in point for alternative

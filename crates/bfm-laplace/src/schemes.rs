@@ -27,6 +27,14 @@ pub struct IntrinsicDelaunay {
     pub areas: VertexAreaKind,
 }
 
+/// The intrinsic view of `mesh`; [`LaplaceError::Mesh`] when its longest edge lies outside
+/// [`bfm_mesh::EDGE_LENGTH_RANGE`] (squared lengths and areas would leave `f64`).
+fn intrinsic(mesh: &TriMesh) -> Result<IntrinsicMesh, LaplaceError> {
+    let intrinsic = mesh.intrinsic();
+    intrinsic.check_scale()?;
+    Ok(intrinsic)
+}
+
 /// Cotangent stiffness and lumped mass of an intrinsic triangulation.
 fn lumped_operator(
     mesh: &IntrinsicMesh,
@@ -45,7 +53,7 @@ impl Discretization for Cotangent {
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
         Ok(LaplaceOperator {
-            stiffness: cotangent_stiffness(&mesh.intrinsic()),
+            stiffness: cotangent_stiffness(&intrinsic(mesh)?),
             mass: Mass::identity(mesh.n_vertices()),
         })
     }
@@ -57,7 +65,7 @@ impl Discretization for AreaNormalizedCotangent {
     }
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
-        lumped_operator(&mesh.intrinsic(), self.areas)
+        lumped_operator(&intrinsic(mesh)?, self.areas)
     }
 }
 
@@ -67,6 +75,6 @@ impl Discretization for IntrinsicDelaunay {
     }
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
-        lumped_operator(&intrinsic_delaunay(&mesh.intrinsic())?.mesh, self.areas)
+        lumped_operator(&intrinsic_delaunay(&intrinsic(mesh)?)?.mesh, self.areas)
     }
 }

@@ -28,6 +28,36 @@ pub enum MeshError {
         /// z coordinate.
         z: f64,
     },
+    /// A vertex coordinate exceeds [`crate::MAX_COORDINATE`] in magnitude, beyond which edge
+    /// lengths stop being representable.
+    #[error("vertex {vertex} has a coordinate beyond ±2^1021 ({x:e}, {y:e}, {z:e}): its edge lengths would overflow; rescale the mesh")]
+    CoordinateTooLarge {
+        /// Index of the vertex.
+        vertex: usize,
+        /// x coordinate.
+        x: f64,
+        /// y coordinate.
+        y: f64,
+        /// z coordinate.
+        z: f64,
+    },
+    /// The mesh's longest edge lies outside [`crate::EDGE_LENGTH_RANGE`], where the
+    /// intrinsic algorithms (Laplacians, geodesic distances) keep their squared lengths,
+    /// areas and eigenvalues within `f64`.
+    #[error("the longest edge is {longest_edge:e} long, outside {:e}..={:e}: areas and squared lengths would overflow or underflow f64; rescale the mesh", crate::EDGE_LENGTH_RANGE.start(), crate::EDGE_LENGTH_RANGE.end())]
+    Scale {
+        /// Length of the longest edge.
+        longest_edge: f64,
+    },
+    /// Every face is degenerate, so nothing of the surface is left to work on.
+    #[error("every face is degenerate ({faces} of them: zero area, or an area below {ratio:e} times the longest edge squared); nothing is left", ratio = crate::DEGENERATE_AREA_RATIO)]
+    AllFacesDegenerate {
+        /// Number of faces of the mesh.
+        faces: usize,
+    },
+    /// A scale factor that is zero or not finite.
+    #[error("invalid scale factor {0}: it must be finite and non-zero")]
+    InvalidScale(f64),
     /// A face refers to a vertex that does not exist.
     #[error("face {face} refers to vertex {index}, but the mesh has {n_vertices} vertices")]
     IndexOutOfRange {

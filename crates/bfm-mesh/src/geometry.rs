@@ -2,6 +2,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use crate::error::MeshError;
 use crate::intrinsic::{IntrinsicMesh, VertexAreaKind};
 use crate::topology::Edges;
 use crate::trimesh::TriMesh;
@@ -23,30 +24,57 @@ impl BoundingBox {
 }
 
 impl TriMesh {
-    /// Twice-area vector (unnormalized normal) of face `f`.
-    fn face_cross(&self, f: usize) -> Vector3<f64> {
-        let [a, b, c] = self.face_points(f);
+    /// The corners of face `f` divided by `unit` (a power of two, [`TriMesh::coordinate_unit`]).
+    fn relative_points(&self, f: usize, unit: f64) -> [Point3<f64>; 3] {
+        self.face_points(f).map(|p| p / unit)
+    }
+
+    /// Twice-area vector (unnormalized normal) of face `f`, in units of `unit²`.
+    fn relative_cross(&self, f: usize, unit: f64) -> Vector3<f64> {
+        let [a, b, c] = self.relative_points(f, unit);
         (b - a).cross(&(c - a))
     }
 
-    /// Area of every face.
-    pub fn face_areas(&self) -> Vec<f64> {
+    /// The lengths of the edges of face `f` opposite its corners, in units of `unit`.
+    pub(crate) fn relative_lengths(&self, f: usize, unit: f64) -> [f64; 3] {
+        let p = self.relative_points(f, unit);
+        [
+            (p[1] - p[2]).norm(),
+            (p[2] - p[0]).norm(),
+            (p[0] - p[1]).norm(),
+        ]
+    }
+
+    /// The area of every face in units of `unit²`.
+    pub(crate) fn relative_face_areas(&self, unit: f64) -> Vec<f64> {
         (0..self.n_faces())
-            .map(|f| 0.5 * self.face_cross(f).norm())
+            .map(|f| 0.5 * self.relative_cross(f, unit).norm())
             .collect()
     }
 
-    /// Total surface area.
+    /// Area of every face (computed scale-safely: infinite only where the area itself
+    /// exceeds `f64`).
+    pub fn face_areas(&self) -> Vec<f64> {
+        let unit = self.coordinate_unit();
+        let mut areas = self.relative_face_areas(unit);
+        areas.iter_mut().for_each(|a| *a = *a * unit * unit);
+        areas
+    }
+
+    /// Total surface area (infinite when it exceeds `f64`, as from coordinates beyond
+    /// about `10¹⁵⁴`).
     pub fn total_area(&self) -> f64 {
-        self.face_areas().iter().sum()
+        let unit = self.coordinate_unit();
+        self.relative_face_areas(unit).iter().sum::<f64>() * unit * unit
     }
 
     /// Unit normal of every face (right-hand rule on the corner order); zero for
     /// zero-area faces.
     pub fn face_normals(&self) -> Vec<Vector3<f64>> {
+        let unit = self.coordinate_unit();
         (0..self.n_faces())
             .map(|f| {
-                self.face_cross(f)
+                self.relative_cross(f, unit)
                     .try_normalize(0.0)
                     .unwrap_or_else(Vector3::zeros)
             })
@@ -55,9 +83,10 @@ impl TriMesh {
 
     /// Area-weighted unit vertex normals; zero for vertices with no non-degenerate face.
     pub fn vertex_normals(&self) -> Vec<Vector3<f64>> {
+        let unit = self.coordinate_unit();
         let mut normals = vec![Vector3::zeros(); self.n_vertices()];
         for (f, face) in self.faces().iter().enumerate() {
-            let n = self.face_cross(f);
+            let n = self.relative_cross(f, unit);
             for &v in face {
                 normals[v as usize] += n;
             }
@@ -80,34 +109,38 @@ impl TriMesh {
 
     /// Length of every edge of `edges` (which must come from this mesh's faces).
     pub fn edge_lengths(&self, edges: &Edges) -> Vec<f64> {
+        let unit = self.coordinate_unit();
+        self.relative_edge_lengths(edges, unit)
+            .into_iter()
+            .map(|l| l * unit)
+            .collect()
+    }
+
+    /// Length of every edge of `edges` in units of `unit`.
+    pub(crate) fn relative_edge_lengths(&self, edges: &Edges, unit: f64) -> Vec<f64> {
         let v = self.vertices();
         edges
             .endpoints()
             .iter()
-            .map(|&[a, b]| (v[a as usize] - v[b as usize]).norm())
+            .map(|&[a, b]| (v[a as usize] / unit - v[b as usize] / unit).norm())
             .collect()
     }
 
     /// Mean edge length.
     pub fn mean_edge_length(&self) -> f64 {
-        let lengths = self.edge_lengths(&self.edges());
-        lengths.iter().sum::<f64>() / lengths.len() as f64
+        let unit = self.coordinate_unit();
+        let lengths = self.relative_edge_lengths(&self.edges(), unit);
+        lengths.iter().sum::<f64>() / lengths.len() as f64 * unit
     }
 
     /// The intrinsic view: connectivity plus the length of the edge opposite each corner.
     pub fn intrinsic(&self) -> IntrinsicMesh {
+        let unit = self.coordinate_unit();
         let lengths = (0..self.n_faces())
-            .map(|f| {
-                let p = self.face_points(f);
-                [
-                    (p[1] - p[2]).norm(),
-                    (p[2] - p[0]).norm(),
-                    (p[0] - p[1]).norm(),
-                ]
-            })
+            .map(|f| self.relative_lengths(f, unit).map(|l| l * unit))
             .collect();
         IntrinsicMesh::new(self.n_vertices(), self.faces().to_vec(), lengths)
-            .expect("a validated TriMesh has finite lengths and valid indices")
+            .expect("coordinates within ±MAX_COORDINATE give finite lengths")
     }
 
     /// Axis-aligned bounding box of the vertices.
@@ -123,58 +156,87 @@ impl TriMesh {
         BoundingBox { min, max }
     }
 
-    /// Area-weighted centroid of the surface (vertex mean if the area is zero).
+    /// Area-weighted centroid of the surface (vertex mean if the area is zero), computed
+    /// scale-safely.
     pub fn centroid(&self) -> Point3<f64> {
+        let unit = self.coordinate_unit();
+        Point3::from(self.relative_centroid(unit) * unit)
+    }
+
+    /// [`TriMesh::centroid`] in units of `unit`.
+    fn relative_centroid(&self, unit: f64) -> Vector3<f64> {
         let mut sum = Vector3::zeros();
         let mut total = 0.0;
         for f in 0..self.n_faces() {
-            let [a, b, c] = self.face_points(f);
-            let area = 0.5 * self.face_cross(f).norm();
+            let [a, b, c] = self.relative_points(f, unit);
+            let area = 0.5 * self.relative_cross(f, unit).norm();
             sum += area * (a.coords + b.coords + c.coords) / 3.0;
             total += area;
         }
         if total > 0.0 {
-            Point3::from(sum / total)
+            sum / total
         } else {
-            let mean = self
-                .vertices()
-                .iter()
-                .fold(Vector3::zeros(), |s, p| s + p.coords);
-            Point3::from(mean / self.n_vertices() as f64)
+            self.relative_vertex_mean(unit)
         }
     }
 
-    /// The mesh with every vertex mapped by `f` (which must return finite points).
-    fn map_vertices(&self, f: impl Fn(&Point3<f64>) -> Point3<f64>) -> TriMesh {
-        self.with_vertices(self.vertices().iter().map(f).collect())
-            .expect("the map of finite points is finite")
+    /// The mean of the vertices, in units of `unit`.
+    fn relative_vertex_mean(&self, unit: f64) -> Vector3<f64> {
+        let sum = self
+            .vertices()
+            .iter()
+            .fold(Vector3::zeros(), |s, p| s + p.coords / unit);
+        sum / self.n_vertices() as f64
     }
 
-    /// The mesh translated so that its area-weighted centroid is at the origin.
-    pub fn centered(&self) -> TriMesh {
+    /// The mesh with every vertex mapped by `f`; [`MeshError`] if a mapped coordinate is
+    /// not finite or exceeds [`crate::MAX_COORDINATE`].
+    fn map_vertices(&self, f: impl Fn(&Point3<f64>) -> Point3<f64>) -> Result<TriMesh, MeshError> {
+        self.with_vertices(self.vertices().iter().map(f).collect())
+    }
+
+    /// The mesh translated so that its area-weighted centroid is at the origin
+    /// ([`MeshError`] only when a translated coordinate exceeds
+    /// [`crate::MAX_COORDINATE`]).
+    pub fn centered(&self) -> Result<TriMesh, MeshError> {
         let c = self.centroid().coords;
         self.map_vertices(|p| p - c)
     }
 
-    /// The mesh scaled about the origin by `factor` (finite, non-zero).
-    pub fn scaled(&self, factor: f64) -> TriMesh {
-        assert!(factor.is_finite() && factor != 0.0, "invalid scale factor");
+    /// The mesh scaled about the origin by `factor` (finite, non-zero); [`MeshError`] for
+    /// another factor or a scaled coordinate that is not representable.
+    pub fn scaled(&self, factor: f64) -> Result<TriMesh, MeshError> {
+        if !(factor.is_finite() && factor != 0.0) {
+            return Err(MeshError::InvalidScale(factor));
+        }
         self.map_vertices(|p| p * factor)
     }
 
-    /// The mesh centered and scaled to unit total area (unchanged scale if the area is zero).
+    /// The mesh centered (area-weighted centroid at the origin) and scaled to unit total
+    /// area. Scale-safe at any coordinate magnitude: the mesh is first centred on its
+    /// vertex mean in the frame of [`TriMesh::coordinate_unit`], divided by the power of
+    /// two above its largest centred coordinate (both exact), and the centroid and area
+    /// are measured in that frame, so nothing overflows or underflows. A uniform scale of
+    /// the input by a power of two gives the same output bit for bit. A mesh of zero area
+    /// is only centred, in a frame where its coordinates are at most about 1 in magnitude.
     pub fn area_normalized(&self) -> TriMesh {
-        let area = self.total_area();
-        let centered = self.centered();
-        if area > 0.0 {
-            centered.scaled(1.0 / area.sqrt())
-        } else {
-            centered
-        }
+        let unit = self.coordinate_unit();
+        let mean = self.relative_vertex_mean(unit);
+        let frame = self
+            .map_vertices(|p| Point3::from(p.coords / unit - mean))
+            .expect("coordinates within [-1, 1] minus their mean are within [-2, 2]");
+        let unit = frame.coordinate_unit();
+        let area: f64 = frame.relative_face_areas(unit).iter().sum();
+        let centroid = frame.relative_centroid(unit);
+        let scale = if area > 0.0 { 1.0 / area.sqrt() } else { 1.0 };
+        frame
+            .map_vertices(|p| Point3::from((p.coords / unit - centroid) * scale))
+            .expect("at most 2 / √(smallest positive f64) ≈ 1e162 in magnitude")
     }
 
-    /// The mesh moved by a rigid motion.
-    pub fn transformed(&self, iso: &Isometry3<f64>) -> TriMesh {
+    /// The mesh moved by a rigid motion ([`MeshError`] only when a moved coordinate
+    /// exceeds [`crate::MAX_COORDINATE`]).
+    pub fn transformed(&self, iso: &Isometry3<f64>) -> Result<TriMesh, MeshError> {
         self.map_vertices(|p| iso * p)
     }
 }
@@ -232,7 +294,7 @@ mod tests {
             Translation3::new(1.0, -2.0, 3.0),
             UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1),
         );
-        let moved = m.transformed(&iso);
+        let moved = m.transformed(&iso).unwrap();
         let a = m.intrinsic();
         let b = moved.intrinsic();
         for (x, y) in a.lengths().iter().zip(b.lengths()) {

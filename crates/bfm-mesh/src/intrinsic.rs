@@ -8,6 +8,7 @@
 //! `i`, i.e. the edge between corners `(i + 1) % 3` and `(i + 2) % 3`.
 
 use crate::error::MeshError;
+use crate::scale::unit_above;
 
 /// How the area of a triangle is shared among its vertices when lumping a mass matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -119,21 +120,51 @@ impl IntrinsicMesh {
 }
 
 /// Area of a triangle with side lengths `l` (Kahan's numerically stable Heron formula).
-/// Returns 0 for lengths that violate the triangle inequality.
+/// Returns 0 for lengths that violate the triangle inequality. Scale-safe: the lengths are
+/// divided by the power of two above the longest before the product of four of them is
+/// formed (exactly), so the area is correct whenever it is representable.
 pub fn triangle_area(l: [f64; 3]) -> f64 {
+    let (l, unit) = relative(l);
     let mut s = l;
     s.sort_by(|a, b| b.total_cmp(a)); // a >= b >= c
     let [a, b, c] = s;
     let p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
     if p > 0.0 {
-        0.25 * p.sqrt()
+        0.25 * p.sqrt() * unit * unit
     } else {
         0.0
     }
 }
 
+/// A triangle is *degenerate* when its area is at most `DEGENERATE_AREA_RATIO · ℓ_max²`
+/// (`ℓ_max` its longest side), i.e. when its smallest angle or relative height is below
+/// about `2·10⁻⁶`.
+///
+/// The threshold sits well above the area that rounding alone gives three collinear points:
+/// lengths carrying a relative error `u` turn a flat triangle into one of area up to
+/// `≈ ½√u · ℓ_max² ≈ 10⁻⁸ ℓ_max²`, whose cotangents (`≈ 10⁸`) would be pure noise.
+/// Degenerate triangles (including those violating the triangle inequality) contribute
+/// nothing to a cotangent Laplacian nor to its lumped mass, and [`crate::repair`] drops
+/// them.
+pub const DEGENERATE_AREA_RATIO: f64 = 1e-6;
+
+/// Whether the triangle with side lengths `l` is degenerate (see [`DEGENERATE_AREA_RATIO`];
+/// scale-free: the test is made on the lengths relative to the longest).
+pub fn is_degenerate_triangle(l: [f64; 3]) -> bool {
+    let (l, _) = relative(l);
+    let longest = l[0].max(l[1]).max(l[2]);
+    triangle_area(l) <= DEGENERATE_AREA_RATIO * longest * longest
+}
+
+/// The lengths divided by the power of two above the longest, and that power.
+fn relative(l: [f64; 3]) -> ([f64; 3], f64) {
+    let unit = unit_above(l[0].max(l[1]).max(l[2]));
+    (l.map(|x| x / unit), unit)
+}
+
 /// Interior angle at corner `i` of a triangle with side lengths `l` (opposite convention).
 pub fn corner_angle(l: [f64; 3], i: usize) -> f64 {
+    let (l, _) = relative(l);
     let a = l[i];
     let b = l[(i + 1) % 3];
     let c = l[(i + 2) % 3];
@@ -144,17 +175,20 @@ pub fn corner_angle(l: [f64; 3], i: usize) -> f64 {
     ((b * b + c * c - a * a) / denom).clamp(-1.0, 1.0).acos()
 }
 
-/// Shares of a triangle's area given to its three corners by the mixed Voronoi rule.
+/// Shares of a triangle's area given to its three corners by the mixed Voronoi rule
+/// (computed on the lengths relative to the longest, then scaled back).
 fn mixed_voronoi_shares(l: [f64; 3]) -> [f64; 3] {
+    let (l, unit) = relative(l);
     let area = triangle_area(l);
     if area <= 0.0 {
         return [0.0; 3];
     }
     let sq = [l[0] * l[0], l[1] * l[1], l[2] * l[2]];
+    let scale = unit * unit;
     for i in 0..3 {
         if sq[i] > sq[(i + 1) % 3] + sq[(i + 2) % 3] {
-            let mut shares = [0.25 * area; 3];
-            shares[i] = 0.5 * area;
+            let mut shares = [0.25 * area * scale; 3];
+            shares[i] = 0.5 * area * scale;
             return shares;
         }
     }
@@ -165,7 +199,7 @@ fn mixed_voronoi_shares(l: [f64; 3]) -> [f64; 3] {
         let j = (i + 1) % 3;
         let k = (i + 2) % 3;
         // edges at corner i: i–j (opposite k, length² sq[k]) and i–k (opposite j).
-        shares[i] = 0.125 * (sq[k] * cot(k) + sq[j] * cot(j));
+        shares[i] = 0.125 * (sq[k] * cot(k) + sq[j] * cot(j)) * scale;
     }
     shares
 }

@@ -14,6 +14,13 @@
 //!   characteristic, genus, orientability and every defect as a [`Problem`] (non-manifold
 //!   edges and vertices, inconsistent orientation, duplicate, zero-area and needle faces,
 //!   unreferenced vertices), in `O(F log F)`;
+//! * scale safety: every measurement divides the coordinates by a power of two
+//!   ([`TriMesh::coordinate_unit`]) before squaring, so it is correct at any coordinate
+//!   magnitude where its value is representable; the intrinsic algorithms check
+//!   [`EDGE_LENGTH_RANGE`] ([`TriMesh::check_scale`]);
+//! * [`repair`]: the largest clean connected piece of a scanned mesh (no degenerate or
+//!   duplicate faces, no unreferenced vertices), with the kept vertices and a
+//!   [`RepairReport`];
 //! * subdivision: [`TriMesh::subdivide_midpoint`] (linear) and [`TriMesh::subdivide_loop`]
 //!   (Loop's smooth scheme, with boundary rules).
 //!
@@ -55,7 +62,9 @@ mod fans;
 mod geometry;
 mod intrinsic;
 mod problem;
+mod repair;
 mod report;
+mod scale;
 mod subdivision;
 mod topology;
 mod trimesh;
@@ -64,10 +73,15 @@ mod union_find;
 pub use components::Components;
 pub use error::MeshError;
 pub use geometry::BoundingBox;
-pub use intrinsic::{corner_angle, triangle_area, IntrinsicMesh, VertexAreaKind};
+pub use intrinsic::{
+    corner_angle, is_degenerate_triangle, triangle_area, IntrinsicMesh, VertexAreaKind,
+    DEGENERATE_AREA_RATIO,
+};
 pub use nalgebra::{Point3, Vector3};
 pub use problem::Problem;
+pub use repair::{repair, RepairReport, Repaired};
 pub use report::{MeshReport, NEEDLE_ANGLE, ZERO_AREA_TOLERANCE};
+pub use scale::EDGE_LENGTH_RANGE;
 pub use topology::Edges;
-pub use trimesh::TriMesh;
+pub use trimesh::{TriMesh, MAX_COORDINATE};
 pub use union_find::{Union, UnionFind};

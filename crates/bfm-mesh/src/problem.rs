@@ -10,8 +10,12 @@ const SHOWN: usize = 5;
 /// One kind of defect found by [`crate::TriMesh::report`], borrowing its index list from the
 /// report. `Display` gives one bounded line: the count and the first few indices, e.g.
 /// `3 zero-area faces (first: 17, 204, 991)`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Problem<'a> {
+    /// The longest edge (this length) lies outside [`crate::EDGE_LENGTH_RANGE`]: areas and
+    /// squared lengths overflow or underflow `f64`, and the Laplacians and geodesic solvers
+    /// refuse the mesh.
+    Scale(f64),
     /// No choice of face orientations makes every manifold edge consistent (Möbius-like).
     NonOrientable,
     /// The surface has this many (more than one) connected components.
@@ -33,11 +37,11 @@ pub enum Problem<'a> {
 }
 
 impl Problem<'_> {
-    /// Number of offending elements (1 for [`Problem::NonOrientable`], the number of
-    /// components for [`Problem::Disconnected`]).
+    /// Number of offending elements (1 for [`Problem::NonOrientable`] and
+    /// [`Problem::Scale`], the number of components for [`Problem::Disconnected`]).
     pub fn count(&self) -> usize {
         match self {
-            Problem::NonOrientable => 1,
+            Problem::NonOrientable | Problem::Scale(_) => 1,
             Problem::Disconnected(n) => *n,
             Problem::NonManifoldEdges(e) | Problem::InconsistentOrientation(e) => e.len(),
             Problem::NonManifoldVertices(i)
@@ -54,6 +58,15 @@ impl fmt::Display for Problem<'_> {
         let n = self.count();
         let noun = |one: &'static str, many: &'static str| if n == 1 { one } else { many };
         match self {
+            Problem::Scale(longest) => {
+                let range = crate::EDGE_LENGTH_RANGE;
+                write!(
+                    f,
+                    "edges up to {longest:.1e} long, outside {:e}..={:e}: beyond f64 for Laplacians and geodesics; rescale the mesh",
+                    range.start(),
+                    range.end()
+                )
+            }
             Problem::NonOrientable => {
                 write!(
                     f,

@@ -5,6 +5,7 @@ use std::fmt;
 use crate::boundary::boundary_curves;
 use crate::fans::Fans;
 use crate::problem::{write_list, Problem};
+use crate::scale::EDGE_LENGTH_RANGE;
 use crate::topology::Edges;
 use crate::trimesh::TriMesh;
 use crate::union_find::{Union, UnionFind};
@@ -37,7 +38,7 @@ pub const NEEDLE_ANGLE: f64 = 1e-4;
 ///   when both faces traverse it in the same direction. The mesh is *orientable* when some
 ///   choice of face flips makes every manifold edge consistent; edges with three or more
 ///   faces are ignored by both checks (they are reported as non-manifold).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeshReport {
     /// Number of vertices, including unreferenced ones.
     pub n_vertices: usize,
@@ -80,6 +81,9 @@ pub struct MeshReport {
     pub non_manifold_vertices: Vec<u32>,
     /// Manifold edges (sorted endpoints) traversed in the same direction by both faces.
     pub inconsistent_edges: Vec<[u32; 2]>,
+    /// The longest edge length; outside [`EDGE_LENGTH_RANGE`] the Laplacians and geodesic
+    /// solvers refuse the mesh ([`Problem::Scale`]).
+    pub longest_edge: f64,
 }
 
 impl TriMesh {
@@ -129,6 +133,7 @@ impl TriMesh {
         let (inconsistent_edges, orientable) = orientation(faces, &edges);
         let components = vertex_components(self);
         let (zero_area_faces, needle_faces) = degenerate_faces(self, &edges);
+        let longest_edge = self.longest_edge();
 
         let euler_characteristic =
             n_referenced_vertices as i64 - n_edges as i64 + self.n_faces() as i64;
@@ -156,6 +161,7 @@ impl TriMesh {
             non_manifold_edges,
             non_manifold_vertices,
             inconsistent_edges,
+            longest_edge,
         }
     }
 }
@@ -192,6 +198,9 @@ impl MeshReport {
     /// the report's [`Display`](fmt::Display).
     pub fn problems(&self) -> Vec<Problem<'_>> {
         let mut problems = Vec::new();
+        if !EDGE_LENGTH_RANGE.contains(&self.longest_edge) {
+            problems.push(Problem::Scale(self.longest_edge));
+        }
         if !self.orientable {
             problems.push(Problem::NonOrientable);
         }
@@ -355,17 +364,18 @@ fn total_genus(
     })
 }
 
-/// Zero-area faces and needles (see [`ZERO_AREA_TOLERANCE`] and [`NEEDLE_ANGLE`]).
+/// Zero-area faces and needles (see [`ZERO_AREA_TOLERANCE`] and [`NEEDLE_ANGLE`]), measured
+/// in units of [`TriMesh::coordinate_unit`] so that no square overflows.
 fn degenerate_faces(mesh: &TriMesh, edges: &Edges) -> (Vec<u32>, Vec<u32>) {
-    let lengths = mesh.edge_lengths(edges);
+    let unit = mesh.coordinate_unit();
+    let lengths = mesh.relative_edge_lengths(edges, unit);
+    let areas = mesh.relative_face_areas(unit);
     let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
     let area_tolerance = ZERO_AREA_TOLERANCE * mean * mean;
     let sin_needle = NEEDLE_ANGLE.sin();
     let (mut zero_area, mut needles) = (Vec::new(), Vec::new());
     for (f, fe) in edges.face_edges().iter().enumerate() {
-        let [a, b, c] = mesh.face_points(f);
-        let twice_area = (b - a).cross(&(c - a)).norm();
-        if 0.5 * twice_area <= area_tolerance {
+        if areas[f] <= area_tolerance {
             zero_area.push(f as u32);
             continue;
         }
@@ -373,7 +383,7 @@ fn degenerate_faces(mesh: &TriMesh, edges: &Edges) -> (Vec<u32>, Vec<u32>) {
         // its sine is 2 A / (l_max l_mid).
         let mut l = fe.map(|e| lengths[e as usize]);
         l.sort_by(f64::total_cmp);
-        if twice_area < sin_needle * l[1] * l[2] {
+        if 2.0 * areas[f] < sin_needle * l[1] * l[2] {
             needles.push(f as u32);
         }
     }

@@ -4,11 +4,17 @@ use nalgebra::Point3;
 
 use crate::error::MeshError;
 
+/// The largest coordinate magnitude of a [`TriMesh`], `2¹⁰²¹` (≈ 2.2·10³⁰⁷): two vertices
+/// then differ by at most `2¹⁰²²` per coordinate, so every edge length (at most
+/// `√3 · 2¹⁰²²`) is a finite `f64`.
+pub const MAX_COORDINATE: f64 = 2.247_116_418_577_895e307;
+
 /// A triangle mesh: vertex positions and faces as triples of vertex indices.
 ///
 /// A `TriMesh` can only be built through [`TriMesh::new`] (or helpers calling it), which
-/// guarantees that it is non-empty, that every coordinate is finite, and that every face
-/// refers to three distinct, existing vertices. Everything else (zero-area faces,
+/// guarantees that it is non-empty, that every coordinate is finite and at most
+/// [`MAX_COORDINATE`] in magnitude (so that every edge length is a finite `f64`), and that
+/// every face refers to three distinct, existing vertices. Everything else (zero-area faces,
 /// non-manifold edges, boundaries, orientation) is allowed and reported by
 /// [`TriMesh::report`].
 ///
@@ -29,8 +35,8 @@ pub struct TriMesh {
 }
 
 impl TriMesh {
-    /// Builds a mesh, rejecting empty input, non-finite coordinates, out-of-range indices
-    /// and faces that repeat a vertex.
+    /// Builds a mesh, rejecting empty input, non-finite coordinates, coordinates beyond
+    /// ±[`MAX_COORDINATE`], out-of-range indices and faces that repeat a vertex.
     pub fn new(vertices: Vec<Point3<f64>>, faces: Vec<[u32; 3]>) -> Result<Self, MeshError> {
         check_vertices(&vertices)?;
         check_faces(&faces, vertices.len())?;
@@ -117,6 +123,14 @@ fn check_vertices(vertices: &[Point3<f64>]) -> Result<(), MeshError> {
     for (i, p) in vertices.iter().enumerate() {
         if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
             return Err(MeshError::NonFiniteVertex {
+                vertex: i,
+                x: p.x,
+                y: p.y,
+                z: p.z,
+            });
+        }
+        if p.iter().any(|c| c.abs() > MAX_COORDINATE) {
+            return Err(MeshError::CoordinateTooLarge {
                 vertex: i,
                 x: p.x,
                 y: p.y,

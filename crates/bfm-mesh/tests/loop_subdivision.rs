@@ -172,8 +172,8 @@ fn commutes_with_rigid_motion() {
         UnitQuaternion::from_euler_angles(-0.5, 0.3, 2.0),
     );
     let m = torus(5, 4);
-    let a = m.subdivide_loop().transformed(&iso);
-    let b = m.transformed(&iso).subdivide_loop();
+    let a = m.subdivide_loop().transformed(&iso).unwrap();
+    let b = m.transformed(&iso).unwrap().subdivide_loop();
     assert_eq!(a.faces(), b.faces());
     for (p, q) in a.vertices().iter().zip(b.vertices()) {
         assert!(dist(p, q) < 1e-12);

@@ -268,7 +268,7 @@ fn degenerate_fan() -> TriMesh {
 #[test]
 fn zero_area_and_needle_faces_are_scale_free() {
     for scale in [1.0, 1e-6, 1e6] {
-        let r = checked(&degenerate_fan().scaled(scale));
+        let r = checked(&degenerate_fan().scaled(scale).unwrap());
         assert_eq!(r.zero_area_faces, vec![2]);
         assert_eq!(r.needle_faces, vec![3]);
     }
@@ -293,7 +293,10 @@ fn report_is_invariant_under_rigid_motion() {
         Translation3::new(3.0, -1.0, 2.0),
         UnitQuaternion::from_euler_angles(0.4, 1.2, -0.7),
     );
-    assert_eq!(m.report(), m.transformed(&iso).report());
+    let (a, mut b) = (m.report(), m.transformed(&iso).unwrap().report());
+    assert!((a.longest_edge - b.longest_edge).abs() < 1e-12);
+    b.longest_edge = a.longest_edge;
+    assert_eq!(a, b);
 }
 
 #[test]
