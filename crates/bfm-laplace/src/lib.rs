@@ -21,7 +21,9 @@
 //! (collinear corners, slivers thinner than about 2·10⁻⁶, lengths violating the triangle
 //! inequality) is skipped: it adds nothing to W nor to the mass. No entry is ever infinite
 //! or NaN. A vertex left with zero area makes a lumped mass fail with
-//! [`LaplaceError::ZeroVertexArea`] (no floor is applied).
+//! [`LaplaceError::ZeroVertexArea`], or [`LaplaceError::UnreferencedVertex`] when no face
+//! uses it (no floor is applied). Meshes whose longest edge lies outside
+//! [`bfm_mesh::EDGE_LENGTH_RANGE`] are refused ([`LaplaceError::Mesh`]).
 //!
 //! **Intrinsic Delaunay.** [`intrinsic_delaunay`] flips interior edges with
 //! `α + β > π` until none remain (Fisher et al. 2006, Sharp & Crane 2020), giving

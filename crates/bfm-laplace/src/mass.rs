@@ -8,8 +8,9 @@ use crate::operator::LaplaceError;
 /// Lumped vertex areas of the non-degenerate faces of `mesh` (degenerate ones, see
 /// [`crate::is_degenerate_triangle`], are left out as in the stiffness matrix).
 ///
-/// There is no floor: a vertex whose area is zero (isolated, or only on degenerate faces)
-/// would make the mass singular and gives [`LaplaceError::ZeroVertexArea`].
+/// There is no floor: a vertex whose area is zero would make the mass singular and gives
+/// [`LaplaceError::UnreferencedVertex`] when no face uses it,
+/// [`LaplaceError::ZeroVertexArea`] when its faces are all degenerate.
 pub fn lumped_mass(mesh: &IntrinsicMesh, kind: VertexAreaKind) -> Result<Vec<f64>, LaplaceError> {
     let degenerate: Vec<bool> = mesh
         .lengths()
@@ -31,8 +32,18 @@ pub fn lumped_mass(mesh: &IntrinsicMesh, kind: VertexAreaKind) -> Result<Vec<f64
     } else {
         mesh.vertex_areas(kind)
     };
-    match areas.iter().position(|&a| a <= 0.0) {
-        Some(vertex) => Err(LaplaceError::ZeroVertexArea { vertex }),
-        None => Ok(areas),
+    let Some(vertex) = areas.iter().position(|&a| a <= 0.0) else {
+        return Ok(areas);
+    };
+    let mut referenced = vec![false; mesh.n_vertices()];
+    for face in mesh.faces() {
+        face.iter().for_each(|&v| referenced[v as usize] = true);
+    }
+    match referenced.iter().position(|&r| !r) {
+        Some(first) => Err(LaplaceError::UnreferencedVertex {
+            vertex: first,
+            count: referenced.iter().filter(|&&r| !r).count(),
+        }),
+        None => Err(LaplaceError::ZeroVertexArea { vertex }),
     }
 }

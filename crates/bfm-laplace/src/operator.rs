@@ -82,6 +82,14 @@ pub enum LaplaceError {
         /// The vertex.
         vertex: usize,
     },
+    /// A vertex is used by no face, so it has no area and the mass would be singular.
+    #[error("vertex {vertex} is used by no face ({count} such unreferenced vertices in all): it has no area, so the mass matrix would be singular; remove unreferenced vertices (the matcher drops them itself)")]
+    UnreferencedVertex {
+        /// The first unreferenced vertex.
+        vertex: usize,
+        /// How many vertices no face uses.
+        count: usize,
+    },
     /// The mesh cannot be processed by this discretization.
     #[error("{0}")]
     Unsupported(String),

@@ -27,13 +27,13 @@ pub struct ConstraintSummary {
 /// The constraint functions of `options` on both shapes, each column scaled to unit
 /// L²(mass) norm on its shape so that every family weighs alike.
 pub fn build_constraints(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     options: &MatchOptions,
 ) -> Result<(ConstraintSet, ConstraintSummary), PipelineError> {
-    let ca = ShapeContext::new(a.mesh, &a.basis)?.with_geodesic(&a.geodesic)?;
-    let cb = ShapeContext::new(b.mesh, &b.basis)?.with_geodesic(&b.geodesic)?;
-    let mut set = ConstraintSet::new(a.mesh.n_vertices(), b.mesh.n_vertices());
+    let ca = ShapeContext::new(a.mesh(), &a.basis)?.with_geodesic(&a.geodesic)?;
+    let cb = ShapeContext::new(b.mesh(), &b.basis)?.with_geodesic(&b.geodesic)?;
+    let mut set = ConstraintSet::new(a.mesh().n_vertices(), b.mesh().n_vertices());
     let mut summary = ConstraintSummary::default();
     for &kind in &options.descriptors {
         let before = set.len();

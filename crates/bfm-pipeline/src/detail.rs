@@ -18,7 +18,7 @@ use crate::shape::PreparedShape;
 /// A correct map and a rotation of a body that swaps its front and back have the same
 /// intrinsic energy, but the rotation sends the face to the back of the head and the toes to
 /// the heels, whose details differ.
-pub fn detail_residual(a: &PreparedShape<'_>, b: &PreparedShape<'_>, map: &[usize]) -> f64 {
+pub fn detail_residual(a: &PreparedShape, b: &PreparedShape, map: &[usize]) -> f64 {
     if a.detail.len() != map.len() || b.detail.is_empty() {
         return f64::NAN;
     }
@@ -37,8 +37,8 @@ pub fn detail_residual(a: &PreparedShape<'_>, b: &PreparedShape<'_>, map: &[usiz
 
 /// The lumped vertex areas `a` of `shape` and the squared norm `Σ_v a_v d(v)²` of its
 /// detail.
-fn areas_and_norm(shape: &PreparedShape<'_>) -> (Vec<f64>, f64) {
-    let areas = shape.mesh.vertex_areas(VertexAreaKind::default());
+fn areas_and_norm(shape: &PreparedShape) -> (Vec<f64>, f64) {
+    let areas = shape.mesh().vertex_areas(VertexAreaKind::default());
     let norm = (shape.detail.iter().zip(&areas))
         .map(|(d, w)| w * d * d)
         .sum();
@@ -51,15 +51,15 @@ fn areas_and_norm(shape: &PreparedShape<'_>) -> (Vec<f64>, f64) {
 /// function) times `weight` ([`AugmentedNearestNeighbor`]); plain [`NearestNeighbor`]
 /// otherwise.
 pub(crate) fn nn_step(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     sample: Option<&Subsample>,
     weight: f64,
 ) -> Box<dyn PointMapRecovery> {
     if weight <= 0.0 || a.detail.is_empty() || b.detail.is_empty() {
         return Box::new(NearestNeighbor::default());
     }
-    let column = |shape: &PreparedShape<'_>, at: Option<&[usize]>| {
+    let column = |shape: &PreparedShape, at: Option<&[usize]>| {
         let norm = areas_and_norm(shape).1.sqrt();
         let scale = if norm > 0.0 { weight / norm } else { 0.0 };
         match at {

@@ -5,6 +5,7 @@ use bfm_descriptors::DescriptorError;
 use bfm_fmap::FmapError;
 use bfm_geodesic::GeodesicError;
 use bfm_laplace::LaplaceError;
+use bfm_mesh::MeshError;
 use bfm_refine::RefineError;
 use bfm_spectral::SpectralError;
 
@@ -14,6 +15,14 @@ pub enum PipelineError {
     /// An option is out of range or inconsistent with the shapes.
     #[error("invalid option: {0}")]
     InvalidOption(String),
+    /// The input conditioning found nothing to match on a shape (every face degenerate).
+    #[error("shape {shape}: {source}")]
+    Mesh {
+        /// `A` or `B`.
+        shape: char,
+        /// The cause.
+        source: MeshError,
+    },
     /// Assembling the Laplace–Beltrami operator failed.
     #[error("laplacian of shape {shape}: {source}")]
     Laplace {

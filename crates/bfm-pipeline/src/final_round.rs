@@ -50,8 +50,8 @@ pub struct FinalRound {
 /// finds it more often on final maps than on screened ones (docs/results.md, "Final
 /// round").
 pub fn final_round(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     starts: &[Start],
     screened: &[Screened],
@@ -220,8 +220,8 @@ pub fn needs_final_round(
 
 /// Whether two point maps A → B send at least [`DUPLICATE_MAP_OVERLAP`] of A within the
 /// overlap radius of each other ([`map_overlap`]).
-fn same_map(b: &PreparedShape<'_>, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
-    map_overlap(b.mesh, x, y, search.overlap_radius) >= DUPLICATE_MAP_OVERLAP
+fn same_map(b: &PreparedShape, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
+    map_overlap(b.mesh(), x, y, search.overlap_radius) >= DUPLICATE_MAP_OVERLAP
 }
 
 /// Overlap from which two screened maps count as one finalist.

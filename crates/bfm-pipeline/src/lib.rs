@@ -2,6 +2,13 @@
 //!
 //! The end-to-end matcher of bfm, fully automatic: for two meshes A and B,
 //!
+//! 0. **input conditioning** ([`ConditionedMesh`]) — each mesh is repaired
+//!    ([`bfm_mesh::repair`]: degenerate and duplicate faces, unreferenced vertices and all
+//!    components but the largest by area are dropped), centred on its area-weighted
+//!    centroid and scaled to unit area; every later stage works on these meshes, so the
+//!    map does not depend on the units, position or pose of the inputs, and comes back
+//!    on the input vertices (a dropped vertex of A takes the image of its nearest kept
+//!    vertex);
 //! 1. **spectra** — the chosen Laplace–Beltrami discretization and its first `k_basis`
 //!    eigenpairs on both shapes (in parallel), plus a fast-marching solver;
 //! 2. **descriptors** — the constraint functions ([`build_constraints`]): WKS (every
@@ -31,7 +38,8 @@
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
 //! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`.
 //!
-//! Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
+//! A final map that hits too little of B is flagged as [`MatchResult::collapsed`]
+//! ([`COLLAPSE_COVERAGE`]). Every stage reports to a [`Progress`] and is timed. Defaults ([`MatchOptions`]) are
 //! chosen by measurement on the benchmarks (docs/results.md). The output map goes from A
 //! to B: `map[v]` is the vertex of B for vertex `v` of A.
 //!
@@ -50,9 +58,11 @@
 //! ```
 
 mod constraints;
+mod coverage;
 mod detail;
 mod error;
 mod final_round;
+mod input;
 mod matcher;
 mod options;
 mod orientation;
@@ -64,12 +74,14 @@ mod starts;
 mod symmetry;
 
 pub use constraints::{build_constraints, ConstraintSummary};
+pub use coverage::{collapsed, COLLAPSE_COVERAGE};
 pub use detail::detail_residual;
 pub use error::PipelineError;
 pub use final_round::{
     final_round, needs_final_round, repair_competes, FinalRound, DUPLICATE_MAP_OVERLAP,
     REPAIR_COVERAGE_SLACK,
 };
+pub use input::{ConditionedMesh, Repairs};
 pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,

@@ -1,14 +1,17 @@
-//! The whole pipeline: spectra → constraints → functional map → point map → refinement.
+//! The whole pipeline: input conditioning → spectra → constraints → functional map → point
+//! map → refinement → the map on the input's vertices.
 
-use bfm_assign::many_to_one;
+use bfm_assign::{coverage, many_to_one};
 use bfm_descriptors::ConstraintSet;
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
 use ndarray::Array2;
 
 use crate::constraints::{build_constraints, ConstraintSummary};
+use crate::coverage::collapsed;
 use crate::error::PipelineError;
 use crate::final_round::{final_round, needs_final_round};
+use crate::input::{conditioned_landmarks, Repairs};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
 use crate::pointmap::{point_map, recovery, refine_chosen};
@@ -18,19 +21,38 @@ use crate::solve::{fmap_problem, minimize};
 use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
 
 /// The result of matching A to B.
+///
+/// The point maps are on the input meshes: one entry per input vertex of A, each an input
+/// vertex of B. Everything else was measured on the conditioned meshes
+/// ([`crate::ConditionedMesh`]: repaired, centred, unit area): the functional map is in
+/// their bases, the keypoints of [`MatchResult::constraints`] are input vertices again.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchResult {
-    /// The point map A → B: `map[v]` is the vertex of B matched to vertex `v` of A.
+    /// The point map A → B: `map[v]` is the vertex of B matched to vertex `v` of A. A
+    /// vertex of A that the input conditioning dropped ([`MatchResult::repairs`]) takes
+    /// the image of its nearest kept vertex; a dropped vertex of B is no one's image.
     pub map: Vec<usize>,
-    /// The final functional map (coefficients on B to coefficients on A).
+    /// The final functional map (coefficients on B to coefficients on A, in the bases of
+    /// the conditioned meshes).
     pub fmap: Array2<f64>,
-    /// The point map of the chosen starting map, before refinement.
+    /// The point map of the chosen starting map, before refinement (on the input
+    /// vertices, as [`MatchResult::map`]).
     pub initial_map: Vec<usize>,
     /// Vertices of A sharing their image with another vertex, in the final map.
     pub many_to_one: usize,
     /// The [`orientation_agreement`](crate::orientation_agreement) of the final map: about
     /// 1 when it keeps the sides of the surface, about 0 when it is left/right flipped.
     pub orientation_agreement: f64,
+    /// The fraction of the kept vertices of B that the final map hits
+    /// ([`bfm_assign::coverage`] on the conditioned meshes).
+    pub coverage: f64,
+    /// Whether the map has collapsed: it hits fewer than [`crate::COLLAPSE_COVERAGE`] of
+    /// the vertices a one-to-one map could reach ([`crate::collapsed`]). Such a map is no
+    /// correspondence (e.g. every vertex sent to one point of a shape of another kind).
+    pub collapsed: bool,
+    /// What the input conditioning dropped of A and of B (degenerate and duplicate faces,
+    /// unreferenced vertices, small components).
+    pub repairs: Repairs,
     /// Where the chosen starting map came from.
     pub start: StartOrigin,
     /// The screened candidates when the start search ran, in the order tried (the
@@ -46,7 +68,10 @@ pub struct MatchResult {
     pub timings: Timings,
 }
 
-/// Matches two meshes fully automatically (every stage as `options` says).
+/// Matches two meshes fully automatically (every stage as `options` says): conditions and
+/// prepares both ([`PreparedShape::pair`]), then [`match_prepared`]. The map is on the
+/// input vertices; a uniform scale, translation or rigid motion of either mesh leaves it
+/// unchanged (up to rounding).
 pub fn match_shapes(
     a: &TriMesh,
     b: &TriMesh,
@@ -64,14 +89,42 @@ pub fn match_shapes(
     Ok(result)
 }
 
-/// Matches two prepared shapes (their spectra already computed with `options`).
+/// Matches two prepared shapes (their spectra already computed with `options`). The
+/// landmarks of `options` and the maps of the result are on the input vertices.
 pub fn match_prepared(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     options: &MatchOptions,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
-    check_options(a.mesh, b.mesh, options)?;
+    let conditioned = MatchOptions {
+        landmarks: conditioned_landmarks(&a.input, &b.input, &options.landmarks)?,
+        ..options.clone()
+    };
+    let mut result = match_conditioned(a, b, &conditioned, progress)?;
+    let (to_a, to_b) = (&a.input, &b.input);
+    result.map = to_a.extend_map(&result.map, to_b);
+    result.initial_map = to_a.extend_map(&result.initial_map, to_b);
+    result.many_to_one = many_to_one(&result.map);
+    for (i, j) in &mut result.constraints.keypoints {
+        (*i, *j) = (to_a.input_vertex(*i), to_b.input_vertex(*j));
+    }
+    result.repairs = Repairs {
+        a: to_a.repair,
+        b: to_b.repair,
+    };
+    Ok(result)
+}
+
+/// [`match_prepared`] on the conditioned meshes: the landmarks of `options` and the maps of
+/// the result are on their vertices.
+fn match_conditioned(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    options: &MatchOptions,
+    progress: &mut dyn Progress,
+) -> Result<MatchResult, PipelineError> {
+    check_options(a.mesh(), b.mesh(), options)?;
     for (shape, label) in [(a, 'A'), (b, 'B')] {
         if shape.basis.eigenvalues().len() < options.k_basis {
             return Err(PipelineError::InvalidOption(format!(
@@ -127,7 +180,7 @@ pub fn match_prepared(
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
-    let uncertain = needs_final_round(b.mesh, &screened, index, search);
+    let uncertain = needs_final_round(b.mesh(), &screened, index, search);
     let initial = |start: &Start, progress: &mut dyn Progress, timings: &mut Timings| {
         timed(Stage::PointMap, progress, timings, || {
             point_map(a, b, start.c.view(), method.as_ref())
@@ -152,9 +205,13 @@ pub fn match_prepared(
         })?;
         (chosen, initial_map, fmap, map, Vec::new())
     };
+    let (n_a, n_b) = (a.mesh().n_vertices(), b.mesh().n_vertices());
     Ok(MatchResult {
         many_to_one: many_to_one(&map),
-        orientation_agreement: orientation_agreement(a.mesh, b.mesh, &map),
+        orientation_agreement: orientation_agreement(a.mesh(), b.mesh(), &map),
+        coverage: coverage(&map, n_b),
+        collapsed: collapsed(&map, n_a, n_b),
+        repairs: Repairs::default(),
         start: chosen.origin,
         candidates,
         finalists,
@@ -170,8 +227,8 @@ pub fn match_prepared(
 /// orientation-preserving term at [`crate::StartSearch::widen_orientation`] (`None` when
 /// that is 0 or the orientation term is off).
 pub fn oriented_start(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<Option<Start>, PipelineError> {

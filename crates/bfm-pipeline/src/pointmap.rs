@@ -22,8 +22,8 @@ pub fn recovery(kind: RecoveryKind) -> Box<dyn PointMapRecovery> {
 
 /// The point map A → B of `c` (`k × k`, coefficients on B to coefficients on A).
 pub fn point_map(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     c: ArrayView2<'_, f64>,
     method: &dyn PointMapRecovery,
 ) -> Result<Vec<usize>, PipelineError> {
@@ -41,8 +41,8 @@ pub fn point_map(
 /// the final point map from the refined functional map. ZoomOut's steps, and a final
 /// nearest-neighbour map, match the shell detail too when `options.detail_weight > 0`.
 pub fn refine(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     c: ArrayView2<'_, f64>,
     options: &MatchOptions,
     method: &dyn PointMapRecovery,
@@ -53,7 +53,7 @@ pub fn refine(
     let plain = NearestNeighbor::default();
     let subsample = options
         .refine_samples
-        .filter(|&count| count < a.mesh.n_vertices().max(b.mesh.n_vertices()))
+        .filter(|&count| count < a.mesh().n_vertices().max(b.mesh().n_vertices()))
         .map(|count| subsample(a, b, count));
     let (refined, map) = if options.refine == RefineKind::Icp {
         let refined = Icp {
@@ -90,8 +90,8 @@ pub fn refine(
 /// are grown again on the denser refinement sample; otherwise
 /// the start is refined from its own size.
 pub fn refine_chosen(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     start: &Start,
     screened: Option<&Screened>,
     options: &MatchOptions,

@@ -1,4 +1,4 @@
-//! One shape made ready for matching: its eigenbasis and its geodesic solver.
+//! One shape made ready for matching: its conditioned mesh, eigenbasis and geodesic solver.
 
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_geodesic::FastMarching;
@@ -7,15 +7,18 @@ use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 use crate::error::PipelineError;
+use crate::input::ConditionedMesh;
 use crate::options::{MatchOptions, RefineKind};
 
-/// A mesh with its spectral basis (`k_basis` eigenpairs), fast-marching solver and
-/// farthest-point samples.
+/// A mesh conditioned for matching ([`ConditionedMesh`]: repaired, centred, unit area)
+/// with its spectral basis (`k_basis` eigenpairs), fast-marching solver and farthest-point
+/// samples, all on the conditioned mesh ([`PreparedShape::mesh`]); vertex indices of the
+/// stages that take a `PreparedShape` are its vertices.
 /// Computing it is the pipeline's main fixed cost; an evaluation over many pairs can
 /// prepare each shape once.
-pub struct PreparedShape<'m> {
-    /// The mesh.
-    pub mesh: &'m TriMesh,
+pub struct PreparedShape {
+    /// The conditioned mesh and the way back to the input's vertices.
+    pub input: ConditionedMesh,
     /// The Laplace–Beltrami eigenbasis.
     pub basis: SpectralBasis,
     /// Geodesic distances (keypoint distance functions and their matching).
@@ -28,14 +31,13 @@ pub struct PreparedShape<'m> {
     pub detail: Vec<f64>,
 }
 
-impl<'m> PreparedShape<'m> {
-    /// Assembles the chosen Laplacian and solves its first `options.k_basis` eigenpairs.
-    /// `label` (`'A'` or `'B'`) names the shape in errors.
-    pub fn new(
-        mesh: &'m TriMesh,
-        options: &MatchOptions,
-        label: char,
-    ) -> Result<Self, PipelineError> {
+impl PreparedShape {
+    /// Conditions `mesh` ([`ConditionedMesh::new`]), assembles the chosen Laplacian of the
+    /// conditioned mesh and solves its first `options.k_basis` eigenpairs. `label` (`'A'`
+    /// or `'B'`) names the shape in errors.
+    pub fn new(mesh: &TriMesh, options: &MatchOptions, label: char) -> Result<Self, PipelineError> {
+        let input = ConditionedMesh::new(mesh, label)?;
+        let mesh = &input.mesh;
         let operator = options
             .laplacian
             .discretization()
@@ -76,21 +78,27 @@ impl<'m> PreparedShape<'m> {
         } else {
             Vec::new()
         };
+        let samples = euclidean_farthest_points(mesh, count);
         Ok(Self {
-            mesh,
+            input,
             basis,
             geodesic,
-            samples: euclidean_farthest_points(mesh, count),
+            samples,
             detail,
         })
     }
 
+    /// The conditioned mesh that every stage works on.
+    pub fn mesh(&self) -> &TriMesh {
+        &self.input.mesh
+    }
+
     /// Both shapes, prepared in parallel.
-    pub fn pair<'a, 'b>(
-        a: &'a TriMesh,
-        b: &'b TriMesh,
+    pub fn pair(
+        a: &TriMesh,
+        b: &TriMesh,
         options: &MatchOptions,
-    ) -> Result<(PreparedShape<'a>, PreparedShape<'b>), PipelineError> {
+    ) -> Result<(PreparedShape, PreparedShape), PipelineError> {
         let (pa, pb) = rayon::join(
             || PreparedShape::new(a, options, 'A'),
             || PreparedShape::new(b, options, 'B'),
@@ -101,12 +109,12 @@ impl<'m> PreparedShape<'m> {
 
 /// `count` farthest-point samples of B (as M) and of A (as N), the refinement's
 /// orientation: prefixes of the prepared samples, computed afresh past them.
-pub(crate) fn subsample(a: &PreparedShape<'_>, b: &PreparedShape<'_>, count: usize) -> Subsample {
-    let first = |shape: &PreparedShape<'_>| {
+pub(crate) fn subsample(a: &PreparedShape, b: &PreparedShape, count: usize) -> Subsample {
+    let first = |shape: &PreparedShape| {
         if count <= shape.samples.len() {
             shape.samples[..count].to_vec()
         } else {
-            euclidean_farthest_points(shape.mesh, count)
+            euclidean_farthest_points(shape.mesh(), count)
         }
     };
     Subsample {

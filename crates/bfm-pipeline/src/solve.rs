@@ -15,8 +15,8 @@ use crate::shape::PreparedShape;
 /// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
 /// form of the point map A → B) minimizing the energy of [`fmap_problem`].
 pub fn solve_fmap(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<Array2<f64>, PipelineError> {
@@ -40,8 +40,8 @@ pub fn minimize(
 /// commutativity of every constraint column, and (when on) the orientation-preserving
 /// term of every column.
 pub fn fmap_problem(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<FmapProblem, PipelineError> {
@@ -91,8 +91,8 @@ pub fn fmap_problem(
                 .transpose()?;
             let oriented = orientation
                 .then(|| {
-                    let x = orientation_operator(b.mesh, &b.basis, fb, k)?;
-                    let y = orientation_operator(a.mesh, &a.basis, fa, k)?;
+                    let x = orientation_operator(b.mesh(), &b.basis, fb, k)?;
+                    let y = orientation_operator(a.mesh(), &a.basis, fa, k)?;
                     OperatorCommutativity::new(x, y)
                 })
                 .transpose()?;

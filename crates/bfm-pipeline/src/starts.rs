@@ -55,8 +55,8 @@ pub enum StartOrigin {
 /// lowest-energy ones are kept (lowest first), skipping any within
 /// [`DUPLICATE_START_DISTANCE`] of one kept before it.
 pub fn sign_starts(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     search: &StartSearch,
 ) -> Result<Vec<Start>, PipelineError> {
@@ -106,8 +106,8 @@ pub(crate) struct SignUpsampler {
 impl SignUpsampler {
     /// The upsampler of maps from B to A.
     pub(crate) fn new(
-        a: &PreparedShape<'_>,
-        b: &PreparedShape<'_>,
+        a: &PreparedShape,
+        b: &PreparedShape,
         k: usize,
         m: usize,
         constant: f64,
@@ -131,8 +131,8 @@ impl SignUpsampler {
     /// The upsampled map of the sign choice `signs`: bit `j` set puts −1 on function `j + 1`.
     pub(crate) fn upsample(
         &self,
-        a: &PreparedShape<'_>,
-        b: &PreparedShape<'_>,
+        a: &PreparedShape,
+        b: &PreparedShape,
         signs: u32,
     ) -> Result<Array2<f64>, PipelineError> {
         let m = self.m;
@@ -177,8 +177,8 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
 /// by `method`), and the score of its point map; `reference` is the screened point map of
 /// the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     start: &Start,
     options: &MatchOptions,
@@ -191,8 +191,8 @@ pub fn screen(
 
 /// The screened candidate of a screening refinement `(c, map)`.
 fn scored(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     (c, map): (Array2<f64>, Vec<usize>),
     options: &MatchOptions,
@@ -205,8 +205,8 @@ fn scored(
 /// The score of the point map `map` (A → B); `reference` is the descriptor solve's
 /// screened map (`None`: `map` is that map).
 pub fn candidate_score(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     map: &[usize],
     options: &MatchOptions,
@@ -215,14 +215,14 @@ pub fn candidate_score(
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {
-        map_overlap(b.mesh, r, map, options.start_search.overlap_radius)
+        map_overlap(b.mesh(), r, map, options.start_search.overlap_radius)
     });
     Ok(CandidateScore {
-        agreement: crate::orientation_agreement(a.mesh, b.mesh, map),
+        agreement: crate::orientation_agreement(a.mesh(), b.mesh(), map),
         energy: problem.value(c.view()),
         detail: detail_residual(a, b, map),
         overlap,
-        coverage: coverage(map, b.mesh.n_vertices()),
+        coverage: coverage(map, b.mesh().n_vertices()),
     })
 }
 
@@ -232,8 +232,8 @@ pub fn candidate_score(
 /// chooses again among all. Returns the screened candidates, in the order of `starts`,
 /// and the index of the chosen one (0 when no candidate passes the rule).
 pub(crate) fn screen_and_choose(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     problem: &FmapProblem,
     starts: &mut Vec<Start>,
     reserve: impl FnOnce() -> Result<Vec<Start>, PipelineError>,

@@ -39,7 +39,7 @@ pub const REVERSING_AGREEMENT: f64 = 0.3;
 /// covered fraction of the shape (a symmetry is a bijection; by the coverage alone when
 /// the shape was prepared without its detail) is refined like a screened candidate.
 pub fn intrinsic_symmetry(
-    shape: &PreparedShape<'_>,
+    shape: &PreparedShape,
     options: &MatchOptions,
 ) -> Result<Option<Vec<usize>>, PipelineError> {
     let search = &options.start_search;
@@ -50,13 +50,13 @@ pub fn intrinsic_symmetry(
     }
     let upsampler = SignUpsampler::new(shape, shape, k, m, 1.0, search);
     let plain = NearestNeighbor::default();
-    let n = shape.mesh.n_vertices();
+    let n = shape.mesh().n_vertices();
     let scored = (1..1u32 << m)
         .into_par_iter()
         .map(|signs| {
             let c = upsampler.upsample(shape, shape, signs)?;
             let map = point_map(shape, shape, c.view(), &plain)?;
-            let agreement = orientation_agreement(shape.mesh, shape.mesh, &map);
+            let agreement = orientation_agreement(shape.mesh(), shape.mesh(), &map);
             let detail = detail_residual(shape, shape, &map);
             let detail = if detail.is_nan() { 1.0 } else { detail };
             Ok((agreement, detail / coverage(&map, n), c))
@@ -70,7 +70,7 @@ pub fn intrinsic_symmetry(
         return Ok(None);
     };
     let (_, map) = refine(shape, shape, c.view(), &options.screening(), &plain)?;
-    let reversing = orientation_agreement(shape.mesh, shape.mesh, &map) < REVERSING_AGREEMENT;
+    let reversing = orientation_agreement(shape.mesh(), shape.mesh(), &map) < REVERSING_AGREEMENT;
     Ok(reversing.then_some(map))
 }
 
@@ -89,21 +89,21 @@ pub struct FlipRepair {
 /// turned inside out) and low-passed to A's first `smooth_k` basis functions, is
 /// negative, vertex `v` goes to `symmetry[map[v]]` instead of `map[v]`.
 pub fn repair_flips(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     map: &[usize],
     symmetry: &[usize],
     smooth_k: usize,
 ) -> Result<FlipRepair, PipelineError> {
-    let n = a.mesh.n_vertices();
+    let n = a.mesh().n_vertices();
     let (mut signed, mut total) = (vec![0.0; n], vec![0.0; n]);
-    let orientations = face_orientations(a.mesh, b.mesh, map);
+    let orientations = face_orientations(a.mesh(), b.mesh(), map);
     for ((face, sign), area) in a
-        .mesh
+        .mesh()
         .faces()
         .iter()
         .zip(orientations)
-        .zip(a.mesh.face_areas())
+        .zip(a.mesh().face_areas())
     {
         let value = match sign {
             Some(true) => area,
@@ -150,8 +150,8 @@ pub fn repair_flips(
 /// The start of [`StartOrigin::Repaired`]: the `k_fmap × k_fmap` functional map of the
 /// repaired point map `repaired` (A → B, [`repair_flips`]).
 pub fn repaired_start(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     repaired: &[usize],
     options: &MatchOptions,
 ) -> Result<Start, PipelineError> {

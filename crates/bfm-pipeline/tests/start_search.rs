@@ -19,10 +19,7 @@ fn small() -> MatchOptions {
 }
 
 /// Runs `check` on the pose pair of `seed`, prepared with [`small`].
-fn on_pose_pair(
-    seed: u64,
-    check: impl FnOnce(&PreparedShape<'_>, &PreparedShape<'_>, &MatchOptions),
-) {
+fn on_pose_pair(seed: u64, check: impl FnOnce(&PreparedShape, &PreparedShape, &MatchOptions)) {
     let pair = bfm_shapes::pose_pair(1000, seed).unwrap();
     let options = small();
     let (pa, pb) = PreparedShape::pair(pair.a.mesh(), pair.b.mesh(), &options).unwrap();
@@ -35,7 +32,7 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         let result = match_prepared(pa, pb, options, &mut Silent).unwrap();
         assert_eq!(
             result.orientation_agreement,
-            orientation_agreement(pa.mesh, pb.mesh, &result.map)
+            orientation_agreement(pa.mesh(), pb.mesh(), &result.map)
         );
         // A correct map of the pose pair keeps the orientation almost everywhere.
         assert!(
@@ -83,11 +80,11 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
             detail_weight: 0.0,
             ..options.clone()
         };
-        let (ea, eb) = PreparedShape::pair(pa.mesh, pb.mesh, &by_energy).unwrap();
+        let (ea, eb) = PreparedShape::pair(pa.mesh(), pb.mesh(), &by_energy).unwrap();
         assert!(ea.detail.is_empty() && eb.detail.is_empty());
         let energy = match_prepared(&ea, &eb, &by_energy, &mut Silent).unwrap();
         assert!(energy.candidates.iter().all(|c| c.1.detail.is_nan()));
-        assert_eq!(pa.detail.len(), pa.mesh.n_vertices());
+        assert_eq!(pa.detail.len(), pa.mesh().n_vertices());
         assert_eq!(plain.start, StartOrigin::Descriptors);
         assert!(plain.candidates.is_empty());
         assert_eq!(ran(&plain.timings, Stage::Screening), 0);
@@ -211,11 +208,11 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
             assert_eq!(round.finalists[0].0, starts[0]);
             let (_, alone) =
                 refine_chosen(pa, pb, &starts[0], Some(&screened[0]), &options, &nn).unwrap();
-            let first = orientation_agreement(pa.mesh, pb.mesh, &alone);
+            let first = orientation_agreement(pa.mesh(), pb.mesh(), &alone);
             assert_eq!(round.finalists[0].1.agreement, first);
             assert!(round.finalists.len() <= 2 * options.start_search.finalists);
             assert!(round.finalists.iter().any(|f| f.0 == round.start));
-            assert_eq!(round.map.len(), pa.mesh.n_vertices());
+            assert_eq!(round.map.len(), pa.mesh().n_vertices());
             assert_eq!(round.fmap.dim(), (options.k_basis, options.k_basis));
             if !repair {
                 assert!(round

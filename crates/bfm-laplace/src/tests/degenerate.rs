@@ -114,7 +114,13 @@ fn zero_vertex_area_is_an_error() {
         &[[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
         &[[0, 1, 3], [0, 2, 1]],
     );
-    for (m, vertex) in [(isolated, 3), (collapsed, 2)] {
+    let unreferenced = LaplaceError::UnreferencedVertex {
+        vertex: 3,
+        count: 1,
+    };
+    let on_collapsed = LaplaceError::ZeroVertexArea { vertex: 2 };
+    assert!(unreferenced.to_string().contains("used by no face"));
+    for (m, error) in [(isolated, unreferenced), (collapsed, on_collapsed)] {
         let w = Cotangent.assemble(&m).unwrap().stiffness;
         assert_laplacian(&w);
         for areas in KINDS {
@@ -122,7 +128,7 @@ fn zero_vertex_area_is_an_error() {
                 &AreaNormalizedCotangent { areas } as &dyn Discretization,
                 &IntrinsicDelaunay { areas },
             ] {
-                assert_eq!(s.assemble(&m), Err(LaplaceError::ZeroVertexArea { vertex }));
+                assert_eq!(s.assemble(&m), Err(error.clone()));
             }
         }
     }

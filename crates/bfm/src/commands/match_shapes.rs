@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use bfm::descriptors::LandmarkPairs;
 use bfm::io::write_map;
-use bfm::pipeline::match_shapes;
+use bfm::pipeline::{match_shapes, MatchResult, COLLAPSE_COVERAGE};
 
 use super::pipeline_args::{PipelineArgs, StageSpinner};
 use crate::error::CliError;
@@ -61,6 +61,17 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
     write_map(&out, &map)?;
     if !args.quiet {
+        report_repairs(args, &result);
+    }
+    if result.collapsed {
+        eprintln!(
+            "warning: the map has collapsed: it hits {:.1}% of the vertices of B ({}), fewer than {:.0}% of what a one-to-one map could reach; it is no correspondence (are A and B the same kind of shape?)",
+            100.0 * result.coverage,
+            args.b.display(),
+            100.0 * COLLAPSE_COVERAGE
+        );
+    }
+    if !args.quiet {
         eprintln!(
             "wrote {} ({} vertices of A, {} many-to-one) in {:.2} s",
             out.display(),
@@ -70,6 +81,30 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// One line on stderr per shape that the input conditioning repaired.
+fn report_repairs(args: &Args, result: &MatchResult) {
+    let repairs = &result.repairs;
+    for (label, path, repair, fate) in [
+        (
+            'A',
+            &args.a,
+            &repairs.a,
+            "they map to their nearest matched vertex",
+        ),
+        ('B', &args.b, &repairs.b, "they are in no image"),
+    ] {
+        if repair.is_empty() {
+            continue;
+        }
+        let fate = if repair.dropped_vertices() > 0 {
+            format!("; {fate}")
+        } else {
+            String::new()
+        };
+        eprintln!("{label} ({}): {repair}{fate}", path.display());
+    }
 }
 
 /// The file name without directory and extension.

@@ -31,14 +31,29 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let mesh = bfm::io::read_mesh(&args.mesh)?;
     let read = t.elapsed().as_secs_f64();
 
+    // A mesh with unreferenced vertices, or beyond the edge-length range, is refused with
+    // the reason (the eigenvectors must have one row per vertex of the file, so nothing is
+    // dropped here; `bfm match` repairs its input itself).
+    let named =
+        |e: &dyn std::fmt::Display| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
     let t = Instant::now();
-    let operator = args.laplacian.discretization().assemble(&mesh)?;
+    let operator = args
+        .laplacian
+        .discretization()
+        .assemble(&mesh)
+        .map_err(|e| named(&e))?;
     let assemble = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
     let basis = bfm::spectral::ShiftInvertLanczos::default().solve(&operator, args.k)?;
     let solve = t.elapsed().as_secs_f64();
 
+    let residual = relative_residual(&operator, &basis);
+    if !residual.is_finite() {
+        return Err(named(&format!(
+            "the eigenpairs' relative residual is {residual}: the mesh's numbers left f64; rescale it"
+        )));
+    }
     let values = basis.eigenvalues();
     println!(
         "{}: {} vertices, {} eigenpairs ({:?})",
@@ -55,7 +70,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     println!(
         "  residual ‖WΦ − MΦΛ‖/‖MΦΛ‖ = {:.3e}, ‖ΦᵀMΦ − I‖ = {:.3e}",
-        relative_residual(&operator, &basis),
+        residual,
         orthonormality_error(&basis)
     );
     println!("  seconds: read {read:.3}, assemble {assemble:.3}, eigensolve {solve:.3}");

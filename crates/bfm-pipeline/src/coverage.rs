@@ -1,0 +1,43 @@
+//! The collapse test of a final point map: how much of the target it reaches, against what
+//! a one-to-one map could reach.
+
+/// A point map A → B has *collapsed* when the vertices of B it hits number fewer than this
+/// fraction of `min(|A|, |B|)`, the most distinct images a map from A can have.
+///
+/// The bound is relative to what is reachable, so it does not depend on the resolutions of
+/// the shapes (a correct map from 1k vertices onto 100k hits about 1% of B, and all it
+/// could). Correct maps of the benchmark pairs reach 60–70% of it, maps with flipped or
+/// folded parts still about 40%; a map onto a shape of another kind that sends everything
+/// to a few points (a cat onto a sphere: 1 of 642 vertices) is far below. 5% sits an order
+/// of magnitude under every real correspondence.
+pub const COLLAPSE_COVERAGE: f64 = 0.05;
+
+/// Whether the point map `map` (from `n_a` vertices to `n_b`) has collapsed: it hits fewer
+/// than [`COLLAPSE_COVERAGE`] `· min(n_a, n_b)` distinct vertices of B. Entries at or above
+/// `n_b` are not counted. An empty map has not collapsed.
+pub fn collapsed(map: &[usize], n_a: usize, n_b: usize) -> bool {
+    let reachable = n_a.min(n_b);
+    if reachable == 0 {
+        return false;
+    }
+    let hit = bfm_assign::coverage(map, n_b) * n_b as f64;
+    hit < COLLAPSE_COVERAGE * reachable as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_map_onto_a_few_points_has_collapsed() {
+        let onto_one = vec![3; 5000];
+        assert!(collapsed(&onto_one, 5000, 642));
+        // 40 distinct images out of 642 reachable: 6% is not a collapse.
+        let spread: Vec<usize> = (0..5000).map(|v| v % 40).collect();
+        assert!(!collapsed(&spread, 5000, 642));
+        // A coarse source onto a fine target reaches what it can.
+        let coarse: Vec<usize> = (0..1000).map(|v| 100 * v).collect();
+        assert!(!collapsed(&coarse, 1000, 100_000));
+        assert!(!collapsed(&[], 0, 10));
+    }
+}

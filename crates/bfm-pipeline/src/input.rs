@@ -1,0 +1,171 @@
+//! Input conditioning, the pipeline's first stage: each shape is matched as its repaired
+//! largest component ([`bfm_mesh::repair`]), centred on its area-weighted centroid and
+//! scaled to unit area ([`TriMesh::area_normalized`]); maps come back on the input's
+//! vertices ([`ConditionedMesh::extend_map`]).
+//!
+//! After this stage no part of the pipeline sees the input's units: every radius, width,
+//! time scale and tolerance downstream is taken on a unit-area shape, so a uniform scale,
+//! a translation or a rigid motion of either input does not change the map (up to
+//! rounding; a scale by a power of two leaves the conditioned mesh bit for bit the same).
+
+use bfm_assign::KdTree;
+use bfm_mesh::{repair, RepairReport, TriMesh};
+use ndarray::Array2;
+
+use crate::error::PipelineError;
+
+/// One input mesh as the pipeline works on it, with the way back to the input's vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionedMesh {
+    /// The repaired mesh ([`bfm_mesh::repair`]: no degenerate or duplicate faces, no
+    /// unreferenced vertices, the largest component by area), centred on its area-weighted
+    /// centroid and scaled to unit total area.
+    pub mesh: TriMesh,
+    /// `kept[v]` is the input vertex that vertex `v` of [`ConditionedMesh::mesh`] is
+    /// (ascending).
+    pub kept: Vec<u32>,
+    /// For every input vertex, the vertex of [`ConditionedMesh::mesh`] standing for it:
+    /// itself when kept, otherwise the kept vertex nearest to it (straight-line distance in
+    /// the input).
+    pub representative: Vec<u32>,
+    /// What the repair dropped ([`RepairReport::is_empty`] for a clean input).
+    pub repair: RepairReport,
+}
+
+impl ConditionedMesh {
+    /// Repairs and normalizes `input`; `label` (`'A'` or `'B'`) names the shape in errors
+    /// (a mesh whose every face is degenerate has nothing to match).
+    pub fn new(input: &TriMesh, label: char) -> Result<Self, PipelineError> {
+        let repaired = repair(input).map_err(|source| PipelineError::Mesh {
+            shape: label,
+            source,
+        })?;
+        let representative = representatives(input, &repaired.kept);
+        Ok(Self {
+            mesh: repaired.mesh.area_normalized(),
+            kept: repaired.kept,
+            representative,
+            repair: repaired.report,
+        })
+    }
+
+    /// Number of vertices of the input.
+    pub fn n_input_vertices(&self) -> usize {
+        self.representative.len()
+    }
+
+    /// The vertex of [`ConditionedMesh::mesh`] standing for input vertex `v` (`None` when
+    /// the input has no vertex `v`).
+    pub fn conditioned_vertex(&self, v: usize) -> Option<usize> {
+        self.representative.get(v).map(|&r| r as usize)
+    }
+
+    /// The input vertex of vertex `v` of [`ConditionedMesh::mesh`].
+    pub fn input_vertex(&self, v: usize) -> usize {
+        self.kept[v] as usize
+    }
+
+    /// The point map `map` from this shape's conditioned mesh to `target`'s, on the input
+    /// vertices of both: one entry per input vertex of this shape (a dropped vertex takes
+    /// the image of its [`ConditionedMesh::representative`]), each an input vertex of
+    /// `target`.
+    pub fn extend_map(&self, map: &[usize], target: &ConditionedMesh) -> Vec<usize> {
+        self.representative
+            .iter()
+            .map(|&r| target.input_vertex(map[r as usize]))
+            .collect()
+    }
+}
+
+/// For every vertex of `input`, its index among `kept` (ascending input vertices) when it is
+/// one of them, otherwise the index of the kept vertex nearest to it, found with a kd-tree
+/// on the coordinates divided by [`TriMesh::coordinate_unit`] (exact, so the squared
+/// distances are representable at any scale).
+fn representatives(input: &TriMesh, kept: &[u32]) -> Vec<u32> {
+    let n = input.n_vertices();
+    let mut representative = vec![u32::MAX; n];
+    for (i, &v) in kept.iter().enumerate() {
+        representative[v as usize] = i as u32;
+    }
+    if kept.len() == n {
+        return representative;
+    }
+    let unit = input.coordinate_unit();
+    let point = |v: usize| input.vertices()[v].coords / unit;
+    let points = Array2::from_shape_fn((kept.len(), 3), |(i, d)| point(kept[i] as usize)[d]);
+    let tree = KdTree::new(points.view());
+    for (v, r) in representative.iter_mut().enumerate() {
+        if *r == u32::MAX {
+            *r = tree.nearest(point(v).as_slice()).0 as u32;
+        }
+    }
+    representative
+}
+
+/// `landmarks` (pairs of input vertices of A and B) as pairs of conditioned vertices: a
+/// dropped vertex stands for its [`ConditionedMesh::representative`]. An
+/// [`PipelineError::InvalidOption`] names a pair outside the inputs.
+pub(crate) fn conditioned_landmarks(
+    a: &ConditionedMesh,
+    b: &ConditionedMesh,
+    landmarks: &[(usize, usize)],
+) -> Result<Vec<(usize, usize)>, PipelineError> {
+    landmarks
+        .iter()
+        .map(
+            |&(i, j)| match (a.conditioned_vertex(i), b.conditioned_vertex(j)) {
+                (Some(ci), Some(cj)) => Ok((ci, cj)),
+                _ => Err(PipelineError::InvalidOption(format!(
+                    "landmark ({i}, {j}) outside the shapes ({} and {} vertices)",
+                    a.n_input_vertices(),
+                    b.n_input_vertices()
+                ))),
+            },
+        )
+        .collect()
+}
+
+/// What the input conditioning dropped of each shape.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Repairs {
+    /// The repair of shape A: its dropped vertices map to the image of their nearest kept
+    /// vertex.
+    pub a: RepairReport,
+    /// The repair of shape B: its dropped vertices are in no image.
+    pub b: RepairReport,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dropped_vertices_stand_for_their_nearest_kept_vertex() {
+        let sphere = bfm_shapes::icosphere(2);
+        let mut vertices = sphere.vertices().to_vec();
+        let stray = vertices[7] * 1.01;
+        vertices.insert(0, stray);
+        let faces = sphere.faces().iter().map(|f| f.map(|v| v + 1)).collect();
+        let input = TriMesh::new(vertices, faces)
+            .unwrap()
+            .scaled(1e160)
+            .unwrap();
+        let conditioned = ConditionedMesh::new(&input, 'A').unwrap();
+        assert_eq!(conditioned.repair.unreferenced_vertices, 1);
+        assert_eq!(conditioned.mesh.n_vertices(), sphere.n_vertices());
+        assert_eq!(conditioned.conditioned_vertex(0), Some(7));
+        assert_eq!(conditioned.conditioned_vertex(8), Some(7));
+        assert_eq!(conditioned.input_vertex(7), 8);
+        assert!((conditioned.mesh.total_area() - 1.0).abs() < 1e-12);
+        assert!(conditioned.mesh.centroid().coords.norm() < 1e-12);
+        // The identity on the conditioned meshes, on the input vertices.
+        let identity: Vec<usize> = (0..conditioned.mesh.n_vertices()).collect();
+        let map = conditioned.extend_map(&identity, &conditioned);
+        assert_eq!(map[0], 8);
+        assert!((1..map.len()).all(|v| map[v] == v));
+        let e = conditioned_landmarks(&conditioned, &conditioned, &[(0, 1), (1, 700)]);
+        assert!(e.unwrap_err().to_string().contains("(1, 700)"));
+        let pairs = conditioned_landmarks(&conditioned, &conditioned, &[(0, 1)]).unwrap();
+        assert_eq!(pairs, vec![(7, 0)]);
+    }
+}
