@@ -12,6 +12,11 @@
 //! within `2E` of the smallest one. Those candidates (almost always one) are ranked again by
 //! their `f64` squared distance; the result is the exact nearest neighbour in `f64`, the first
 //! index on ties, as a pure `f64` search would give.
+//!
+//! Both point sets are first scaled by one power of two (exact, and the nearest neighbours
+//! do not change) that brings their largest entry to at most 1, so the single-precision
+//! squares can neither overflow nor lose the small embeddings of a shape at an extreme
+//! scale.
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
@@ -73,6 +78,7 @@ const BLOCK: usize = 256;
 /// For each row of `queries`, the index of the nearest row of `targets`.
 pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> Vec<usize> {
     let (n, d) = (targets.nrows(), targets.ncols());
+    let scale = unit_scale(targets, queries);
     // Targets as a row-major f32 matrix padded to whole lanes (zero rows of infinite norm,
     // which never come near the minimum), queries as columns (d × n_q) so that a block of
     // queries is a block of columns and its scores are contiguous per query. Both are
@@ -91,7 +97,7 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
                 return 0.0;
             }
             let mut exact = 0.0f64;
-            for (slot, v) in row.iter_mut().zip(targets.row(i)) {
+            for (slot, v) in row.iter_mut().zip(targets.row(i).map(|v| v * scale)) {
                 *slot = v as f32;
                 exact += v * v;
             }
@@ -109,7 +115,7 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
         .enumerate()
         .for_each(|(i, (column, norm))| {
             let mut squared = 0.0f64;
-            for (slot, v) in column.iter_mut().zip(queries.row(i)) {
+            for (slot, v) in column.iter_mut().zip(queries.row(i).map(|v| v * scale)) {
                 *slot = -2.0 * v as f32;
                 squared += v * v;
             }
@@ -149,7 +155,10 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
                         let bound = slack * (2.0 * q_norms[query] * x_max + x_max * x_max);
                         let cut = f64::from(lowest) + 2.0 * bound;
                         candidates.clear();
+                        // The padding rows (index n and above) are no candidates, even
+                        // when every score is infinite.
                         collect_below(scores, cut, &mut candidates);
+                        candidates.retain(|&j| j < n);
                         nearest_candidate(targets, queries, query, candidates.iter().copied())
                             .unwrap_or(0)
                     })
@@ -158,6 +167,22 @@ pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> 
         })
         .collect();
     blocks.concat()
+}
+
+/// The power of two that brings the largest magnitude among the entries of `targets` and
+/// `queries` (finite) to at most 1, within `2^±1000`.
+fn unit_scale(targets: Rows<'_>, queries: Rows<'_>) -> f64 {
+    let largest = |rows: Rows<'_>| {
+        (0..rows.nrows())
+            .flat_map(|i| rows.row(i))
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+    };
+    let largest = largest(targets).max(largest(queries));
+    if largest > 0.0 && largest.is_finite() {
+        2f64.powi(-(largest.log2().ceil().clamp(-1000.0, 1000.0) as i32))
+    } else {
+        1.0
+    }
 }
 
 thread_local! {
@@ -247,6 +272,20 @@ pub(crate) fn nearest_candidate(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn embeddings_of_any_magnitude_find_the_same_neighbours() {
+        let mut rnd = crate::tests::uniform(5);
+        let t = ndarray::Array2::from_shape_simple_fn((100, 12), &mut rnd);
+        let q = ndarray::Array2::from_shape_simple_fn((37, 12), &mut rnd);
+        let unit = nearest_rows_brute_force(Rows::new(t.view()), Rows::new(q.view()));
+        // 1e22: the single-precision squares of the unscaled entries would overflow.
+        for s in [1e22, 1e100, 1e-30, 1e-200] {
+            let (ts, qs) = (&t * s, &q * s);
+            let found = nearest_rows_brute_force(Rows::new(ts.view()), Rows::new(qs.view()));
+            assert_eq!(found, unit, "scale {s}");
+        }
+    }
 
     #[test]
     fn next_down_is_the_preceding_float() {
