@@ -44,7 +44,7 @@ pub enum MeshError {
     /// The mesh's longest edge lies outside [`crate::EDGE_LENGTH_RANGE`], where the
     /// intrinsic algorithms (Laplacians, geodesic distances) keep their squared lengths,
     /// areas and eigenvalues within `f64`.
-    #[error("the longest edge is {longest_edge:e} long, outside {:e}..={:e}: areas and squared lengths would overflow or underflow f64; rescale the mesh", crate::EDGE_LENGTH_RANGE.start(), crate::EDGE_LENGTH_RANGE.end())]
+    #[error("the longest edge is {longest_edge:.3e} long, outside {:e}..={:e}: areas and squared lengths would overflow or underflow f64; rescale the mesh", crate::EDGE_LENGTH_RANGE.start(), crate::EDGE_LENGTH_RANGE.end())]
     Scale {
         /// Length of the longest edge.
         longest_edge: f64,

@@ -96,11 +96,16 @@ impl fmt::Display for RepairReport {
         }
         if self.dropped_components > 0 {
             let what = ("small component", "small components");
+            let percent = 100.0 * self.component_area;
+            let share = if percent < 0.05 {
+                "less than 0.1%".to_string()
+            } else {
+                format!("{percent:.1}%")
+            };
             parts.push(format!(
-                "{} ({}, {:.1}% of the area)",
+                "{} ({}, {share} of the area)",
                 plural(self.dropped_components, what.0, what.1),
                 plural(self.component_vertices, "vertex", "vertices"),
-                100.0 * self.component_area
             ));
         }
         write!(f, "dropped {}", parts.join(", "))
@@ -286,6 +291,16 @@ mod tests {
         assert_eq!(
             r.report.to_string(),
             "dropped 1 small component (3 vertices, 0.2% of the area)"
+        );
+        let tiny = RepairReport {
+            dropped_components: 2,
+            component_vertices: 41,
+            component_area: 1e-4,
+            ..RepairReport::default()
+        };
+        assert_eq!(
+            tiny.to_string(),
+            "dropped 2 small components (41 vertices, less than 0.1% of the area)"
         );
     }
 

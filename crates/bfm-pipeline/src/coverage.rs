@@ -6,10 +6,10 @@
 ///
 /// The bound is relative to what is reachable, so it does not depend on the resolutions of
 /// the shapes (a correct map from 1k vertices onto 100k hits about 1% of B, and all it
-/// could). Correct maps of the benchmark pairs reach 60–70% of it, maps with flipped or
-/// folded parts still about 40%; a map onto a shape of another kind that sends everything
-/// to a few points (a cat onto a sphere: 1 of 642 vertices) is far below. 5% sits an order
-/// of magnitude under every real correspondence.
+/// could). The final maps of every 4th TOSCA pair reach 49–78% of it (median 66%), the
+/// worst of them, partly flipped, included; a map that sends everything to a few points is
+/// far below (TOSCA cat0 onto a 642-vertex sphere, before the input conditioning: 2
+/// vertices, 0.3%). 5% sits an order of magnitude under every real correspondence.
 pub const COLLAPSE_COVERAGE: f64 = 0.05;
 
 /// Whether the point map `map` (from `n_a` vertices to `n_b`) has collapsed: it hits fewer
