@@ -15,20 +15,20 @@ use crate::shape::PreparedShape;
 /// The positions are those of the prepared meshes scaled to unit area (the rigid fit
 /// takes care of any translation), so the weight means the same at every scale.
 pub fn extrinsic_alignment(
-    a: &PreparedShape<'_>,
-    b: &PreparedShape<'_>,
+    a: &PreparedShape,
+    b: &PreparedShape,
     map: &[usize],
     options: &MatchOptions,
 ) -> Result<Option<(Array2<f64>, Vec<usize>)>, PipelineError> {
     if options.extrinsic_weight <= 0.0 {
         return Ok(None);
     }
-    let positions = |shape: &PreparedShape<'_>| -> Vec<[f64; 3]> {
-        let area = shape.mesh.total_area();
+    let positions = |shape: &PreparedShape| -> Vec<[f64; 3]> {
+        let area = shape.mesh().total_area();
         let scale = if area > 0.0 { area.sqrt().recip() } else { 1.0 };
         let s = |v: f64| v * scale;
         shape
-            .mesh
+            .mesh()
             .vertices()
             .iter()
             .map(|p| [s(p.x), s(p.y), s(p.z)])
