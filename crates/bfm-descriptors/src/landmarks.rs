@@ -18,7 +18,12 @@ impl LandmarkPairs {
     pub fn parse(text: &str, n_a: usize, n_b: usize) -> Result<Self, LandmarkError> {
         let mut pairs = Vec::new();
         let mut first_line = std::collections::HashMap::new();
-        for (k, raw) in text.lines().enumerate() {
+        // A leading UTF-8 byte-order mark is skipped; lines end at `\n`, `\r\n` or a lone `\r`.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let lines = text
+            .split('\n')
+            .flat_map(|l| l.strip_suffix('\r').unwrap_or(l).split('\r'));
+        for (k, raw) in lines.enumerate() {
             let line = k + 1;
             let content = raw.split('#').next().unwrap_or("").trim();
             if content.is_empty() {
@@ -70,6 +75,19 @@ mod tests {
         let text = "# head, hands\n0 5\n\n  3\t7  # left hand\n2 2\n";
         let l = LandmarkPairs::parse(text, 4, 8).unwrap();
         assert_eq!(l.pairs, vec![(0, 5), (3, 7), (2, 2)]);
+    }
+
+    #[test]
+    fn skips_a_byte_order_mark_and_reads_any_line_ending() {
+        for text in ["\u{feff}0 5\n3 7\n", "0 5\r3 7\r", "0 5\r\n3 7\r\n"] {
+            let l = LandmarkPairs::parse(text, 4, 8).unwrap();
+            assert_eq!(l.pairs, vec![(0, 5), (3, 7)], "{text:?}");
+        }
+        let err = LandmarkPairs::parse("0 1\r1 x\r", 4, 8).unwrap_err();
+        assert!(
+            matches!(err, LandmarkError::Syntax { line: 2, .. }),
+            "{err:?}"
+        );
     }
 
     #[test]

@@ -1,16 +1,15 @@
 //! The last stage: the chosen, refined map aligned extrinsically
 //! ([`bfm_refine::ExtrinsicAlignment`]).
 
-use bfm_refine::ExtrinsicAlignment;
-use ndarray::Array2;
+use bfm_refine::{ExtrinsicAlignment, Refined};
 
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
 use crate::shape::PreparedShape;
 
-/// The point map A → B after [`ExtrinsicAlignment`] from `map` (A → B) with weight
-/// `options.extrinsic_weight` on the first `k_basis` functions, and its `k_basis × k_basis`
-/// functional map; `None` when the weight is 0.
+/// [`ExtrinsicAlignment`] of `map` (A → B) with weight `options.extrinsic_weight` on the
+/// first `k_basis` functions: the point map A → B (`t`) and its `k_basis × k_basis`
+/// functional map (`c`); `None` when the weight is 0.
 ///
 /// The positions are those of the prepared meshes scaled to unit area (the rigid fit
 /// takes care of any translation), so the weight means the same at every scale.
@@ -19,7 +18,7 @@ pub fn extrinsic_alignment(
     b: &PreparedShape,
     map: &[usize],
     options: &MatchOptions,
-) -> Result<Option<(Array2<f64>, Vec<usize>)>, PipelineError> {
+) -> Result<Option<Refined>, PipelineError> {
     if options.extrinsic_weight <= 0.0 {
         return Ok(None);
     }
@@ -42,5 +41,5 @@ pub fn extrinsic_alignment(
         ..defaults
     };
     let refined = align.refine(&b.basis, &a.basis, &positions(b), &positions(a), map)?;
-    Ok(Some((refined.c, refined.t)))
+    Ok(Some(refined))
 }

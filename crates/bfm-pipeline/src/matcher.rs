@@ -210,7 +210,7 @@ fn match_conditioned(
     let (fmap, map) = timed(Stage::Alignment, progress, &mut timings, || {
         extrinsic_alignment(a, b, &map, options)
     })?
-    .unwrap_or((fmap, map));
+    .map_or((fmap, map), |aligned| (aligned.c, aligned.t));
     let (n_a, n_b) = (a.mesh().n_vertices(), b.mesh().n_vertices());
     Ok(MatchResult {
         many_to_one: many_to_one(&map),

@@ -255,30 +255,17 @@ mod tests {
 
     #[test]
     fn a_scrambled_self_map_is_restored() {
+        use crate::subsample::tests::grid_mesh;
         use bfm_laplace::{Cotangent, Discretization};
-        use bfm_mesh::{Point3, TriMesh};
         use bfm_spectral::{DenseSolver, Eigensolver};
         // A bumpy 9 × 9 grid of unit area, mapped to itself from a start with every
         // seventh vertex sent to a far vertex.
         let m = 9;
-        let h = 1.0 / (m - 1) as f64;
-        let vertices: Vec<Point3<f64>> = (0..m * m)
-            .map(|i| {
-                let (x, y) = ((i % m) as f64 * h, (i / m) as f64 * h);
-                Point3::new(x, y, 0.2 * (3.0 * x).sin() * (2.0 * y).cos())
-            })
-            .collect();
-        let id = |x: usize, y: usize| (y * m + x) as u32;
-        let faces = (0..(m - 1) * (m - 1))
-            .flat_map(|i| {
-                let (x, y) = (i % (m - 1), i / (m - 1));
-                [
-                    [id(x, y), id(x + 1, y), id(x + 1, y + 1)],
-                    [id(x, y), id(x + 1, y + 1), id(x, y + 1)],
-                ]
-            })
-            .collect();
-        let mesh = TriMesh::new(vertices, faces).unwrap().area_normalized();
+        let bump = |i: usize| {
+            let (x, y) = ((i % m) as f64 / 8.0, (i / m) as f64 / 8.0);
+            1.6 * (3.0 * x).sin() * (2.0 * y).cos()
+        };
+        let mesh = grid_mesh(m, bump).area_normalized();
         let basis = DenseSolver::default()
             .solve(&Cotangent.assemble(&mesh).unwrap(), 12)
             .unwrap();

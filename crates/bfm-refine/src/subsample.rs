@@ -105,12 +105,12 @@ pub(crate) fn orthogonalize(c: ArrayView2<'_, f64>) -> Result<Array2<f64>, Refin
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use bfm_mesh::Point3;
 
     /// An `m × m` grid in the plane, its heights `z` given per vertex index.
-    fn grid_mesh(m: usize, z: impl Fn(usize) -> f64) -> TriMesh {
+    pub(crate) fn grid_mesh(m: usize, z: impl Fn(usize) -> f64) -> TriMesh {
         let vertices = (0..m * m)
             .map(|i| Point3::new((i % m) as f64, (i / m) as f64, z(i)))
             .collect();

@@ -143,7 +143,8 @@ fn match_checks_its_options_and_paths_before_the_spectra() {
 #[test]
 fn mesh_errors_name_the_file_in_every_command() {
     let dir = scratch("mesh-errors");
-    // A tetrahedron and a fifth vertex on no face: the mass matrix is singular there.
+    // A tetrahedron and a fifth vertex on no face: the mass matrix is singular there
+    // (`match` repairs its input instead: tests/cli_input.rs).
     let lone = dir.join("lone.off");
     std::fs::write(
         &lone,
@@ -156,21 +157,6 @@ fn mesh_errors_name_the_file_in_every_command() {
     for args in [
         vec!["spectrum", l, "--k", "3"],
         vec!["descriptors", l, "--kind", "hks", "--k", "3", "--out", out],
-        vec![
-            "match",
-            l,
-            l,
-            "--out",
-            "x.map",
-            "--k",
-            "3",
-            "--k-fmap",
-            "2",
-            "--detail-k",
-            "2",
-            "--sign-functions",
-            "0",
-        ],
     ] {
         let out = run(&args);
         let stderr = String::from_utf8_lossy(&out.stderr);
