@@ -264,18 +264,23 @@ fn flat_grid(m: usize) -> TriMesh {
     TriMesh::new(vertices, faces).unwrap()
 }
 
+/// The identity basis of `n` vertices (identity mass): operators on it act pointwise.
+fn pointwise_basis(n: usize) -> SpectralBasis {
+    SpectralBasis::new(
+        (0..n).map(|i| i as f64).collect(),
+        Array2::eye(n),
+        Mass::identity(n),
+    )
+    .unwrap()
+}
+
 #[test]
 fn orientation_operator_differentiates_along_the_rotated_gradient() {
     // With the identity basis the operator is pointwise. For f = x on a flat mesh with
     // normal +z, n × ∇f = ŷ: the operator is ∂/∂y, exact for linear functions.
     let mesh = flat_grid(5);
     let n = mesh.n_vertices();
-    let basis = SpectralBasis::new(
-        (0..n).map(|i| i as f64).collect(),
-        Array2::eye(n),
-        Mass::identity(n),
-    )
-    .unwrap();
+    let basis = pointwise_basis(n);
     let x: Array1<f64> = mesh.vertices().iter().map(|p| p.x).collect();
     let y: Array1<f64> = mesh.vertices().iter().map(|p| p.y).collect();
     let op = orientation_operator(&mesh, &basis, x.view(), n).unwrap();
@@ -294,12 +299,7 @@ fn orientation_operator_of_a_function_constant_on_part_of_the_mesh() {
     // faces. The operator still has a row for every vertex, zero where f is constant.
     let mesh = flat_grid(5);
     let n = mesh.n_vertices();
-    let basis = SpectralBasis::new(
-        (0..n).map(|i| i as f64).collect(),
-        Array2::eye(n),
-        Mass::identity(n),
-    )
-    .unwrap();
+    let basis = pointwise_basis(n);
     let f: Array1<f64> = mesh
         .vertices()
         .iter()

@@ -322,16 +322,19 @@ mod tests {
         assert_eq!(areas(&square, &triangulate(&square).unwrap()), (4.0, 4.0));
     }
 
+    /// An L-shaped hexagon of area 3, counter-clockwise.
+    const L_SHAPE: [[f64; 2]; 6] = [
+        [2.0, 0.0],
+        [2.0, 1.0],
+        [1.0, 1.0],
+        [1.0, 2.0],
+        [0.0, 2.0],
+        [0.0, 0.0],
+    ];
+
     #[test]
     fn concave_polygons_cover_their_area_once() {
-        let l_shape = flat(&[
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-            [0.0, 0.0],
-        ]);
+        let l_shape = flat(&L_SHAPE);
         let t = triangulate(&l_shape).unwrap();
         assert_eq!(areas(&l_shape, &t), (3.0, 3.0));
         let star: Vec<[f64; 2]> = (0..10)
@@ -352,14 +355,7 @@ mod tests {
     fn clockwise_and_tilted_polygons_keep_their_orientation() {
         // The L shape clockwise, on a tilted plane: every triangle's normal points the
         // way of the polygon's own (Newell) normal.
-        let mut points = flat(&[
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-            [0.0, 0.0],
-        ]);
+        let mut points = flat(&L_SHAPE);
         points.reverse();
         let tilted: Vec<[f64; 3]> = points
             .iter()
