@@ -395,17 +395,10 @@ mod tests {
             .collect();
         assert_eq!(triangulate(&flat(&pentagram)), Err(SELF_INTERSECTING));
         // Huge coordinates are measured as well as small ones.
-        let huge: Vec<[f64; 3]> = [
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-            [0.0, 0.0],
-        ]
-        .iter()
-        .map(|&[x, y]| [x * 1e300 - 1e300, y * 1e300, 0.0])
-        .collect();
+        let huge: Vec<[f64; 3]> = L_SHAPE
+            .iter()
+            .map(|&[x, y]| [x * 1e300 - 1e300, y * 1e300, 0.0])
+            .collect();
         assert_eq!(triangulate(&huge).unwrap().len(), 4);
         let tiny: Vec<[f64; 3]> = huge
             .iter()

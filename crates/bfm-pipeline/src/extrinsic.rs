@@ -11,8 +11,8 @@ use crate::shape::PreparedShape;
 /// first `k_basis` functions: the point map A → B (`t`) and its `k_basis × k_basis`
 /// functional map (`c`); `None` when the weight is 0.
 ///
-/// The positions are those of the prepared meshes scaled to unit area (the rigid fit
-/// takes care of any translation), so the weight means the same at every scale.
+/// The positions are those of the prepared meshes, which the input conditioning has
+/// centred and scaled to unit area, so the weight means the same at every scale.
 pub fn extrinsic_alignment(
     a: &PreparedShape,
     b: &PreparedShape,
@@ -23,14 +23,11 @@ pub fn extrinsic_alignment(
         return Ok(None);
     }
     let positions = |shape: &PreparedShape| -> Vec<[f64; 3]> {
-        let area = shape.mesh().total_area();
-        let scale = if area > 0.0 { area.sqrt().recip() } else { 1.0 };
-        let s = |v: f64| v * scale;
         shape
             .mesh()
             .vertices()
             .iter()
-            .map(|p| [s(p.x), s(p.y), s(p.z)])
+            .map(|p| [p.x, p.y, p.z])
             .collect()
     };
     let defaults = ExtrinsicAlignment::default();

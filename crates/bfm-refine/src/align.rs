@@ -71,7 +71,11 @@ impl ExtrinsicAlignment {
         let phi_m = basis_m.eigenvectors().slice_move(s![.., ..k]);
         let phi_n = basis_n.eigenvectors().slice_move(s![.., ..k]);
         let scale = self.weight * (k as f64).sqrt();
-        let features_m = Array2::from_shape_fn((x_m.len(), 3), |(v, j)| scale * x_m[v][j]);
+        let mut step = AugmentedNearestNeighbor {
+            features_m: Array2::from_shape_fn((x_m.len(), 3), |(v, j)| scale * x_m[v][j]),
+            features_n: Array2::zeros((x_n.len(), 3)),
+            search: Search::Auto,
+        };
         let mut t = t0.to_vec();
         let mut c = fmap_from_pointmap(basis_m, basis_n, &t, k, k)?;
         for it in 0..self.iterations {
@@ -80,13 +84,7 @@ impl ExtrinsicAlignment {
             } else {
                 self.k_deform
             };
-            let fitted = fit_positions(basis_n, x_n, x_m, &t, d)?;
-            let features_n = fitted.mapv(|v| scale * v);
-            let step = AugmentedNearestNeighbor {
-                features_m: features_m.clone(),
-                features_n,
-                search: Search::Auto,
-            };
+            step.features_n = fit_positions(basis_n, x_n, x_m, &t, d)?.mapv_into(|v| scale * v);
             t = step.recover(phi_m, phi_n, c.view())?;
             c = fmap_from_pointmap(basis_m, basis_n, &t, k, k)?;
         }
