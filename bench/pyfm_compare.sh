@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # bfm against pyFM on the same benchmark pairs, same run: pyFM's best configuration
 # (pyfmaps 1.3.1: WKS, descriptor commutativity, orientation-preserving term, K = 30, then
-# ZoomOut 30 → 100; see bench/pyfm_compare.py for every argument) and `bfm eval`'s default
-# method, both scored by `bfm eval` (mean geodesic error / sqrt(area)).
+# ZoomOut 30 → 100; see bench/pyfm_compare.py for every argument) and `bfm eval`'s methods
+# (default: the default pipeline), all scored by `bfm eval` (mean geodesic error / sqrt(area)).
 #
 #   bench/pyfm_compare.sh [DATASET_DIR] [PAIRS]
 #
@@ -12,7 +12,8 @@
 #
 # Defaults: ../shared/data/TOSCA_Isometric beside the project root, every:10 (the 29 pairs
 # 0, 10, ..., 280 of test_pairs.txt, the selection of `bfm eval --pairs every:10`).
-# Environment: PYFM_CONFIGS (space-separated fit configurations of pyfm_compare.py, default
+# Environment: BFM_METHODS (`bfm eval --methods` list, default "bfm"; e.g. "bfm,bfm-extrinsic"),
+# PYFM_CONFIGS (space-separated fit configurations of pyfm_compare.py, default
 # "readme"; "readme legacy" runs both), PYFM_THREADS (BLAS/OpenMP threads of pyFM, default 1:
 # on the shared 2-core machine 2 threads made pyFM slower, see bench/README.md),
 # BFM_GEODESIC_CACHE (geodesic cache folder, default bfm's ~/.cache/bfm/geodesics/DATASET).
@@ -24,6 +25,7 @@ dataset="$(cd "${1:-$root/../shared/data/TOSCA_Isometric}" && pwd)"
 pairs="${2:-every:10}"
 out="$here/out/pyfm"
 configs="${PYFM_CONFIGS:-readme}"
+methods="${BFM_METHODS:-bfm}"
 
 . "$here/pyfm_env.sh"
 
@@ -35,8 +37,8 @@ rm -rf "$out"
 mkdir -p "$out"
 echo "pyfmaps $("$venv/bin/pip" show pyfmaps | sed -n 's/^Version: //p'), $(py -c 'import numpy, scipy, sklearn; print("numpy", numpy.__version__, "scipy", scipy.__version__, "scikit-learn", sklearn.__version__)'), pyFM threads: $threads; $("$bfm" --version)"
 echo "load before bfm: $(uptime)"
-"$bfm" eval --dataset "$dataset" --pairs "$pairs" --out "$out/bfm" --cache "$cache" \
-  > "$out/bfm.txt" 2> "$out/bfm.log"
+"$bfm" eval --dataset "$dataset" --pairs "$pairs" --methods "$methods" --out "$out/bfm" \
+  --cache "$cache" > "$out/bfm.txt" 2> "$out/bfm.log"
 for config in $configs; do
   echo "load before pyFM ($config): $(uptime)"
   py "$here/pyfm_compare.py" run "$dataset" "$pairs" "$out" "$config" 2> "$out/pyfm-$config.log"

@@ -9,12 +9,13 @@
 //! symmetry and appended as one more candidate (the final round's entrants). The CSV
 //! holds the screened scores, the scores of the full maps (`f_*` columns; with
 //! `--screened-only`, the screened scores again) and, for the repaired candidates, the
-//! fraction of A's area the repair sent through the symmetry (`flipped_area`).
+//! fraction of A's area the repair sent through the symmetry (`flipped_area`) and, with
+//! `--rank extrinsic`, the extrinsic residuals (`extrinsic`, `f_extrinsic`).
 //!
 //! ```text
 //! cargo run --release --example start_candidates -- --dataset ../shared/data/FAUST \
 //!     --pairs every:3 --kept 3 --cache ~/.cache/bfm/geodesics/FAUST [--csv FILE] \
-//!     [--rank detail-coverage|detail|energy] [--detail-k 20] [--repair] [--screened-only]
+//!     [--rank detail-coverage|detail|energy|extrinsic] [--detail-k 20] [--repair] [--screened-only]
 //! ```
 //! Pipeline options are the defaults (docs/experiments.md, "Start search").
 
@@ -26,7 +27,8 @@ use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
-    CandidateRank, CandidateScore, MatchOptions, PreparedShape, Start, StartOrigin, StartSearch,
+    CandidateRank, CandidateScore, ExtrinsicScore, MatchOptions, PreparedShape, Start, StartOrigin,
+    StartSearch,
 };
 use clap::Parser;
 
@@ -51,8 +53,8 @@ struct Args {
     /// times faster).
     #[arg(long)]
     screened_only: bool,
-    /// What ranks the candidates that keep the orientation: detail-coverage, detail or
-    /// energy.
+    /// What ranks the candidates that keep the orientation: detail-coverage, detail,
+    /// energy or extrinsic.
     #[arg(long, default_value_t = StartSearch::default().rank)]
     rank: CandidateRank,
     /// Also screen every candidate repaired through B's intrinsic symmetry.
@@ -103,6 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }];
         starts.extend(sign_starts(&pa, &pb, &problem, &options.start_search)?);
         starts.extend(oriented_start(&pa, &pb, &constraints, &options)?);
+        let extrinsic = ExtrinsicScore::for_rank(&pa, &pb, &options)?;
         let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
             let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
             Ok(score_map(&a, &b, rows, &map, "candidate")?.direct.mean)
@@ -133,8 +136,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (f64::NAN, screened.score)
             } else {
                 let (_, full) = refine_chosen(&pa, &pb, start, Some(&screened), &options, &nn)?;
-                let score =
-                    candidate_score(&pa, &pb, &problem, &full, &options, reference.as_deref())?;
+                let score = candidate_score(
+                    &pa,
+                    &pb,
+                    &problem,
+                    &full,
+                    &options,
+                    reference.as_deref(),
+                    extrinsic.as_ref(),
+                )?;
                 (error(&full)?, score)
             };
             candidates.push(Candidate {
@@ -196,7 +206,13 @@ fn report(pairs: &[(String, Vec<Candidate>)], kept: usize, rank: CandidateRank) 
     let chosen = |k: usize, tolerance: f64, min_overlap: f64| {
         let value = mean(pairs.iter().map(|p| {
             let scores: Vec<CandidateScore> = p.1[..=k].iter().map(|c| c.screened).collect();
-            p.1[choose(&scores, tolerance, min_overlap, rank).unwrap_or(0)].full_error
+            let rule = StartSearch {
+                orientation_tolerance: tolerance,
+                min_overlap,
+                rank,
+                ..StartSearch::default()
+            };
+            p.1[choose(&scores, &rule).unwrap_or(0)].full_error
         }));
         format!("{value:.4}")
     };
@@ -229,7 +245,7 @@ fn write_csv(
     let mut file = std::fs::File::create(path)?;
     writeln!(
         file,
-        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage,f_agreement,f_detail,f_coverage,f_overlap,f_energy,flipped_area"
+        "pair_a,pair_b,candidate,origin,agreement,energy,detail,overlap,screened_error,full_error,screened_coverage,f_agreement,f_detail,f_coverage,f_overlap,f_energy,flipped_area,extrinsic,f_extrinsic"
     )?;
     for (pair, candidates) in pairs {
         for (i, c) in candidates.iter().enumerate() {
@@ -241,7 +257,7 @@ fn write_csv(
             };
             writeln!(
                 file,
-                "{pair},{i},{origin},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{pair},{i},{origin},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 c.screened.agreement,
                 c.screened.energy,
                 c.screened.detail,
@@ -254,7 +270,9 @@ fn write_csv(
                 c.full.coverage,
                 c.full.overlap,
                 c.full.energy,
-                c.flipped_area
+                c.flipped_area,
+                c.screened.extrinsic,
+                c.full.extrinsic
             )?;
         }
     }

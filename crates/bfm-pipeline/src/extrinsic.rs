@@ -1,11 +1,13 @@
-//! The last stage: the chosen, refined map aligned extrinsically
-//! ([`bfm_refine::ExtrinsicAlignment`]).
+//! The extrinsic alignment ([`bfm_refine::ExtrinsicAlignment`]) in the pipeline: the last
+//! stage on all vertices ([`extrinsic_alignment`]), and the score of the start search on
+//! farthest-point samples ([`ExtrinsicScore`]).
 
-use bfm_refine::{ExtrinsicAlignment, Refined};
+use bfm_refine::{fit_residual, ExtrinsicAlignment, Refined};
+use bfm_spectral::SampledBasis;
 
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
-use crate::shape::PreparedShape;
+use crate::shape::{subsample, PreparedShape};
 
 /// [`ExtrinsicAlignment`] of `map` (A → B) with weight `options.extrinsic_weight` on the
 /// first `k_basis` functions: the point map A → B (`t`) and its `k_basis × k_basis`
@@ -22,21 +24,142 @@ pub fn extrinsic_alignment(
     if options.extrinsic_weight <= 0.0 {
         return Ok(None);
     }
-    let positions = |shape: &PreparedShape| -> Vec<[f64; 3]> {
-        shape
-            .mesh()
-            .vertices()
-            .iter()
-            .map(|p| [p.x, p.y, p.z])
-            .collect()
-    };
+    let refined = alignment(options, options.extrinsic_weight).refine(
+        &b.basis,
+        &a.basis,
+        &positions(b, None),
+        &positions(a, None),
+        map,
+    )?;
+    Ok(Some(refined))
+}
+
+/// The alignment of `options`: `k_basis` functions, the default deformation (at most
+/// `k_basis` functions) and iterations, weight `weight`.
+fn alignment(options: &MatchOptions, weight: f64) -> ExtrinsicAlignment {
     let defaults = ExtrinsicAlignment::default();
-    let align = ExtrinsicAlignment {
+    ExtrinsicAlignment {
         k: options.k_basis,
         k_deform: defaults.k_deform.min(options.k_basis),
-        weight: options.extrinsic_weight,
+        weight,
         ..defaults
-    };
-    let refined = align.refine(&b.basis, &a.basis, &positions(b), &positions(a), map)?;
-    Ok(Some(refined))
+    }
+}
+
+/// The conditioned positions of `shape`, on `samples` (`None`: every vertex).
+fn positions(shape: &PreparedShape, samples: Option<&[usize]>) -> Vec<[f64; 3]> {
+    let vertices = shape.mesh().vertices();
+    let point = |v: usize| [vertices[v].x, vertices[v].y, vertices[v].z];
+    match samples {
+        Some(samples) => samples.iter().map(|&v| point(v)).collect(),
+        None => (0..vertices.len()).map(point).collect(),
+    }
+}
+
+/// The extrinsic score of a candidate point map A → B ([`crate::CandidateRank::Extrinsic`]):
+/// the map, restricted to `start_search.samples` farthest points of each shape, aligned as
+/// the last stage aligns (same weight, deformation and iterations, on
+/// [`SampledBasis`]es), and the [`fit_residual`] of the aligned map. With the last stage
+/// off (`extrinsic_weight` 0) the score aligns at the default weight.
+///
+/// The residual is small when a rigid motion and a smooth deformation of A carry it onto
+/// B where the map says; a map that turns a body around (head to tail, left to right: the
+/// orientation kept, the intrinsic energy about the same) needs a large deformation to do
+/// so, and a partial flip tears A apart. Built once per pair, it scores each candidate in
+/// `O(samples² · k)`.
+#[derive(Debug, Clone)]
+pub struct ExtrinsicScore {
+    basis_a: SampledBasis,
+    basis_b: SampledBasis,
+    x_a: Vec<[f64; 3]>,
+    x_b: Vec<[f64; 3]>,
+    samples_a: Vec<usize>,
+    /// For each vertex of B, the index of its nearest sample (straight-line distance).
+    nearest_b: Vec<usize>,
+    align: ExtrinsicAlignment,
+}
+
+impl ExtrinsicScore {
+    /// The score of `options` for the pair.
+    pub fn new(
+        a: &PreparedShape,
+        b: &PreparedShape,
+        options: &MatchOptions,
+    ) -> Result<Self, PipelineError> {
+        let sample = subsample(a, b, options.start_search.samples);
+        let weight = match options.extrinsic_weight {
+            w if w > 0.0 => w,
+            _ => MatchOptions::default().extrinsic_weight,
+        };
+        let align = alignment(options, weight);
+        let (x_a, x_b) = (positions(a, Some(&sample.n)), positions(b, Some(&sample.m)));
+        let nearest_b = positions(b, None)
+            .iter()
+            .map(|p| nearest(p, &x_b))
+            .collect();
+        let sampled = |shape: &PreparedShape, samples: &[usize], label: char| {
+            SampledBasis::new(&shape.basis, samples, align.k).map_err(|source| {
+                PipelineError::Spectral {
+                    shape: label,
+                    source,
+                }
+            })
+        };
+        Ok(Self {
+            basis_a: sampled(a, &sample.n, 'A')?,
+            basis_b: sampled(b, &sample.m, 'B')?,
+            x_a,
+            x_b,
+            samples_a: sample.n,
+            nearest_b,
+            align,
+        })
+    }
+
+    /// The score of `options` when their rank uses it
+    /// ([`crate::CandidateRank::uses_extrinsic`] with the start search on), else `None`.
+    pub fn for_rank(
+        a: &PreparedShape,
+        b: &PreparedShape,
+        options: &MatchOptions,
+    ) -> Result<Option<Self>, PipelineError> {
+        let search = &options.start_search;
+        if search.is_on() && search.rank.uses_extrinsic() {
+            Ok(Some(Self::new(a, b, options)?))
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// The residual of the aligned `map` (A → B, one entry per vertex of A): the mean
+    /// squared distance, on the unit-area shapes, between A's samples fitted by a rigid
+    /// motion and a smooth deformation and their images.
+    pub fn residual(&self, map: &[usize]) -> Result<f64, PipelineError> {
+        if let Some(&v) = map.iter().find(|&&v| v >= self.nearest_b.len()) {
+            return Err(PipelineError::InvalidOption(format!(
+                "a candidate map sends a vertex to {v}, B has {} vertices",
+                self.nearest_b.len()
+            )));
+        }
+        let start: Vec<usize> = self
+            .samples_a
+            .iter()
+            .map(|&v| self.nearest_b[map[v]])
+            .collect();
+        let (basis_a, basis_b) = (&self.basis_a, &self.basis_b);
+        let aligned = self
+            .align
+            .refine(basis_b, basis_a, &self.x_b, &self.x_a, &start)?;
+        let d = self.align.k_deform;
+        Ok(fit_residual(basis_a, &self.x_a, &self.x_b, &aligned.t, d)?)
+    }
+}
+
+/// The index of the point of `points` nearest to `p` (the first on ties; `points` not
+/// empty).
+fn nearest(p: &[f64; 3], points: &[[f64; 3]]) -> usize {
+    let distance = |q: &[f64; 3]| (0..3).map(|j| (p[j] - q[j]).powi(2)).sum::<f64>();
+    (0..points.len())
+        .min_by(|&i, &j| distance(&points[i]).total_cmp(&distance(&points[j])))
+        .unwrap_or(0)
 }

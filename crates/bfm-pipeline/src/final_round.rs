@@ -8,10 +8,11 @@ use ndarray::Array2;
 use rayon::prelude::*;
 
 use crate::error::PipelineError;
+use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::{recovery, refine_chosen};
 use crate::shape::PreparedShape;
-use crate::starts::{candidate_score, map_overlap, CandidateScore, Screened, Start};
+use crate::starts::{candidate_score, eligible, map_overlap, CandidateScore, Screened, Start};
 use crate::symmetry::{intrinsic_symmetry, repair_flips, repaired_start};
 
 /// What the final round chose.
@@ -62,9 +63,9 @@ pub fn final_round(
     let method = method.as_ref();
     let search = &options.start_search;
     let rank = search.rank;
-    let mut order: Vec<usize> = (0..screened.len())
-        .filter(|&i| screened[i].score.overlap >= search.min_overlap)
-        .collect();
+    let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
+    let eligible = eligible(&scores, search);
+    let mut order: Vec<usize> = (0..screened.len()).filter(|&i| eligible[i]).collect();
     order.sort_by(|&i, &j| {
         rank.key(&screened[i].score)
             .total_cmp(&rank.key(&screened[j].score))
@@ -120,9 +121,20 @@ pub fn final_round(
             })
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
+    let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
     let scores = entrants
-        .iter()
-        .map(|e| candidate_score(a, b, problem, &e.map, options, reference))
+        .par_iter()
+        .map(|e| {
+            candidate_score(
+                a,
+                b,
+                problem,
+                &e.map,
+                options,
+                reference,
+                extrinsic.as_ref(),
+            )
+        })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     let competing: Vec<usize> = (0..entrants.len())
         .filter(|&i| {
@@ -241,6 +253,7 @@ mod tests {
                 detail: 0.1,
                 overlap: 1.0,
                 coverage: 0.5,
+                extrinsic: f64::NAN,
             },
         }
     }

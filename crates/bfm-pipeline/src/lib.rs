@@ -84,7 +84,7 @@ pub use constraints::{build_constraints, ConstraintSummary};
 pub use coverage::{collapsed, COLLAPSE_COVERAGE};
 pub use detail::detail_residual;
 pub use error::PipelineError;
-pub use extrinsic::extrinsic_alignment;
+pub use extrinsic::{extrinsic_alignment, ExtrinsicScore};
 pub use final_round::{
     final_round, needs_final_round, repair_competes, FinalRound, DUPLICATE_MAP_OVERLAP,
     REPAIR_COVERAGE_SLACK,
@@ -101,8 +101,8 @@ pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
 pub use starts::{
-    candidate_score, choose, map_overlap, screen, sign_starts, CandidateScore, Screened, Start,
-    StartOrigin, DUPLICATE_START_DISTANCE,
+    candidate_score, choose, eligible, map_overlap, screen, sign_starts, CandidateScore, Screened,
+    Start, StartOrigin, DUPLICATE_START_DISTANCE,
 };
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,

@@ -237,11 +237,40 @@ pub struct StartSearch {
     /// fraction of `√area(B)` ([`crate::map_overlap`]; in `(0, 1]`).
     pub overlap_radius: f64,
     /// A sign start competes only if it sends at least this fraction of A to the same
-    /// place as the descriptor solve (in `[0, 1]`).
+    /// place as the descriptor solve (in `[0, 1]`), unless the test is waived
+    /// ([`StartSearch::overlap_waiver`]).
     pub min_overlap: f64,
+    /// The overlap test is waived, and every candidate competes, when the best orientation
+    /// agreement among the candidates it admits lies more than this below the best of all
+    /// (in `[0, 1]`; 1: never waived). The test assumes the descriptor solve is right up to
+    /// local errors; when every candidate near it is partly turned inside out while another
+    /// keeps the orientation, the descriptor solve itself is the turned map (animals of
+    /// different species, head to tail), and the test would keep the correct starts out.
+    /// Chosen on the tuning splits: 0.15–0.3 give the same maps on all three (0.1 turns a
+    /// FAUST pair around, 0.4 keeps SMAL_r_train pairs turned; docs/experiments.md,
+    /// "Overlap waiver").
+    pub overlap_waiver: f64,
 }
 
 impl StartSearch {
+    /// This search made for pairs of different species (animals of several kinds): every
+    /// distinct sign start screened ([`StartSearch::kept`] and
+    /// [`StartSearch::kept_widened`] 32, all of the default 2⁵), ranked by
+    /// [`CandidateRank::Extrinsic`], no final round. On SMAL_r_train's tuning pairs it
+    /// halves the error of turned-around animals; on FAUST's it turns some humans around
+    /// (docs/results.md, "Non-isometric pairs").
+    /// `StartSearch::default().extrinsic()` is the search of `bfm eval`'s method
+    /// `bfm-extrinsic`.
+    pub fn extrinsic(self) -> Self {
+        Self {
+            kept: 32,
+            kept_widened: 32,
+            final_below: 0.0,
+            rank: CandidateRank::Extrinsic,
+            ..self
+        }
+    }
+
     /// No sign starts: the descriptor solve alone.
     pub fn off() -> Self {
         Self {
@@ -260,15 +289,9 @@ impl StartSearch {
         self.is_on() && (self.rank.uses_detail() || self.detail_weight > 0.0)
     }
 
-    /// The candidate these options choose among `scores` ([`crate::choose`] with this
-    /// orientation tolerance, minimum overlap and rank).
+    /// The candidate these options choose among `scores` ([`crate::choose`]).
     pub fn choose(&self, scores: &[crate::CandidateScore]) -> Option<usize> {
-        crate::choose(
-            scores,
-            self.orientation_tolerance,
-            self.min_overlap,
-            self.rank,
-        )
+        crate::choose(scores, self)
     }
 }
 
@@ -294,6 +317,7 @@ impl Default for StartSearch {
             detail_weight: 6.0,
             overlap_radius: 0.1,
             min_overlap: 0.2,
+            overlap_waiver: 0.2,
         }
     }
 }
@@ -314,6 +338,17 @@ pub enum CandidateRank {
     /// (docs/experiments.md, "Coverage in the rank").
     #[default]
     DetailPerCoverage,
+    /// The residual of the candidate's extrinsic alignment on farthest-point samples
+    /// ([`crate::ExtrinsicScore`]): how far a rigid motion and a smooth deformation of A
+    /// are from carrying it onto B where the map says. A body turned around (head to
+    /// tail and left to right, the orientation kept) needs a large deformation, whatever
+    /// its intrinsic energy; on animals of different species the energy and the detail
+    /// cannot tell it from the correct map (docs/experiments.md, "Extrinsic rank"). A
+    /// human body turned around, though, fits about as well as the correct map (its front
+    /// and back are alike at low frequency, and a change of pose costs the correct map
+    /// more): not the default, see [`StartSearch::extrinsic`]. With this rank the overlap
+    /// test is off ([`crate::choose`]).
+    Extrinsic,
 }
 
 impl CandidateRank {
@@ -323,7 +358,13 @@ impl CandidateRank {
             Self::Energy => score.energy,
             Self::Detail => score.detail,
             Self::DetailPerCoverage => score.detail / score.coverage,
+            Self::Extrinsic => score.extrinsic,
         }
+    }
+
+    /// Whether this rank needs the [`crate::ExtrinsicScore`].
+    pub fn uses_extrinsic(self) -> bool {
+        self == Self::Extrinsic
     }
 
     /// Whether this rank needs the shell detail.
@@ -336,6 +377,7 @@ named_choice!(CandidateRank, "candidate rank", {
     Energy => "energy",
     Detail => "detail",
     DetailPerCoverage => "detail-coverage",
+    Extrinsic => "extrinsic",
 });
 
 /// Every option of [`crate::match_shapes`].

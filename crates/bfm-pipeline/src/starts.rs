@@ -11,7 +11,8 @@ use rayon::prelude::*;
 
 use crate::detail::{detail_residual, nn_step};
 use crate::error::PipelineError;
-use crate::options::{CandidateRank, MatchOptions, StartSearch};
+use crate::extrinsic::ExtrinsicScore;
+use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::refine;
 use crate::shape::{subsample, PreparedShape};
 
@@ -186,7 +187,16 @@ pub fn screen(
     reference: Option<&[usize]>,
 ) -> Result<Screened, PipelineError> {
     let (c, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
-    scored(a, b, problem, (c, map), options, reference)
+    let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
+    scored(
+        a,
+        b,
+        problem,
+        (c, map),
+        options,
+        reference,
+        extrinsic.as_ref(),
+    )
 }
 
 /// The screened candidate of a screening refinement `(c, map)`.
@@ -197,13 +207,16 @@ fn scored(
     (c, map): (Array2<f64>, Vec<usize>),
     options: &MatchOptions,
     reference: Option<&[usize]>,
+    extrinsic: Option<&ExtrinsicScore>,
 ) -> Result<Screened, PipelineError> {
-    let score = candidate_score(a, b, problem, &map, options, reference)?;
+    let score = candidate_score(a, b, problem, &map, options, reference, extrinsic)?;
     Ok(Screened { c, map, score })
 }
 
 /// The score of the point map `map` (A → B); `reference` is the descriptor solve's
-/// screened map (`None`: `map` is that map).
+/// screened map (`None`: `map` is that map); `extrinsic` the pair's extrinsic score
+/// (`None`: [`CandidateScore::extrinsic`] is `NaN`; [`ExtrinsicScore::for_rank`] builds it
+/// when the options' rank needs it).
 pub fn candidate_score(
     a: &PreparedShape,
     b: &PreparedShape,
@@ -211,6 +224,7 @@ pub fn candidate_score(
     map: &[usize],
     options: &MatchOptions,
     reference: Option<&[usize]>,
+    extrinsic: Option<&ExtrinsicScore>,
 ) -> Result<CandidateScore, PipelineError> {
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
@@ -223,6 +237,7 @@ pub fn candidate_score(
         detail: detail_residual(a, b, map),
         overlap,
         coverage: coverage(map, b.mesh().n_vertices()),
+        extrinsic: extrinsic.map_or(Ok(f64::NAN), |e| e.residual(map))?,
     })
 }
 
@@ -244,15 +259,45 @@ pub(crate) fn screen_and_choose(
     // The refinements are independent and small (500 samples), so they run side by side;
     // the scores need the descriptor solve's screened map, the first.
     let screening = options.screening();
+    let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
     let screen_all = |starts: &[Start], screened: &mut Vec<Screened>| {
         let refined = starts
             .par_iter()
             .map(|start| refine(a, b, start.c.view(), &screening, method))
             .collect::<Result<Vec<_>, PipelineError>>()?;
-        for candidate in refined {
-            let reference = screened.first().map(|s| s.map.as_slice());
-            screened.push(scored(a, b, problem, candidate, options, reference)?);
+        // The first is the reference of the others' overlaps.
+        let mut refined = refined.into_iter();
+        if screened.is_empty() {
+            if let Some(first) = refined.next() {
+                screened.push(scored(
+                    a,
+                    b,
+                    problem,
+                    first,
+                    options,
+                    None,
+                    extrinsic.as_ref(),
+                )?);
+            }
         }
+        let reference = screened.first().map(|s| s.map.clone());
+        let rest = refined
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|candidate| {
+                let reference = reference.as_deref();
+                scored(
+                    a,
+                    b,
+                    problem,
+                    candidate,
+                    options,
+                    reference,
+                    extrinsic.as_ref(),
+                )
+            })
+            .collect::<Result<Vec<_>, PipelineError>>()?;
+        screened.extend(rest);
         Ok::<_, PipelineError>(())
     };
     let chosen = |screened: &[Screened]| {
@@ -310,13 +355,19 @@ pub struct CandidateScore {
     pub overlap: f64,
     /// The fraction of B's vertices its point map hits ([`bfm_assign::coverage`]).
     pub coverage: f64,
+    /// Its [`ExtrinsicScore::residual`] (`NaN` when the rank does not use it,
+    /// [`crate::CandidateRank::uses_extrinsic`]).
+    pub extrinsic: f64,
 }
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
-/// on less than `min_overlap` of A are out; among the rest, those whose orientation
-/// agreement is within `tolerance` of the best one compete, and the lowest `rank` wins
-/// (energy, detail residual, or detail residual per covered fraction of B; the first on
-/// ties). `None` when no candidate is left.
+/// on less than `search.min_overlap` of A are out ([`eligible`]: unless the test is waived
+/// because everything it admits is poorly oriented, or the rank is
+/// [`crate::CandidateRank::Extrinsic`], which sees the turned maps the overlap test keeps out);
+/// among the rest, those whose orientation agreement is within
+/// `search.orientation_tolerance` of the best one compete, and the lowest `search.rank`
+/// wins (energy, detail residual, detail residual per covered fraction of B, or extrinsic
+/// residual; the first on ties). `None` when no candidate is left.
 ///
 /// The energy and the detail alone cannot tell a map from its left/right mirror image
 /// (both are symmetric under it, and the orientation term is weak), and the agreement
@@ -329,30 +380,64 @@ pub struct CandidateScore {
 /// partial flip can carry the detail as well as the correct map (one leg onto the other);
 /// it folds, though, and covers less of B, which [`CandidateRank::DetailPerCoverage`]
 /// counts.
-pub fn choose(
-    scores: &[CandidateScore],
-    tolerance: f64,
-    min_overlap: f64,
-    rank: CandidateRank,
-) -> Option<usize> {
-    let eligible = |s: &CandidateScore| s.overlap >= min_overlap;
-    let best = scores
-        .iter()
-        .filter(|s| eligible(s))
-        .map(|s| s.agreement)
-        .fold(f64::NEG_INFINITY, f64::max);
+pub fn choose(scores: &[CandidateScore], search: &StartSearch) -> Option<usize> {
+    let rank = search.rank;
+    let eligible = eligible(scores, search);
+    let best = best_agreement(scores, &eligible);
     let key = |s: &CandidateScore| rank.key(s);
     scores
         .iter()
         .enumerate()
-        .filter(|(_, s)| eligible(s) && s.agreement >= best - tolerance)
+        .filter(|&(i, s)| eligible[i] && s.agreement >= best - search.orientation_tolerance)
         .min_by(|x, y| key(x.1).total_cmp(&key(y.1)))
         .map(|(i, _)| i)
+}
+
+/// Which of `scores` may compete at all: those that pass the overlap test
+/// ([`StartSearch::min_overlap`]; none when none does), or every one when the test is
+/// waived ([`StartSearch::overlap_waiver`]) or the rank is
+/// [`crate::CandidateRank::Extrinsic`].
+pub fn eligible(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
+    let passes: Vec<bool> = scores
+        .iter()
+        .map(|s| search.rank.uses_extrinsic() || s.overlap >= search.min_overlap)
+        .collect();
+    let everyone = vec![true; scores.len()];
+    let best_passing = best_agreement(scores, &passes);
+    if best_passing.is_finite()
+        && best_passing < best_agreement(scores, &everyone) - search.overlap_waiver
+    {
+        everyone
+    } else {
+        passes
+    }
+}
+
+/// The best orientation agreement among the `scores` marked in `among` (−∞ when none).
+fn best_agreement(scores: &[CandidateScore], among: &[bool]) -> f64 {
+    scores
+        .iter()
+        .zip(among)
+        .filter(|(_, &marked)| marked)
+        .map(|(s, _)| s.agreement)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::options::CandidateRank;
+
+    /// The rule with this tolerance, minimum overlap and rank, the overlap never waived.
+    fn rule(tolerance: f64, min_overlap: f64, rank: CandidateRank) -> StartSearch {
+        StartSearch {
+            orientation_tolerance: tolerance,
+            min_overlap,
+            rank,
+            overlap_waiver: 1.0,
+            ..StartSearch::default()
+        }
+    }
 
     fn score(agreement: f64, energy: f64, detail: f64, overlap: f64) -> CandidateScore {
         CandidateScore {
@@ -361,6 +446,7 @@ mod tests {
             detail,
             overlap,
             coverage: 0.6,
+            extrinsic: f64::NAN,
         }
     }
 
@@ -373,21 +459,66 @@ mod tests {
             score(0.10, 1.0, 0.1, 0.5),
             score(0.90, 2.0, 0.3, 0.5),
         ];
-        assert_eq!(choose(&scores, 0.1, 0.2, energy), Some(2));
-        assert_eq!(choose(&scores, 0.1, 0.2, detail), Some(0));
-        assert_eq!(choose(&scores, 0.0, 0.2, energy), Some(0));
-        assert_eq!(choose(&scores, 1.0, 0.2, energy), Some(1));
+        assert_eq!(choose(&scores, &rule(0.1, 0.2, energy)), Some(2));
+        assert_eq!(choose(&scores, &rule(0.1, 0.2, detail)), Some(0));
+        assert_eq!(choose(&scores, &rule(0.0, 0.2, energy)), Some(0));
+        assert_eq!(choose(&scores, &rule(1.0, 0.2, energy)), Some(1));
         // Too little overlap: out, whatever its scores.
         let rotated = [score(0.50, 3.0, 1.0, 1.0), score(0.95, 1.0, 0.1, 0.1)];
-        assert_eq!(choose(&rotated, 0.1, 0.2, energy), Some(0));
-        assert_eq!(choose(&rotated, 0.1, 0.0, energy), Some(1));
-        assert_eq!(choose(&rotated, 0.1, 0.0, detail), Some(1));
-        assert_eq!(choose(&rotated, 0.1, 1.1, detail), None);
-        assert_eq!(choose(&[], 0.1, 0.2, detail), None);
+        assert_eq!(choose(&rotated, &rule(0.1, 0.2, energy)), Some(0));
+        assert_eq!(choose(&rotated, &rule(0.1, 0.0, energy)), Some(1));
+        assert_eq!(choose(&rotated, &rule(0.1, 0.0, detail)), Some(1));
+        assert_eq!(choose(&rotated, &rule(0.1, 1.1, detail)), None);
+        assert_eq!(choose(&[], &rule(0.1, 0.2, detail)), None);
         // Ties keep the first.
         let tie = [score(0.9, 1.0, 0.2, 1.0), score(0.9, 1.0, 0.2, 1.0)];
-        assert_eq!(choose(&tie, 0.1, 0.2, energy), Some(0));
-        assert_eq!(choose(&tie, 0.1, 0.2, detail), Some(0));
+        assert_eq!(choose(&tie, &rule(0.1, 0.2, energy)), Some(0));
+        assert_eq!(choose(&tie, &rule(0.1, 0.2, detail)), Some(0));
+    }
+
+    #[test]
+    fn the_extrinsic_rank_keeps_candidates_that_overlap_nothing() {
+        let with = |agreement: f64, overlap: f64, extrinsic: f64| CandidateScore {
+            extrinsic,
+            ..score(agreement, 1.0, 0.1, overlap)
+        };
+        // The descriptor solve turned around: the correct start overlaps it nowhere.
+        let scores = [
+            with(0.9, 1.0, 3e-3),
+            with(0.9, 0.0, 1e-3),
+            with(0.5, 0.0, 1e-4),
+        ];
+        assert_eq!(
+            choose(&scores, &rule(0.1, 0.2, CandidateRank::Extrinsic)),
+            Some(1)
+        );
+        assert_eq!(
+            choose(&scores, &rule(0.1, 0.2, CandidateRank::Detail)),
+            Some(0)
+        );
+        assert_eq!(
+            choose(&scores, &rule(1.0, 0.2, CandidateRank::Extrinsic)),
+            Some(2)
+        );
+    }
+
+    #[test]
+    fn the_overlap_test_is_waived_when_all_it_admits_is_turned_inside_out() {
+        // The descriptor solve (first) is partly turned inside out; the well-oriented
+        // start overlaps it nowhere.
+        let scores = [score(0.55, 1.0, 0.3, 1.0), score(0.90, 1.0, 0.2, 0.0)];
+        let waived = |waiver: f64| StartSearch {
+            overlap_waiver: waiver,
+            ..rule(0.1, 0.2, CandidateRank::Detail)
+        };
+        assert_eq!(eligible(&scores, &waived(0.2)), [true, true]);
+        assert_eq!(choose(&scores, &waived(0.2)), Some(1));
+        // Within the waiver the test holds.
+        assert_eq!(eligible(&scores, &waived(0.4)), [true, false]);
+        assert_eq!(choose(&scores, &waived(0.4)), Some(0));
+        // A well-oriented descriptor solve keeps the test, whatever the rest.
+        let kept = [score(0.88, 1.0, 0.3, 1.0), score(0.95, 1.0, 0.2, 0.0)];
+        assert_eq!(choose(&kept, &waived(0.2)), Some(0));
     }
 
     #[test]
@@ -399,17 +530,23 @@ mod tests {
             ..score(0.90, 1.0, 0.39, 0.8)
         };
         let scores = [correct, folded];
-        assert_eq!(choose(&scores, 0.1, 0.2, CandidateRank::Detail), Some(1));
-        assert_eq!(choose(&scores, 0.1, 0.2, per_coverage), Some(0));
+        assert_eq!(
+            choose(&scores, &rule(0.1, 0.2, CandidateRank::Detail)),
+            Some(1)
+        );
+        assert_eq!(choose(&scores, &rule(0.1, 0.2, per_coverage)), Some(0));
         // At equal coverage it is the detail rank.
         let even = [correct, score(0.90, 1.0, 0.39, 0.8)];
-        assert_eq!(choose(&even, 0.1, 0.2, per_coverage), Some(1));
+        assert_eq!(choose(&even, &rule(0.1, 0.2, per_coverage)), Some(1));
         // The orientation and overlap tests come first.
         let flipped = CandidateScore {
             coverage: 0.7,
             ..score(0.30, 1.0, 0.2, 1.0)
         };
-        assert_eq!(choose(&[correct, flipped], 0.1, 0.2, per_coverage), Some(0));
+        assert_eq!(
+            choose(&[correct, flipped], &rule(0.1, 0.2, per_coverage)),
+            Some(0)
+        );
     }
 
     #[test]

@@ -44,6 +44,7 @@ pub const OPTION_FIELDS: &[&str] = &[
     "start_search.detail_weight",
     "start_search.overlap_radius",
     "start_search.min_overlap",
+    "start_search.overlap_waiver",
 ];
 
 /// Rejects options that cannot work on meshes `a` and `b` before any work is done: sizes
@@ -178,6 +179,7 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
             search.orientation_tolerance,
         ),
         ("start_search.min_overlap", search.min_overlap),
+        ("start_search.overlap_waiver", search.overlap_waiver),
         ("start_search.widen_below", search.widen_below),
         ("start_search.final_below", search.final_below),
         ("start_search.confirm_overlap", search.confirm_overlap),

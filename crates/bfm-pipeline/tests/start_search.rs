@@ -5,9 +5,9 @@ use bfm_assign::NearestNeighbor;
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
     build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
-    orientation_agreement, refine_chosen, screen, sign_starts, CandidateRank, MatchOptions,
-    PipelineError, PreparedShape, Screened, Silent, Stage, Start, StartOrigin, StartSearch,
-    DUPLICATE_START_DISTANCE,
+    orientation_agreement, refine_chosen, screen, sign_starts, CandidateRank, ExtrinsicScore,
+    MatchOptions, PipelineError, PreparedShape, Screened, Silent, Stage, Start, StartOrigin,
+    StartSearch, DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -434,4 +434,76 @@ fn impossible_search_options_are_rejected() {
             assert!(err.to_string().contains(expected), "{err}");
         }
     });
+}
+
+/// A's conditioned positions turned by 180° about the axis of least spread (the figure
+/// turned upside down and around, its orientation kept), each sent to the nearest vertex
+/// of B.
+fn turned_map(a: &TriMesh, b: &TriMesh) -> Vec<usize> {
+    use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+    let points = |m: &TriMesh| -> Vec<Vector3<f64>> {
+        m.vertices()
+            .iter()
+            .map(|p| Vector3::new(p.x, p.y, p.z))
+            .collect()
+    };
+    let (xa, xb) = (points(a), points(b));
+    let spread = xa
+        .iter()
+        .fold(Matrix3::zeros(), |s, p| s + p * p.transpose());
+    let eigen = spread.symmetric_eigen();
+    let axis = eigen
+        .eigenvectors
+        .column(eigen.eigenvalues.imin())
+        .into_owned();
+    let turn = Rotation3::from_axis_angle(&Unit::new_normalize(axis), std::f64::consts::PI);
+    xa.iter()
+        .map(|p| {
+            let q = turn * p;
+            (0..xb.len())
+                .min_by(|&i, &j| (xb[i] - q).norm().total_cmp(&(xb[j] - q).norm()))
+                .unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
+    let pair = bfm_shapes::pose_pair(1000, 1).unwrap();
+    let options = MatchOptions {
+        start_search: StartSearch::default().extrinsic(),
+        ..small()
+    };
+    let (pa, pb) = PreparedShape::pair(pair.a.mesh(), pair.b.mesh(), &options).unwrap();
+    assert_eq!(
+        pa.mesh().n_vertices(),
+        pair.a.mesh().n_vertices(),
+        "nothing repaired"
+    );
+    let truth: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
+    let score = ExtrinsicScore::new(&pa, &pb, &options).unwrap();
+    let correct = score.residual(&truth).unwrap();
+    let turned = score.residual(&turned_map(pa.mesh(), pb.mesh())).unwrap();
+    assert!(correct.is_finite() && correct >= 0.0);
+    assert!(correct < 0.5 * turned, "correct {correct}, turned {turned}");
+    // A map outside B is an error, not a panic.
+    let mut bad = truth.clone();
+    bad[0] = pb.mesh().n_vertices();
+    assert!(score.residual(&bad).is_err());
+
+    // The search with the extrinsic rank scores every candidate, chooses the lowest
+    // residual among the well-oriented ones, and finds the correct map.
+    let result = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
+    let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
+    assert!(scores.len() > StartSearch::default().kept_widened.min(8));
+    assert!(scores.iter().all(|s| s.extrinsic.is_finite()));
+    let index = options.start_search.choose(&scores).unwrap();
+    assert_eq!(result.start, result.candidates[index].0);
+    assert!(result.finalists.is_empty(), "no final round");
+    let b_points = pb.mesh().vertices();
+    let error: f64 = (result.map.iter().zip(&truth))
+        .map(|(&i, &j)| (b_points[i] - b_points[j]).norm())
+        .sum::<f64>()
+        / truth.len() as f64;
+    assert!(error < 0.05, "mean error {error} of unit area");
 }

@@ -176,6 +176,29 @@ pub fn fit_positions<B: Basis + ?Sized>(
     Ok(moved + bfm_spectral::par_dot(phi, tau.view()))
 }
 
+/// How well a rigid motion and a smooth deformation explain the point map `t: N → M`: the
+/// mass-weighted mean squared distance between N's positions fitted to their images
+/// ([`fit_positions`] with `d` deformation functions) and those images `X_M[t]`. Positions
+/// as in [`fit_positions`]; 0 for a map that is such a motion exactly.
+pub fn fit_residual<B: Basis + ?Sized>(
+    basis_n: &B,
+    x_n: &[[f64; 3]],
+    x_m: &[[f64; 3]],
+    t: &[usize],
+    d: usize,
+) -> Result<f64, RefineError> {
+    let fitted = fit_positions(basis_n, x_n, x_m, t, d)?;
+    let mut weights = vec![0.0; x_n.len()];
+    basis_n.mass().apply(&vec![1.0; x_n.len()], &mut weights);
+    let (mut total, mut weight) = (0.0, 0.0);
+    for ((row, &image), &w) in fitted.rows().into_iter().zip(t).zip(&weights) {
+        let target = x_m[image];
+        total += w * (0..3).map(|j| (row[j] - target[j]).powi(2)).sum::<f64>();
+        weight += w;
+    }
+    Ok(if weight > 0.0 { total / weight } else { 0.0 })
+}
+
 /// The proper rotation `R` and translation `b` minimizing `Σ_v w_v ‖R x_v + b − y_v‖²`
 /// (Kabsch / Umeyama without scale; the sign of the smallest singular direction is flipped
 /// when the best orthogonal fit is a reflection). Identity when the weights sum to 0.
@@ -289,6 +312,35 @@ mod tests {
             ..align.clone()
         };
         assert!(wide.refine(&basis, &basis, &x, &x, &start).is_err());
+    }
+
+    #[test]
+    fn a_rigid_motion_fits_exactly_and_a_scrambled_map_does_not() {
+        use crate::subsample::tests::grid_mesh;
+        use bfm_laplace::{Cotangent, Discretization};
+        use bfm_spectral::{DenseSolver, Eigensolver};
+        let m = 7;
+        let mesh = grid_mesh(m, |i| 0.3 * ((i % m) as f64).sin()).area_normalized();
+        let basis = DenseSolver::default()
+            .solve(&Cotangent.assemble(&mesh).unwrap(), 8)
+            .unwrap();
+        let x: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
+        let r = Rotation3::from_euler_angles(0.4, 0.2, -1.0).into_inner();
+        let moved: Vec<[f64; 3]> = x
+            .iter()
+            .map(|p| (r * Vector3::from(*p) + Vector3::new(0.5, 0.0, 2.0)).into())
+            .collect();
+        let identity: Vec<usize> = (0..x.len()).collect();
+        for d in [0, 4] {
+            let exact = fit_residual(&basis, &x, &moved, &identity, d).unwrap();
+            assert!(exact < 1e-20, "{exact}");
+        }
+        let reversed: Vec<usize> = identity.iter().rev().copied().collect();
+        let rigid = fit_residual(&basis, &x, &moved, &reversed, 0).unwrap();
+        let deformed = fit_residual(&basis, &x, &moved, &reversed, 8).unwrap();
+        assert!(rigid > 1e-3, "{rigid}");
+        // More deformation functions explain more of it (the residual never grows).
+        assert!(deformed <= rigid, "{deformed} > {rigid}");
     }
 
     #[test]

@@ -51,7 +51,7 @@ mod icp;
 mod subsample;
 mod zoomout;
 
-pub use align::{fit_positions, rigid_fit, ExtrinsicAlignment};
+pub use align::{fit_positions, fit_residual, rigid_fit, ExtrinsicAlignment};
 pub use error::RefineError;
 pub use icp::Icp;
 pub use subsample::{euclidean_farthest_points, Subsample};

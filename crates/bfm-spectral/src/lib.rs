@@ -49,6 +49,7 @@ mod orthogonalize;
 mod products;
 mod refine;
 mod residual;
+mod sampled;
 mod shift_invert;
 mod solver;
 mod stats;
@@ -59,6 +60,7 @@ pub use error::SpectralError;
 pub use lanczos::{Shift, ShiftInvertLanczos};
 pub use products::{par_dot, par_dot_tn, PARALLEL_ROWS};
 pub use residual::{orthonormality_error, relative_residual, subspace_sine};
+pub use sampled::SampledBasis;
 pub use solver::Eigensolver;
 pub use stats::SolveStats;
 #[cfg(test)]

@@ -29,7 +29,9 @@ pub struct Args {
     pairs: PairSelection,
     /// Methods to run, comma-separated: bfm (the pipeline as configured by the options
     /// below), bfm-init (the descriptor solve's map: no start search, no refinement),
-    /// bfm-nostarts (no start search), bfm-noorient (no orientation term), bfm-balanced,
+    /// bfm-nostarts (no start search), bfm-extrinsic (every sign start, ranked by the
+    /// residual of its extrinsic alignment: for animals of different species), bfm-noorient
+    /// (no orientation term), bfm-balanced,
     /// bfm-exact (other recoveries), bfm-paper (the paper's BFM alone: all four descriptor
     /// families, balanced recovery, no orientation term, no refinement).
     #[arg(long, default_value = "bfm")]
@@ -234,6 +236,7 @@ fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
             o.start_search.sign_functions = 0;
         }
         "bfm-nostarts" => o.start_search.sign_functions = 0,
+        "bfm-extrinsic" => o.start_search = o.start_search.extrinsic(),
         "bfm-noorient" => o.orientation = false,
         "bfm-balanced" => o.recovery = RecoveryKind::Balanced,
         "bfm-exact" => o.recovery = RecoveryKind::Exact,
@@ -246,7 +249,7 @@ fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
         }
         other => {
             return Err(CliError::Invalid(format!(
-                "unknown method {other:?}: expected bfm, bfm-init, bfm-nostarts, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
+                "unknown method {other:?}: expected bfm, bfm-init, bfm-nostarts, bfm-extrinsic, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
             )))
         }
     }

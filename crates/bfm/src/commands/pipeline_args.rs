@@ -102,6 +102,11 @@ pub struct PipelineArgs {
     /// their screened maps agree on at least this fraction of A.
     #[arg(long, default_value_t = StartSearch::default().confirm_overlap)]
     pub confirm_overlap: f64,
+    /// Every candidate competes (no overlap test against the descriptor solve) when the
+    /// best orientation agreement among those that pass the test lies more than this below
+    /// the best of all (1: never).
+    #[arg(long, default_value_t = StartSearch::default().overlap_waiver)]
+    pub overlap_waiver: f64,
     /// In the final round, another candidate replaces the screened choice only when its
     /// final map ranks lower by more than this fraction.
     #[arg(long, default_value_t = StartSearch::default().final_margin)]
@@ -117,7 +122,10 @@ pub struct PipelineArgs {
     /// What ranks the screened candidates that keep the orientation: detail-coverage (the
     /// detail residual divided by the fraction of B the map covers; folds cover less),
     /// detail (how well the map carries the extrinsic shell detail over; sees front/back
-    /// rotations) or energy.
+    /// rotations), energy, or extrinsic (the residual of the map's extrinsic alignment on
+    /// the samples; sees animals turned head to tail; no overlap test). For animals of
+    /// different species: --start-rank extrinsic --sign-starts 32 --sign-starts-widened 32
+    /// --final-below 0 (`bfm eval`'s method bfm-extrinsic).
     #[arg(long, default_value_t = StartSearch::default().rank)]
     pub start_rank: CandidateRank,
     /// Weight of the shell detail in the nearest-neighbour steps that upsample the sign
@@ -216,6 +224,7 @@ impl PipelineArgs {
                 final_below: self.final_below,
                 finalists: self.finalists,
                 confirm_overlap: self.confirm_overlap,
+                overlap_waiver: self.overlap_waiver,
                 final_margin: self.final_margin,
                 repair: self.repair == Switch::On,
                 repair_k: self.repair_k,
@@ -259,6 +268,7 @@ pub const FIELD_FLAGS: &[(&str, &str)] = &[
     ("start_search.widen_orientation", "--widen-orientation"),
     ("start_search.final_below", "--final-below"),
     ("start_search.confirm_overlap", "--confirm-overlap"),
+    ("start_search.overlap_waiver", "--overlap-waiver"),
     ("start_search.finalists", "--finalists"),
     ("start_search.final_margin", "--final-margin"),
     ("start_search.repair_k", "--repair-k"),
