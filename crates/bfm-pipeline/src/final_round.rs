@@ -12,7 +12,9 @@ use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::{recovery, refine_chosen};
 use crate::shape::PreparedShape;
-use crate::starts::{candidate_score, eligible, map_overlap, CandidateScore, Screened, Start};
+use crate::starts::{
+    candidate_score, eligible, map_overlap, overlap_waived, CandidateScore, Screened, Start,
+};
 use crate::symmetry::{intrinsic_symmetry, repair_flips, repaired_start};
 
 /// What the final round chose.
@@ -206,7 +208,9 @@ pub fn repair_competes(repaired: &CandidateScore, original: &CandidateScore) -> 
 /// [`StartSearch::final_below`] and the two independent kinds of start do not confirm each
 /// other there — the descriptor solve's screened map and every other candidate's overlap
 /// the chosen one on less than [`StartSearch::confirm_overlap`] of A (for the descriptor
-/// solve chosen, every other candidate; for another chosen, the descriptor solve).
+/// solve chosen, every other candidate; for another chosen, the descriptor solve). Never
+/// when the overlap test was waived ([`crate::overlap_waived`]): the confirmation and the
+/// final round's rule lean on the descriptor solve, which the waiver has found turned.
 pub fn needs_final_round(
     b: &TriMesh,
     screened: &[Screened],
@@ -217,6 +221,10 @@ pub fn needs_final_round(
         return false;
     };
     if !search.is_on() || screened.len() < 2 || choice.score.agreement >= search.final_below {
+        return false;
+    }
+    let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
+    if overlap_waived(&scores, search) {
         return false;
     }
     let overlap = |other: &Screened| map_overlap(b, &choice.map, &other.map, search.overlap_radius);
@@ -258,6 +266,15 @@ mod tests {
         }
     }
 
+    /// The 4 × 4 grid and two maps onto it that overlap nowhere: the identity and the
+    /// reversal.
+    fn grid_and_two_maps() -> (TriMesh, Vec<usize>, Vec<usize>) {
+        let b = bfm_shapes::grid(3);
+        let here: Vec<usize> = (0..16).collect();
+        let elsewhere: Vec<usize> = (0..16).map(|v| 15 - v).collect();
+        (b, here, elsewhere)
+    }
+
     #[test]
     fn a_repair_that_covers_less_of_b_does_not_compete() {
         let original = screened(Vec::new(), 0.8).score;
@@ -281,10 +298,8 @@ mod tests {
 
     #[test]
     fn an_unconfirmed_choice_below_the_agreement_goes_to_the_final_round() {
-        let b = bfm_shapes::grid(3);
+        let (b, here, elsewhere) = grid_and_two_maps();
         let search = StartSearch::default();
-        let here: Vec<usize> = (0..16).collect();
-        let elsewhere: Vec<usize> = (0..16).map(|v| 15 - v).collect();
         let low = search.final_below - 0.1;
         // The descriptor solve chosen, a sign start elsewhere: unconfirmed.
         let split = [
@@ -314,5 +329,27 @@ mod tests {
         assert!(!needs_final_round(&b, &split[..1], 0, &search));
         assert!(!needs_final_round(&b, &split, 0, &StartSearch::off()));
         assert!(!needs_final_round(&b, &split, 5, &search));
+    }
+
+    #[test]
+    fn no_final_round_when_the_overlap_test_was_waived() {
+        let (b, here, elsewhere) = grid_and_two_maps();
+        let search = StartSearch::default();
+        // A poorly oriented descriptor solve and a well-oriented start that overlaps it
+        // nowhere: the test is waived, the start chosen, and no final round runs.
+        let mut turned = screened(elsewhere, 0.9);
+        turned.score.overlap = 0.0;
+        let waived = [screened(here, 0.5), turned];
+        let scores: Vec<CandidateScore> = waived.iter().map(|s| s.score).collect();
+        assert!(overlap_waived(&scores, &search));
+        assert_eq!(search.choose(&scores), Some(1));
+        assert!(!needs_final_round(&b, &waived, 1, &search));
+        // Without the waiver the same choice would go to the final round.
+        let kept = StartSearch {
+            overlap_waiver: 1.0,
+            ..search
+        };
+        assert!(!overlap_waived(&scores, &kept));
+        assert!(needs_final_round(&b, &waived, 1, &kept));
     }
 }

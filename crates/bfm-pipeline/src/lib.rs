@@ -101,8 +101,8 @@ pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
 pub use solve::{fmap_problem, minimize, solve_fmap};
 pub use starts::{
-    candidate_score, choose, eligible, map_overlap, screen, sign_starts, CandidateScore, Screened,
-    Start, StartOrigin, DUPLICATE_START_DISTANCE,
+    candidate_score, choose, eligible, map_overlap, overlap_waived, screen, sign_starts,
+    CandidateScore, Screened, Start, StartOrigin, DUPLICATE_START_DISTANCE,
 };
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,

@@ -196,7 +196,8 @@ pub struct StartSearch {
     /// breaks FAUST.
     pub widen_orientation: f64,
     /// When the chosen candidate's orientation agreement lies below this (after the
-    /// widening) and no independent start confirms it ([`StartSearch::confirm_overlap`],
+    /// widening), no independent start confirms it ([`StartSearch::confirm_overlap`]) and
+    /// the overlap test was not waived ([`StartSearch::overlap_waiver`];
     /// [`crate::needs_final_round`]), the choice goes to a **final round**
     /// ([`crate::final_round`]): the
     /// [`StartSearch::finalists`] best eligible screened candidates, and each of them

@@ -398,19 +398,28 @@ pub fn choose(scores: &[CandidateScore], search: &StartSearch) -> Option<usize> 
 /// waived ([`StartSearch::overlap_waiver`]) or the rank is
 /// [`crate::CandidateRank::Extrinsic`].
 pub fn eligible(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
-    let passes: Vec<bool> = scores
+    if overlap_waived(scores, search) {
+        vec![true; scores.len()]
+    } else {
+        overlap_passes(scores, search)
+    }
+}
+
+/// Whether the overlap test is waived for `scores` ([`StartSearch::overlap_waiver`]): some
+/// candidate passes it, and the best orientation agreement among those that do lies more
+/// than the waiver below the best of all.
+pub fn overlap_waived(scores: &[CandidateScore], search: &StartSearch) -> bool {
+    let best_passing = best_agreement(scores, &overlap_passes(scores, search));
+    let best = best_agreement(scores, &vec![true; scores.len()]);
+    best_passing.is_finite() && best_passing < best - search.overlap_waiver
+}
+
+/// Which of `scores` pass the overlap test (all with the extrinsic rank).
+fn overlap_passes(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
+    scores
         .iter()
         .map(|s| search.rank.uses_extrinsic() || s.overlap >= search.min_overlap)
-        .collect();
-    let everyone = vec![true; scores.len()];
-    let best_passing = best_agreement(scores, &passes);
-    if best_passing.is_finite()
-        && best_passing < best_agreement(scores, &everyone) - search.overlap_waiver
-    {
-        everyone
-    } else {
-        passes
-    }
+        .collect()
 }
 
 /// The best orientation agreement among the `scores` marked in `among` (−∞ when none).
