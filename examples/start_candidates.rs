@@ -271,8 +271,8 @@ fn write_csv(
                 c.full.overlap,
                 c.full.energy,
                 c.flipped_area,
-                c.screened.extrinsic,
-                c.full.extrinsic
+                c.screened.extrinsic.unwrap_or(f64::NAN),
+                c.full.extrinsic.unwrap_or(f64::NAN)
             )?;
         }
     }

@@ -261,7 +261,7 @@ mod tests {
                 detail: 0.1,
                 overlap: 1.0,
                 coverage: 0.5,
-                extrinsic: f64::NAN,
+                extrinsic: None,
             },
         }
     }

@@ -359,7 +359,7 @@ impl CandidateRank {
             Self::Energy => score.energy,
             Self::Detail => score.detail,
             Self::DetailPerCoverage => score.detail / score.coverage,
-            Self::Extrinsic => score.extrinsic,
+            Self::Extrinsic => score.extrinsic.unwrap_or(f64::NAN),
         }
     }
 

@@ -215,7 +215,7 @@ fn scored(
 
 /// The score of the point map `map` (A → B); `reference` is the descriptor solve's
 /// screened map (`None`: `map` is that map); `extrinsic` the pair's extrinsic score
-/// (`None`: [`CandidateScore::extrinsic`] is `NaN`; [`ExtrinsicScore::for_rank`] builds it
+/// (`None`: [`CandidateScore::extrinsic`] is `None`; [`ExtrinsicScore::for_rank`] builds it
 /// when the options' rank needs it).
 pub fn candidate_score(
     a: &PreparedShape,
@@ -237,7 +237,7 @@ pub fn candidate_score(
         detail: detail_residual(a, b, map),
         overlap,
         coverage: coverage(map, b.mesh().n_vertices()),
-        extrinsic: extrinsic.map_or(Ok(f64::NAN), |e| e.residual(map))?,
+        extrinsic: extrinsic.map(|e| e.residual(map)).transpose()?,
     })
 }
 
@@ -355,9 +355,9 @@ pub struct CandidateScore {
     pub overlap: f64,
     /// The fraction of B's vertices its point map hits ([`bfm_assign::coverage`]).
     pub coverage: f64,
-    /// Its [`ExtrinsicScore::residual`] (`NaN` when the rank does not use it,
+    /// Its [`ExtrinsicScore::residual`] (`None` when the rank does not use it,
     /// [`crate::CandidateRank::uses_extrinsic`]).
-    pub extrinsic: f64,
+    pub extrinsic: Option<f64>,
 }
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
@@ -455,7 +455,7 @@ mod tests {
             detail,
             overlap,
             coverage: 0.6,
-            extrinsic: f64::NAN,
+            extrinsic: None,
         }
     }
 
@@ -488,7 +488,7 @@ mod tests {
     #[test]
     fn the_extrinsic_rank_keeps_candidates_that_overlap_nothing() {
         let with = |agreement: f64, overlap: f64, extrinsic: f64| CandidateScore {
-            extrinsic,
+            extrinsic: Some(extrinsic),
             ..score(agreement, 1.0, 0.1, overlap)
         };
         // The descriptor solve turned around: the correct start overlaps it nowhere.

@@ -496,7 +496,9 @@ fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
     let result = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
     let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
     assert!(scores.len() > StartSearch::default().kept_widened.min(8));
-    assert!(scores.iter().all(|s| s.extrinsic.is_finite()));
+    assert!(scores
+        .iter()
+        .all(|s| s.extrinsic.is_some_and(f64::is_finite)));
     let index = options.start_search.choose(&scores).unwrap();
     assert_eq!(result.start, result.candidates[index].0);
     assert!(result.finalists.is_empty(), "no final round");
