@@ -32,6 +32,14 @@ impl Mass {
         self.len() == 0
     }
 
+    /// `M 1`: the mass each vertex carries (the diagonal of a lumped mass, the row sums of
+    /// a general one); they sum to the total area.
+    pub fn vertex_weights(&self) -> Vec<f64> {
+        let mut weights = vec![0.0; self.len()];
+        self.apply(&vec![1.0; self.len()], &mut weights);
+        weights
+    }
+
     /// `y = M x`.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         match self {

@@ -2,8 +2,10 @@
 //! stage on all vertices ([`extrinsic_alignment`]), and the score of the start search on
 //! farthest-point samples ([`ExtrinsicScore`]).
 
+use bfm_assign::{nearest_rows, Search};
 use bfm_refine::{fit_residual, ExtrinsicAlignment, Refined};
 use bfm_spectral::SampledBasis;
+use ndarray::Array2;
 
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
@@ -93,10 +95,13 @@ impl ExtrinsicScore {
         };
         let align = alignment(options, weight);
         let (x_a, x_b) = (positions(a, Some(&sample.n)), positions(b, Some(&sample.m)));
-        let nearest_b = positions(b, None)
-            .iter()
-            .map(|p| nearest(p, &x_b))
-            .collect();
+        let rows =
+            |points: &[[f64; 3]]| Array2::from_shape_fn((points.len(), 3), |(v, j)| points[v][j]);
+        let nearest_b = nearest_rows(
+            rows(&x_b).view(),
+            rows(&positions(b, None)).view(),
+            Search::Auto,
+        );
         let sampled = |shape: &PreparedShape, samples: &[usize], label: char| {
             SampledBasis::new(&shape.basis, samples, align.k).map_err(|source| {
                 PipelineError::Spectral {
@@ -153,13 +158,4 @@ impl ExtrinsicScore {
         let d = self.align.k_deform;
         Ok(fit_residual(basis_a, &self.x_a, &self.x_b, &aligned.t, d)?)
     }
-}
-
-/// The index of the point of `points` nearest to `p` (the first on ties; `points` not
-/// empty).
-fn nearest(p: &[f64; 3], points: &[[f64; 3]]) -> usize {
-    let distance = |q: &[f64; 3]| (0..3).map(|j| (p[j] - q[j]).powi(2)).sum::<f64>();
-    (0..points.len())
-        .min_by(|&i, &j| distance(&points[i]).total_cmp(&distance(&points[j])))
-        .unwrap_or(0)
 }

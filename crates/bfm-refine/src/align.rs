@@ -76,6 +76,7 @@ impl ExtrinsicAlignment {
             features_n: Array2::zeros((x_n.len(), 3)),
             search: Search::Auto,
         };
+        let weights = basis_n.mass().vertex_weights();
         let mut t = t0.to_vec();
         let mut c = fmap_from_pointmap(basis_m, basis_n, &t, k, k)?;
         for it in 0..self.iterations {
@@ -84,7 +85,8 @@ impl ExtrinsicAlignment {
             } else {
                 self.k_deform
             };
-            step.features_n = fit_positions(basis_n, x_n, x_m, &t, d)?.mapv_into(|v| scale * v);
+            step.features_n =
+                fit_weighted(basis_n, x_n, x_m, &t, d, &weights)?.mapv_into(|v| scale * v);
             t = step.recover(phi_m, phi_n, c.view())?;
             c = fmap_from_pointmap(basis_m, basis_n, &t, k, k)?;
         }
@@ -159,11 +161,21 @@ pub fn fit_positions<B: Basis + ?Sized>(
     t: &[usize],
     d: usize,
 ) -> Result<Array2<f64>, RefineError> {
-    let mass = basis_n.mass();
-    let mut weights = vec![0.0; x_n.len()];
-    mass.apply(&vec![1.0; x_n.len()], &mut weights);
+    let weights = basis_n.mass().vertex_weights();
+    fit_weighted(basis_n, x_n, x_m, t, d, &weights)
+}
+
+/// [`fit_positions`] with N's vertex weights (`M_N 1`) given.
+fn fit_weighted<B: Basis + ?Sized>(
+    basis_n: &B,
+    x_n: &[[f64; 3]],
+    x_m: &[[f64; 3]],
+    t: &[usize],
+    d: usize,
+    weights: &[f64],
+) -> Result<Array2<f64>, RefineError> {
     let targets: Vec<[f64; 3]> = t.iter().map(|&v| x_m[v]).collect();
-    let (rotation, shift) = rigid_fit(x_n, &targets, &weights);
+    let (rotation, shift) = rigid_fit(x_n, &targets, weights);
     let moved = Array2::from_shape_fn((x_n.len(), 3), |(v, j)| {
         (rotation * Vector3::from(x_n[v]) + shift)[j]
     });
@@ -187,9 +199,8 @@ pub fn fit_residual<B: Basis + ?Sized>(
     t: &[usize],
     d: usize,
 ) -> Result<f64, RefineError> {
-    let fitted = fit_positions(basis_n, x_n, x_m, t, d)?;
-    let mut weights = vec![0.0; x_n.len()];
-    basis_n.mass().apply(&vec![1.0; x_n.len()], &mut weights);
+    let weights = basis_n.mass().vertex_weights();
+    let fitted = fit_weighted(basis_n, x_n, x_m, t, d, &weights)?;
     let (mut total, mut weight) = (0.0, 0.0);
     for ((row, &image), &w) in fitted.rows().into_iter().zip(t).zip(&weights) {
         let target = x_m[image];

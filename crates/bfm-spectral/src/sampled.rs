@@ -49,10 +49,7 @@ impl SampledBasis {
                 basis.n()
             )));
         }
-        let n = basis.n();
-        let mut weights = vec![0.0; n];
-        basis.mass().apply(&vec![1.0; n], &mut weights);
-        let area: f64 = weights.iter().sum();
+        let area: f64 = basis.mass().vertex_weights().iter().sum();
         let share = area / samples.len() as f64;
         Ok(Self {
             eigenvalues: basis.eigenvalues()[..k].to_vec(),
