@@ -18,8 +18,10 @@ use crate::operator::LaplaceError;
 /// (e.g. a regular grid) untouched and rules out flipping back and forth on rounding noise.
 pub const DELAUNAY_TOLERANCE: f64 = 1e-12;
 
-/// No side paired with this one: a boundary, non-manifold or inconsistently oriented edge.
-const NO_TWIN: u32 = u32::MAX;
+/// In a gluing table ([`intrinsic_delaunay_glued`]): the side is glued to no other side (a
+/// boundary edge; [`intrinsic_delaunay`] also leaves non-manifold and inconsistently
+/// oriented edges unglued).
+pub const NO_TWIN: u32 = u32::MAX;
 
 /// The result of [`intrinsic_delaunay`].
 #[derive(Debug, Clone, PartialEq)]
@@ -39,13 +41,83 @@ pub struct DelaunayTriangulation {
 /// length comes from laying the two triangles out in the plane. Boundary edges never flip.
 /// Edges with more than two incident face sides (non-manifold), or whose two faces
 /// disagree in orientation, are kept fixed as if they were boundary edges: the mesh is
-/// flipped to Delaunay on each side of them.
+/// flipped to Delaunay on each side of them. To flip across such edges, glue the sides
+/// explicitly and use [`intrinsic_delaunay_glued`] (the tufted cover,
+/// [`crate::tufted_cover`], does).
 ///
 /// Fails with [`LaplaceError::Unsupported`] only if flipping does not terminate within
 /// `100 · edges + 1000` flips, which happens only through rounding on numerically degenerate
 /// input.
 pub fn intrinsic_delaunay(mesh: &IntrinsicMesh) -> Result<DelaunayTriangulation, LaplaceError> {
-    let mut t = FlipMesh::new(mesh);
+    flip_glued(mesh, pair_sides(mesh.n_vertices(), mesh.faces()))
+}
+
+/// Flips `mesh` to an intrinsic Delaunay triangulation of the surface obtained by gluing its
+/// face sides as `twin` says.
+///
+/// `twin[3f + c]` is the side glued to side `c` of face `f` (the side opposite corner `c`,
+/// directed from corner `c + 1` to corner `c + 2`), or [`NO_TWIN`] for a side glued to
+/// nothing (a boundary). Unlike [`intrinsic_delaunay`], which pairs sides by their
+/// endpoints, this works on any Δ-complex, e.g. one where several edges join the same two
+/// vertices. Flipping is the same as in [`intrinsic_delaunay`]; edges whose two sides lie
+/// in the same face never flip.
+///
+/// Fails with [`LaplaceError::InvalidGluing`] unless the table has one entry per side and
+/// glues sides in mutual pairs of distinct sides joining the same two vertices in opposite
+/// directions with the same length, and with [`LaplaceError::Unsupported`] as
+/// [`intrinsic_delaunay`] does.
+pub fn intrinsic_delaunay_glued(
+    mesh: &IntrinsicMesh,
+    twin: &[u32],
+) -> Result<DelaunayTriangulation, LaplaceError> {
+    check_gluing(mesh, twin)?;
+    flip_glued(mesh, twin.to_vec())
+}
+
+/// [`LaplaceError::InvalidGluing`] at the first side that `twin` glues wrongly.
+fn check_gluing(mesh: &IntrinsicMesh, twin: &[u32]) -> Result<(), LaplaceError> {
+    let n_sides = 3 * mesh.faces().len();
+    let invalid =
+        |side: usize, problem: &'static str| Err(LaplaceError::InvalidGluing { side, problem });
+    if twin.len() != n_sides {
+        return invalid(
+            twin.len().min(n_sides),
+            "the gluing table must have one entry per face side (three per face)",
+        );
+    }
+    let ends = |h: usize| side_ends(mesh.faces(), h);
+    let length = |h: usize| mesh.lengths()[face_of(h)][corner_of(h)];
+    for (h, &t) in twin.iter().enumerate() {
+        if t == NO_TWIN {
+            continue;
+        }
+        let t = t as usize;
+        if t >= n_sides {
+            return invalid(h, "glued to a side that does not exist");
+        }
+        if t == h {
+            return invalid(h, "glued to itself");
+        }
+        if twin[t] as usize != h {
+            return invalid(h, "glued to a side that is glued elsewhere");
+        }
+        let ((a, b), (c, d)) = (ends(h), ends(t));
+        if (a, b) != (d, c) {
+            return invalid(
+                h,
+                "glued to a side that does not join the same vertices in the opposite direction",
+            );
+        }
+        if length(h) != length(t) {
+            return invalid(h, "glued to a side of a different length");
+        }
+    }
+    Ok(())
+}
+
+/// Flips `mesh`, glued by `twin` (already valid), to intrinsic Delaunay.
+fn flip_glued(mesh: &IntrinsicMesh, twin: Vec<u32>) -> Result<DelaunayTriangulation, LaplaceError> {
+    let mut t = FlipMesh::new(mesh, twin);
     let flips = t.flip_to_delaunay()?;
     Ok(DelaunayTriangulation {
         mesh: IntrinsicMesh::new(mesh.n_vertices(), t.faces, t.lengths)
@@ -76,11 +148,7 @@ struct FlipMesh {
 /// The twin of every side: the other side of its edge when exactly two sides join the same
 /// two (distinct) vertices in opposite directions, [`NO_TWIN`] otherwise.
 fn pair_sides(n_vertices: usize, faces: &[[u32; 3]]) -> Vec<u32> {
-    let ends = |h: usize| {
-        let face = faces[face_of(h)];
-        let c = corner_of(h);
-        (face[(c + 1) % 3], face[(c + 2) % 3])
-    };
+    let ends = |h: usize| side_ends(faces, h);
     let mut by_lower_end = Buckets::<u32>::new(n_vertices, || {
         (0..3 * faces.len()).map(|h| {
             let (a, b) = ends(h);
@@ -108,6 +176,13 @@ fn pair_sides(n_vertices: usize, faces: &[[u32; 3]]) -> Vec<u32> {
     twin
 }
 
+/// The vertices side `h` runs from and to.
+fn side_ends(faces: &[[u32; 3]], h: usize) -> (u32, u32) {
+    let face = faces[face_of(h)];
+    let c = corner_of(h);
+    (face[(c + 1) % 3], face[(c + 2) % 3])
+}
+
 fn face_of(h: usize) -> usize {
     h / 3
 }
@@ -117,10 +192,9 @@ fn corner_of(h: usize) -> usize {
 }
 
 impl FlipMesh {
-    fn new(mesh: &IntrinsicMesh) -> Self {
+    fn new(mesh: &IntrinsicMesh, twin: Vec<u32>) -> Self {
         let faces = mesh.faces().to_vec();
         let lengths = mesh.lengths().to_vec();
-        let twin = pair_sides(mesh.n_vertices(), &faces);
         let areas = lengths.iter().map(|&l| triangle_area(l)).collect();
         Self {
             faces,
@@ -265,8 +339,13 @@ mod tests {
     use crate::cotangent_stiffness;
     use crate::tests::{assert_laplacian, bumpy_sphere, dense, grid, mesh};
 
+    /// The flip mesh of `m` with sides paired by their endpoints.
+    fn paired(m: &IntrinsicMesh) -> FlipMesh {
+        FlipMesh::new(m, pair_sides(m.n_vertices(), m.faces()))
+    }
+
     fn flipped(m: &TriMesh) -> (FlipMesh, usize) {
-        let mut t = FlipMesh::new(&m.intrinsic());
+        let mut t = paired(&m.intrinsic());
         let flips = t.flip_to_delaunay().unwrap();
         (t, flips)
     }
@@ -424,8 +503,57 @@ mod tests {
             [0.0, -0.3, 0.0],
         ];
         let m = mesh(&v, &[[0, 1, 2], [0, 1, 3]]);
-        let t = FlipMesh::new(&m.intrinsic());
+        let t = paired(&m.intrinsic());
         assert!(t.twin.iter().all(|&s| s == NO_TWIN));
         assert_eq!(intrinsic_delaunay(&m.intrinsic()).unwrap().flips, 0);
+    }
+
+    /// With the table that pairs sides by their endpoints, the glued flips are the usual
+    /// ones.
+    #[test]
+    fn explicit_gluing_by_endpoints_is_the_usual_flip() {
+        for m in curved_meshes() {
+            let im = m.intrinsic();
+            let twin = pair_sides(im.n_vertices(), im.faces());
+            assert_eq!(
+                intrinsic_delaunay_glued(&im, &twin).unwrap(),
+                intrinsic_delaunay(&im).unwrap()
+            );
+        }
+    }
+
+    #[test]
+    fn invalid_gluings_are_refused() {
+        let v = [
+            [-1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.3, 0.0],
+            [0.0, -0.3, 0.0],
+        ];
+        let im = mesh(&v, &[[0, 1, 2], [1, 0, 3]]).intrinsic();
+        let good = pair_sides(im.n_vertices(), im.faces());
+        assert_eq!(good[0], NO_TWIN);
+        assert_eq!(good[2], 5);
+        let problem = |twin: &[u32]| match intrinsic_delaunay_glued(&im, twin) {
+            Err(LaplaceError::InvalidGluing { side, problem }) => (side, problem),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(problem(&good[..5]).0, 5);
+        let mut t = good.clone();
+        t[0] = 9;
+        assert_eq!(problem(&t), (0, "glued to a side that does not exist"));
+        t[0] = 0;
+        assert_eq!(problem(&t), (0, "glued to itself"));
+        t[0] = 5;
+        assert_eq!(problem(&t), (0, "glued to a side that is glued elsewhere"));
+        let mut t = vec![NO_TWIN; 6];
+        (t[1], t[5]) = (5, 1); // 2 → 0 and 1 → 0
+        assert!(problem(&t).1.contains("opposite direction"));
+        let lengths = vec![im.lengths()[0], [0.6, 1.1, 0.9]];
+        let other = IntrinsicMesh::new(4, im.faces().to_vec(), lengths).unwrap();
+        assert!(matches!(
+            intrinsic_delaunay_glued(&other, &good),
+            Err(LaplaceError::InvalidGluing { side: 2, problem }) if problem.contains("length")
+        ));
     }
 }

@@ -10,6 +10,7 @@
 //! | [`Cotangent`] (CWS) | `cws` | cotangent | identity |
 //! | [`AreaNormalizedCotangent`] (ANCWS) | `ancws` | cotangent | lumped vertex areas |
 //! | [`IntrinsicDelaunay`] | `intrinsic` | cotangent of the intrinsic Delaunay triangulation | its lumped vertex areas |
+//! | [`Robust`] | `robust` | cotangent of the intrinsic Delaunay tufted cover, halved | its lumped vertex areas, halved |
 //!
 //! **Stiffness.** `W_ij = −(cot α_ij + cot β_ij)/2` for an edge with opposite angles
 //! `α_ij, β_ij` (one term on a boundary edge, every incident face at a non-manifold edge),
@@ -29,6 +30,19 @@
 //! `α + β > π` until none remain (Fisher et al. 2006, Sharp & Crane 2020), giving
 //! non-negative weights `cot α + cot β ≥ 0` on any mesh; boundary, non-manifold and
 //! inconsistently oriented edges are never flipped.
+//!
+//! **Robust Laplacian.** The Laplacian of Sharp & Crane, "A Laplacian for Nonmanifold
+//! Triangle Meshes" (SGP 2020; the `robust_laplacian` package), for any triangle soup:
+//! non-manifold edges and vertices, inconsistent orientations, boundaries, isolated and
+//! flat faces. [`robust_laplacian`] mollifies the lengths ([`mollify`]: every length grows
+//! by the smallest `δ` giving every triangle the triangle inequality with margin
+//! `10⁻⁵ ×` the mean length), builds the [`tufted_cover`] (every face doubled into a front
+//! and a back sheet, the sheets glued in pairs around each edge following the angular
+//! order of its faces: a closed, oriented, edge-manifold Δ-complex), flips it to intrinsic
+//! Delaunay across every edge ([`intrinsic_delaunay_glued`]), and halves the cover's
+//! cotangent stiffness and lumped mass (barycentric by default, as the package). The
+//! weights are non-negative everywhere, boundary edges included; on a closed manifold mesh
+//! the result is the [`IntrinsicDelaunay`] operator.
 //!
 //! ```
 //! use bfm_laplace::{AreaNormalizedCotangent, Discretization, Mass};
@@ -66,15 +80,24 @@ mod cotan;
 mod csr;
 mod delaunay;
 mod mass;
+mod mollify;
 mod operator;
+mod robust;
 mod schemes;
 mod stiffness;
 #[cfg(test)]
 mod tests;
+mod tufted;
 
 pub use cotan::{corner_cotangents, is_degenerate_triangle, DEGENERATE_AREA_RATIO};
-pub use delaunay::{intrinsic_delaunay, DelaunayTriangulation, DELAUNAY_TOLERANCE};
+pub use delaunay::{
+    intrinsic_delaunay, intrinsic_delaunay_glued, DelaunayTriangulation, DELAUNAY_TOLERANCE,
+    NO_TWIN,
+};
 pub use mass::lumped_mass;
+pub use mollify::{mollify, Mollified, DEFAULT_MOLLIFICATION};
 pub use operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
-pub use schemes::{AreaNormalizedCotangent, Cotangent, IntrinsicDelaunay};
+pub use robust::robust_laplacian;
+pub use schemes::{AreaNormalizedCotangent, Cotangent, IntrinsicDelaunay, Robust};
 pub use stiffness::cotangent_stiffness;
+pub use tufted::{tufted_cover, FaceOrder, TuftedCover};

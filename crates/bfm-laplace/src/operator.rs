@@ -79,6 +79,20 @@ impl LaplaceOperator {
     pub fn n(&self) -> usize {
         self.stiffness.nrows()
     }
+
+    /// The operator with stiffness and mass both multiplied by `factor` (the spectrum is
+    /// unchanged, the eigenvectors' normalization changes by `1/√factor`).
+    pub(crate) fn scaled(mut self, factor: f64) -> Self {
+        self.stiffness
+            .values_mut()
+            .iter_mut()
+            .for_each(|v| *v *= factor);
+        match &mut self.mass {
+            Mass::Diagonal(d) => d.iter_mut().for_each(|v| *v *= factor),
+            Mass::Sparse(m) => m.values_mut().iter_mut().for_each(|v| *v *= factor),
+        }
+        self
+    }
 }
 
 /// Errors of Laplacian assembly.
@@ -101,6 +115,18 @@ pub enum LaplaceError {
     /// The mesh cannot be processed by this discretization.
     #[error("{0}")]
     Unsupported(String),
+    /// A gluing table given to [`crate::intrinsic_delaunay_glued`] is not a valid pairing of
+    /// face sides.
+    #[error("invalid gluing of face sides: side {side} is {problem}")]
+    InvalidGluing {
+        /// The first offending side (`3 · face + corner opposite it`).
+        side: usize,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A mollification factor that is negative or not finite ([`crate::mollify`]).
+    #[error("invalid mollification factor {0}: it must be finite and non-negative (the default is 1e-5)")]
+    InvalidMollification(f64),
     /// The mesh is outside what the assembly handles in `f64`
     /// ([`bfm_mesh::MeshError::Scale`], [`bfm_mesh::EDGE_LENGTH_RANGE`]).
     #[error(transparent)]
@@ -110,7 +136,7 @@ pub enum LaplaceError {
 /// A discretization of the Laplace–Beltrami operator: the plug-in point for alternative
 /// schemes.
 pub trait Discretization {
-    /// Short name, as used on the command line (`cws`, `ancws`, `intrinsic`).
+    /// Short name, as used on the command line (`cws`, `ancws`, `intrinsic`, `robust`).
     fn name(&self) -> &'static str;
 
     /// Assembles the stiffness and mass matrices of `mesh`.

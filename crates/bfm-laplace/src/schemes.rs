@@ -1,11 +1,15 @@
-//! The three discretizations of the paper: CWS, ANCWS and intrinsic Delaunay.
+//! The discretizations: the paper's CWS and ANCWS, intrinsic Delaunay, and the robust
+//! Laplacian of Sharp & Crane for non-manifold meshes.
 
 use bfm_mesh::{IntrinsicMesh, TriMesh, VertexAreaKind};
 
 use crate::delaunay::intrinsic_delaunay;
 use crate::mass::lumped_mass;
+use crate::mollify::DEFAULT_MOLLIFICATION;
 use crate::operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
+use crate::robust::robust_laplacian;
 use crate::stiffness::cotangent_stiffness;
+use crate::tufted::FaceOrder;
 
 /// The paper's CWS: cotangent stiffness W with the identity mass (`W φ = λ φ`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -25,6 +29,31 @@ pub struct AreaNormalizedCotangent {
 pub struct IntrinsicDelaunay {
     /// How face areas of the intrinsic triangulation are shared among vertices.
     pub areas: VertexAreaKind,
+}
+
+/// The robust Laplacian of Sharp & Crane (SGP 2020, "A Laplacian for Nonmanifold Triangle
+/// Meshes"; the `robust_laplacian` package): the intrinsic Delaunay operator of the
+/// mollified tufted cover, halved ([`crate::robust_laplacian`], faces around each edge in
+/// angular order). Defined on any triangle soup (non-manifold edges and vertices,
+/// inconsistent orientations, boundaries, isolated faces) with non-negative weights; on a
+/// closed manifold mesh it equals [`IntrinsicDelaunay`] with the same `areas`.
+///
+/// The default is the package's: barycentric lumped mass, mollification `1e-5`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Robust {
+    /// How face areas of the flipped cover are shared among vertices.
+    pub areas: VertexAreaKind,
+    /// The relative mollification factor `ε` ([`crate::mollify`]).
+    pub mollification: f64,
+}
+
+impl Default for Robust {
+    fn default() -> Self {
+        Self {
+            areas: VertexAreaKind::Barycentric,
+            mollification: DEFAULT_MOLLIFICATION,
+        }
+    }
 }
 
 /// The intrinsic view of `mesh`; [`LaplaceError::Mesh`] when its longest edge lies outside
@@ -76,5 +105,20 @@ impl Discretization for IntrinsicDelaunay {
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
         lumped_operator(&intrinsic_delaunay(&intrinsic(mesh)?)?.mesh, self.areas)
+    }
+}
+
+impl Discretization for Robust {
+    fn name(&self) -> &'static str {
+        "robust"
+    }
+
+    fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
+        robust_laplacian(
+            &intrinsic(mesh)?,
+            FaceOrder::Angular(mesh.vertices()),
+            self.areas,
+            self.mollification,
+        )
     }
 }

@@ -2,6 +2,7 @@
 
 mod degenerate;
 mod properties;
+mod robust;
 
 use bfm_mesh::{Point3, TriMesh};
 use nalgebra_sparse::CsrMatrix;
