@@ -13,14 +13,19 @@ use crate::operator::LaplaceError;
 pub enum FaceOrder<'a> {
     /// By face index: a canonical order for a purely intrinsic soup, with no positions to
     /// tell where the faces lie around a non-manifold edge. Any order gives a valid closed
-    /// cover; at edges with one or two faces every order gives the same one.
+    /// cover; at edges with one or two faces every order gives the same one. (Precisely:
+    /// by index, except that a face oriented against the order of its vertices' indices
+    /// along the edge counts its index negatively, so that copies of one face stack the
+    /// same way at all three of their edges.)
     Index,
     /// By the angle of each face around the edge, from the vertex positions (one per vertex
     /// of the soup), as the paper and the `robust_laplacian` package do: the sheets facing
     /// each other across a wedge between two consecutive faces are glued, so the cover is
     /// the boundary of an infinitesimal thickening of the soup. Faces at the same angle
-    /// keep their index order; an edge whose angles cannot be computed (coincident
-    /// endpoints) falls back to index order.
+    /// (copies of one face) are stacked as by [`FaceOrder::Index`], the same way at their
+    /// three edges, so that the result does not depend on which copy comes first; an edge
+    /// whose angles cannot be computed (coincident endpoints) falls back to
+    /// [`FaceOrder::Index`].
     Angular(&'a [Point3<f64>]),
 }
 
@@ -46,8 +51,11 @@ pub struct TuftedCover {
 /// consistently oriented surface glues fronts to fronts and backs to backs (the cover of a
 /// closed oriented surface is two copies of it), and a non-manifold edge, an edge between
 /// faces of opposite orientations, a bow-tie vertex or a Möbius strip all become manifold.
-/// The cover has no boundary and is oriented; its metric is the soup's: `fᵀ W f` and the
-/// mass of the cover are exactly twice those of the soup.
+/// The cover has no boundary, every edge has exactly two sides and it is oriented; its
+/// vertices are the soup's, not duplicated, so a vertex may be several cones at once (each
+/// vertex of a closed surface is on both copies), which no Laplacian minds. Its metric is
+/// the soup's: before flipping, `fᵀ W f` and the mass of the cover are exactly twice those
+/// of the soup.
 ///
 /// Edges are the soup's vertex pairs: faces sharing two vertices share that edge, whatever
 /// their lengths say (a soup from a mesh has equal lengths there). Fails with
@@ -91,25 +99,42 @@ pub fn tufted_cover(
     let mut around = Vec::new();
     for e in 0..edges.len() {
         let [a, b] = edges.endpoints()[e];
-        // (a → b copy, b → a copy) of every face at the edge, in index order.
         around.clear();
         around.extend(edges.faces_of(e).iter().map(|&(f, c)| {
             let (f, c) = (f as usize, c as usize);
             let (front, back) = (3 * f + c, back_side(f, c));
-            let sides = if faces[f][(c + 1) % 3] == a {
+            let apex = faces[f][c];
+            let (plus, minus) = if faces[f][(c + 1) % 3] == a {
                 (front, back)
             } else {
                 (back, front)
             };
-            (sides, faces[f][c])
+            // Faces with the same vertices (a soup may list a face several times) sit at
+            // the same angle: stack them in index order as seen from the side of the
+            // orientation (sorted vertices), the same at their three edges. `a < b`, so
+            // (a, b, apex) has that orientation unless a < apex < b.
+            let stack = if a < apex && apex < b {
+                -(f as i64)
+            } else {
+                f as i64
+            };
+            Incidence {
+                plus,
+                minus,
+                apex,
+                stack,
+            }
         }));
-        if let FaceOrder::Angular(positions) = order {
-            sort_by_angle(&mut around, positions, a, b);
-        }
-        let k = around.len();
+        let angles = match order {
+            FaceOrder::Angular(positions) => angles(&around, positions, a, b),
+            FaceOrder::Index => None,
+        };
+        let angles = angles.unwrap_or_else(|| vec![0.0; around.len()]);
+        let mut sorted: Vec<(f64, &Incidence)> = angles.into_iter().zip(&around).collect();
+        sorted.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.stack.cmp(&y.1.stack)));
+        let k = sorted.len();
         for i in 0..k {
-            let (plus, _) = around[i].0;
-            let (_, minus) = around[(i + 1) % k].0;
+            let (plus, minus) = (sorted[i].1.plus, sorted[(i + 1) % k].1.minus);
             twin[plus] = minus as u32;
             twin[minus] = plus as u32;
         }
@@ -119,31 +144,33 @@ pub fn tufted_cover(
     Ok(TuftedCover { mesh, twin })
 }
 
-/// Sorts the faces around edge `a → b` (each given with its vertex opposite the edge) by
-/// increasing angle counter-clockwise about `a → b`, stably; leaves them in place if an
-/// angle is not finite.
-fn sort_by_angle(around: &mut [((usize, usize), u32)], positions: &[Point3<f64>], a: u32, b: u32) {
+/// A face at an edge `a → b`: its copies whose sides run `a → b` (`plus`) and `b → a`
+/// (`minus`), its vertex opposite the edge, and its place in a stack of coincident faces.
+struct Incidence {
+    plus: usize,
+    minus: usize,
+    apex: u32,
+    stack: i64,
+}
+
+/// The angle of every face around edge `a → b`, counter-clockwise about `a → b`; `None` if
+/// one is not finite (coincident points).
+fn angles(around: &[Incidence], positions: &[Point3<f64>], a: u32, b: u32) -> Option<Vec<f64>> {
     let origin = positions[a as usize];
     let axis = positions[b as usize] - origin;
-    // u ⟂ axis, v = axiŝ × u: (u, v, axiŝ) is right-handed, so atan2(v·r, u·r) grows
+    // u ⟂ axis, v = axiŝ × u: (u, v, axiŝ) is right-handed, so atan2(v·r, u·r) grows
     // counter-clockwise about a → b.
-    let least = (0..3)
-        .min_by(|&i, &j| axis[i].abs().total_cmp(&axis[j].abs()))
-        .unwrap_or(0);
+    let least = axis.iamin();
     let u = axis.cross(&Vector3::ith(least, 1.0)).normalize();
     let v = axis.normalize().cross(&u);
-    let angle = |apex: u32| {
-        let r = positions[apex as usize] - origin;
-        v.dot(&r).atan2(u.dot(&r))
-    };
-    let angles: Vec<f64> = around.iter().map(|&(_, apex)| angle(apex)).collect();
-    if angles.iter().all(|x| x.is_finite()) {
-        let mut keyed: Vec<_> = angles.into_iter().zip(around.iter().copied()).collect();
-        keyed.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (slot, (_, item)) in around.iter_mut().zip(keyed) {
-            *slot = item;
-        }
-    }
+    let angles: Vec<f64> = around
+        .iter()
+        .map(|x| {
+            let r = positions[x.apex as usize] - origin;
+            v.dot(&r).atan2(u.dot(&r))
+        })
+        .collect();
+    angles.iter().all(|x| x.is_finite()).then_some(angles)
 }
 
 #[cfg(test)]
