@@ -3,9 +3,9 @@
 
 use bfm_laplace::{
     cotangent_stiffness, intrinsic_delaunay, AreaNormalizedCotangent, Cotangent, Discretization,
-    IntrinsicDelaunay, LaplaceOperator, Mass,
+    IntrinsicDelaunay, LaplaceOperator, Mass, Robust,
 };
-use bfm_mesh::{TriMesh, VertexAreaKind};
+use bfm_mesh::{Point3, TriMesh, Vector3, VertexAreaKind};
 use bfm_shapes::{grid, icosphere, jittered_grid};
 
 /// `W x` for the stiffness W of `op`.
@@ -117,6 +117,50 @@ fn flat_squares() {
     for (i, j, v) in cotangent_stiffness(&d.mesh).triplet_iter() {
         if i != j && !(on_boundary(i) && on_boundary(j)) {
             assert!(*v <= 1e-12, "W[{i},{j}] = {v}");
+        }
+    }
+}
+
+/// On closed manifold meshes the robust Laplacian (tufted cover of two copies, halved) is
+/// the intrinsic Delaunay one, entry by entry, whatever the mass.
+#[test]
+fn robust_equals_intrinsic_delaunay_on_icospheres() {
+    let bumpy = {
+        let m = icosphere(3);
+        let moved = m
+            .vertices()
+            .iter()
+            .map(|p| {
+                // A deterministic jitter of about a third of an edge, then a bumpy radius.
+                let jitter = Vector3::new(
+                    (17.0 * p.x + 3.0 * p.y).sin(),
+                    (11.0 * p.y + 5.0 * p.z).cos(),
+                    (13.0 * p.z + 7.0 * p.x).sin(),
+                ) * 0.04;
+                let d = (p.coords + jitter).normalize();
+                Point3::from(d * (1.0 + 0.2 * (3.0 * d.x).sin() * (2.0 * d.y + d.z).cos()))
+            })
+            .collect();
+        m.with_vertices(moved).unwrap()
+    };
+    assert!(intrinsic_delaunay(&bumpy.intrinsic()).unwrap().flips > 0);
+    for m in [icosphere(3), bumpy] {
+        for areas in [VertexAreaKind::Barycentric, VertexAreaKind::MixedVoronoi] {
+            let robust = Robust {
+                areas,
+                ..Robust::default()
+            }
+            .assemble(&m)
+            .unwrap();
+            let delaunay = IntrinsicDelaunay { areas }.assemble(&m).unwrap();
+            assert_eq!(robust.stiffness.nnz(), delaunay.stiffness.nnz());
+            for (i, j, v) in robust.stiffness.triplet_iter() {
+                let d = delaunay.stiffness.get_entry(i, j).unwrap().into_value();
+                assert!((v - d).abs() < 1e-10, "W[{i},{j}]: {v} vs {d}");
+            }
+            for (a, b) in lumped(&robust).iter().zip(lumped(&delaunay)) {
+                assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+            }
         }
     }
 }

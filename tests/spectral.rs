@@ -1,7 +1,10 @@
-//! bfm-spectral on meshes: analytic spectra of the sphere and the square, accuracy at
-//! k = 100, agreement with the dense oracle, disconnected meshes.
+//! bfm-spectral on meshes and point clouds: analytic spectra of the sphere and the
+//! square, accuracy at k = 100, agreement with the dense oracle, disconnected meshes.
 
-use bfm_laplace::{AreaNormalizedCotangent, Discretization, LaplaceOperator};
+use bfm_laplace::{
+    point_cloud_laplacian, AreaNormalizedCotangent, Discretization, LaplaceOperator,
+    DEFAULT_NEIGHBORS,
+};
 use bfm_mesh::{Point3, TriMesh};
 use bfm_shapes::{grid, icosphere, jittered_grid};
 use bfm_spectral::{
@@ -110,4 +113,35 @@ fn two_spheres_give_two_zero_eigenvalues() {
         l[2..].iter().all(|&x| (x - 2.0).abs() < 0.02 * 2.0),
         "{l:?}"
     );
+}
+
+/// `n` quasi-uniform points on the unit sphere (the Fibonacci lattice).
+fn fibonacci_sphere(n: usize) -> Vec<Point3<f64>> {
+    let golden = PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let t = golden * i as f64;
+            Point3::new(r * t.cos(), r * t.sin(), z)
+        })
+        .collect()
+}
+
+/// The point-cloud Laplacian of 5000 points on the unit sphere has the spectrum of the
+/// sphere: 0, then 2 (three times), then 6 (five times); its mass is the sphere's area.
+/// (Measured: 1.9995–1.9998 and 5.989–5.999, area within 0.03 %.)
+#[test]
+fn point_cloud_sphere_gives_spherical_harmonics() {
+    let op = point_cloud_laplacian(&fibonacci_sphere(5000), DEFAULT_NEIGHBORS).unwrap();
+    let area: f64 = op.mass.vertex_weights().iter().sum();
+    assert!((area - 4.0 * PI).abs() < 0.002 * 4.0 * PI, "area {area}");
+    let basis = ShiftInvertLanczos::default().solve(&op, 9).unwrap();
+    let l = basis.eigenvalues();
+    assert!(l[0].abs() < 1e-8, "{l:?}");
+    for (i, &got) in l.iter().enumerate().skip(1) {
+        let exact = if i < 4 { 2.0 } else { 6.0 };
+        assert!((got - exact).abs() < 0.01 * exact, "λ{i} = {got}: {l:?}");
+    }
+    assert!(relative_residual(&op, &basis) < 1e-9);
 }

@@ -44,6 +44,14 @@
 //! weights are non-negative everywhere, boundary edges included; on a closed manifold mesh
 //! the result is the [`IntrinsicDelaunay`] operator.
 //!
+//! **Point clouds.** [`point_cloud_laplacian`] (or [`Robust::assemble_point_cloud`]) builds
+//! the paper's point-cloud Laplacian: per point, a tangent plane from its
+//! [`DEFAULT_NEIGHBORS`] nearest neighbours (k-d tree, PCA), the Delaunay triangulation of
+//! the projected neighbourhood, the triangles at the point; their union, with 3D lengths,
+//! is a soup whose robust Laplacian, divided by 3 (a triangle is found from up to three of
+//! its corners), is the operator. See `docs/spectral.md` for the choices made where the
+//! paper is silent.
+//!
 //! ```
 //! use bfm_laplace::{AreaNormalizedCotangent, Discretization, Mass};
 //! use bfm_mesh::{Point3, TriMesh};
@@ -82,6 +90,7 @@ mod delaunay;
 mod mass;
 mod mollify;
 mod operator;
+mod pointcloud;
 mod robust;
 mod schemes;
 mod stiffness;
@@ -97,6 +106,7 @@ pub use delaunay::{
 pub use mass::lumped_mass;
 pub use mollify::{mollify, Mollified, DEFAULT_MOLLIFICATION};
 pub use operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
+pub use pointcloud::{point_cloud_laplacian, COLLINEAR_TOLERANCE, DEFAULT_NEIGHBORS};
 pub use robust::robust_laplacian;
 pub use schemes::{AreaNormalizedCotangent, Cotangent, IntrinsicDelaunay, Robust};
 pub use stiffness::cotangent_stiffness;

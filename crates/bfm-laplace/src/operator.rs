@@ -127,6 +127,45 @@ pub enum LaplaceError {
     /// A mollification factor that is negative or not finite ([`crate::mollify`]).
     #[error("invalid mollification factor {0}: it must be finite and non-negative (the default is 1e-5)")]
     InvalidMollification(f64),
+    /// Too few points for a point-cloud Laplacian.
+    #[error("a point cloud needs at least 3 points for a Laplacian, got {count}")]
+    TooFewPoints {
+        /// Number of points given.
+        count: usize,
+    },
+    /// A point has a NaN or infinite coordinate.
+    #[error("point {index} has a non-finite coordinate ({}, {}, {})", .point[0], .point[1], .point[2])]
+    NonFinitePoint {
+        /// Index of the point.
+        index: usize,
+        /// Its coordinates.
+        point: [f64; 3],
+    },
+    /// The number of neighbours of a point-cloud Laplacian is out of range.
+    #[error("n_neighbors must be at least 2 and less than the number of points ({n_points}), got {n_neighbors}")]
+    InvalidNeighborCount {
+        /// The number asked for.
+        n_neighbors: usize,
+        /// Number of points of the cloud.
+        n_points: usize,
+    },
+    /// Two points of a point cloud coincide, so their local triangulations would be
+    /// degenerate; merge them first (the operator has one row per input point).
+    #[error("points {first} and {second} coincide; merge duplicate points before building a point-cloud Laplacian")]
+    DuplicatePoints {
+        /// The lower index.
+        first: usize,
+        /// The higher index.
+        second: usize,
+    },
+    /// All points of a point cloud lie on one line: there is no surface to triangulate.
+    #[error("all {count} points lie on one line (within a relative {tolerance:e}): a point cloud needs a surface for a Laplacian")]
+    CollinearPoints {
+        /// Number of points.
+        count: usize,
+        /// The relative tolerance of the test ([`crate::COLLINEAR_TOLERANCE`]).
+        tolerance: f64,
+    },
     /// The mesh is outside what the assembly handles in `f64`
     /// ([`bfm_mesh::MeshError::Scale`], [`bfm_mesh::EDGE_LENGTH_RANGE`]).
     #[error(transparent)]

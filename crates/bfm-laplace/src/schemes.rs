@@ -38,7 +38,8 @@ pub struct IntrinsicDelaunay {
 /// inconsistent orientations, boundaries, isolated faces) with non-negative weights; on a
 /// closed manifold mesh it equals [`IntrinsicDelaunay`] with the same `areas`.
 ///
-/// The default is the package's: barycentric lumped mass, mollification `1e-5`.
+/// The default is the package's: barycentric lumped mass, mollification `1e-5`. For point
+/// clouds see [`Robust::assemble_point_cloud`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Robust {
     /// How face areas of the flipped cover are shared among vertices.

@@ -1,6 +1,7 @@
 //! Crate-level tests: property checks on hand-built meshes.
 
 mod degenerate;
+mod pointcloud;
 mod properties;
 mod robust;
 
