@@ -1,4 +1,5 @@
-//! Assembly times of the three discretizations (release build):
+//! Assembly times of the four discretizations, and of the point-cloud Laplacian of the
+//! vertices alone (release build):
 //!
 //! ```text
 //! cargo run --release -p bfm-laplace --example assembly_timing [-- mesh.off ...]
@@ -11,8 +12,8 @@
 use std::time::Instant;
 
 use bfm_laplace::{
-    cotangent_stiffness, intrinsic_delaunay, AreaNormalizedCotangent, Cotangent, Discretization,
-    IntrinsicDelaunay,
+    cotangent_stiffness, intrinsic_delaunay, point_cloud_laplacian, AreaNormalizedCotangent,
+    Cotangent, Discretization, IntrinsicDelaunay, Robust, DEFAULT_NEIGHBORS,
 };
 use bfm_mesh::{Point3, TriMesh, Vector3};
 use nalgebra_sparse::CsrMatrix;
@@ -121,10 +122,11 @@ fn report(label: &str, mesh: &TriMesh) {
         negative_weights(&cotangent_stiffness(&mesh.intrinsic())),
         negative_weights(&cotangent_stiffness(&delaunay.mesh)),
     );
-    let schemes: [&dyn Discretization; 3] = [
+    let schemes: [&dyn Discretization; 4] = [
         &Cotangent,
         &AreaNormalizedCotangent::default(),
         &IntrinsicDelaunay::default(),
+        &Robust::default(),
     ];
     for s in schemes {
         let ms = best_ms(repeats, || {
@@ -132,6 +134,13 @@ fn report(label: &str, mesh: &TriMesh) {
         });
         print!("  {}={ms:.2} ms", s.name());
     }
+    // The vertices alone, as a point cloud.
+    let ms = best_ms(repeats.min(3), || {
+        std::hint::black_box(
+            point_cloud_laplacian(mesh.vertices(), DEFAULT_NEIGHBORS).expect("assembly succeeds"),
+        );
+    });
+    print!("  point cloud={ms:.2} ms");
     println!();
 }
 

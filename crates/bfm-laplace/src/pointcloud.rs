@@ -212,52 +212,66 @@ fn tangent_basis(normal: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (u, normal.cross(&u))
 }
 
-/// The union over all points of the triangles incident to the point in the Delaunay
-/// triangulation of it and its neighbours projected to its tangent plane, as a soup with
-/// 3D side lengths.
-fn local_triangulations(
+/// The triangles incident to point `i` in the Delaunay triangulation of it and its
+/// neighbours `around` projected to its tangent plane, counter-clockwise in that plane,
+/// starting at `i`.
+fn triangles_at(
     points: &[Point3<f64>],
-    neighbors: &[Vec<u32>],
-) -> Result<IntrinsicMesh, LaplaceError> {
-    let mut faces = Vec::new();
-    for (i, around) in neighbors.iter().enumerate() {
-        let center = points[i];
-        let offsets: Vec<Vector3<f64>> = around
-            .iter()
-            .map(|&j| points[j as usize] - center)
-            .collect();
-        let (u, v) = tangent_basis(&normal(&offsets));
-        let scale = offsets.iter().map(|d| d.norm()).fold(0.0, f64::max);
-        // Coordinates in [−1, 1]; spade refuses non-zero magnitudes below its minimum.
-        let flush = |x: f64| {
-            if x.abs() < spade::MIN_ALLOWED_VALUE {
-                0.0
-            } else {
-                x
-            }
-        };
-        let mut plane = DelaunayTriangulation::<Point2<f64>>::new();
-        // `local[k]`: the point of the triangulation's vertex k (the centre first).
-        let mut local = vec![i as u32];
-        plane.insert(Point2::new(0.0, 0.0)).map_err(insertion)?;
-        for (&j, d) in around.iter().zip(&offsets) {
-            let p = Point2::new(flush(u.dot(d) / scale), flush(v.dot(d) / scale));
-            if plane.insert(p).map_err(insertion)?.index() == local.len() {
-                local.push(j);
-            }
+    i: usize,
+    around: &[u32],
+) -> Result<Vec<[u32; 3]>, LaplaceError> {
+    let center = points[i];
+    let offsets: Vec<Vector3<f64>> = around
+        .iter()
+        .map(|&j| points[j as usize] - center)
+        .collect();
+    let (u, v) = tangent_basis(&normal(&offsets));
+    let scale = offsets.iter().map(|d| d.norm()).fold(0.0, f64::max);
+    // Coordinates in [−1, 1]; spade refuses non-zero magnitudes below its minimum.
+    let flush = |x: f64| {
+        if x.abs() < spade::MIN_ALLOWED_VALUE {
+            0.0
+        } else {
+            x
         }
-        for face in plane.inner_faces() {
+    };
+    let mut plane = DelaunayTriangulation::<Point2<f64>>::new();
+    // `local[k]`: the point of the triangulation's vertex k (the centre first).
+    let mut local = vec![i as u32];
+    plane.insert(Point2::new(0.0, 0.0)).map_err(insertion)?;
+    for (&j, d) in around.iter().zip(&offsets) {
+        let p = Point2::new(flush(u.dot(d) / scale), flush(v.dot(d) / scale));
+        if plane.insert(p).map_err(insertion)?.index() == local.len() {
+            local.push(j);
+        }
+    }
+    Ok(plane
+        .inner_faces()
+        .filter_map(|face| {
             let [a, b, c] = face.vertices().map(|x| x.fix().index());
-            // Counter-clockwise, starting at the centre.
             let rotated = match (a, b, c) {
                 (0, _, _) => [a, b, c],
                 (_, 0, _) => [b, c, a],
                 (_, _, 0) => [c, a, b],
-                _ => continue,
+                _ => return None,
             };
-            faces.push(rotated.map(|k| local[k]));
-        }
-    }
+            Some(rotated.map(|k| local[k]))
+        })
+        .collect())
+}
+
+/// The union over all points of their [`triangles_at`], in point order, as a soup with 3D
+/// side lengths.
+fn local_triangulations(
+    points: &[Point3<f64>],
+    neighbors: &[Vec<u32>],
+) -> Result<IntrinsicMesh, LaplaceError> {
+    let per_point = neighbors
+        .iter()
+        .enumerate()
+        .map(|(i, around)| triangles_at(points, i, around))
+        .collect::<Result<Vec<_>, _>>()?;
+    let faces: Vec<[u32; 3]> = per_point.into_iter().flatten().collect();
     let lengths = faces
         .iter()
         .map(|f: &[u32; 3]| {
