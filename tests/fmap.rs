@@ -8,7 +8,7 @@ use bfm_fmap::fmap_from_pointmap;
 use bfm_fmap::ndarray::{s, Array2, ArrayView2};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
 use bfm_mesh::TriMesh;
-use bfm_refine::{Icp, Subsample, ZoomOut};
+use bfm_refine::{BijectiveZoomOut, Features, Icp, Subsample, ZoomOut};
 use bfm_shapes::pose_pair;
 use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
@@ -227,4 +227,93 @@ fn zoomout_and_icp_lower_the_error_of_a_perturbed_map() {
     assert!(e_fast < e_start);
     assert!(e_bal < e_start);
     assert!(e_icp <= e_start);
+}
+
+#[test]
+fn bijective_zoomout_gives_back_a_permutation_both_ways_and_lowers_the_error() {
+    let p = pair();
+    let n = p.mesh_n.n_vertices();
+    let perm: Vec<usize> = (0..n).map(|i| (i * 7919 + 13) % n).collect();
+    let mut inverse = vec![0usize; n];
+    for (i, &old) in perm.iter().enumerate() {
+        inverse[old] = i;
+    }
+    let vertices = perm.iter().map(|&old| p.mesh_n.vertices()[old]).collect();
+    let faces = p
+        .mesh_n
+        .faces()
+        .iter()
+        .map(|f| f.map(|v| inverse[v as usize] as u32))
+        .collect();
+    let copy = TriMesh::new(vertices, faces).unwrap();
+    let basis_copy = basis(&copy, 30);
+    // N = the copy, M = the original: T(i) = perm[i], and back T'(v) = inverse[v].
+    let c = fmap_from_pointmap(&p.basis_n, &basis_copy, &perm, 20, 20).unwrap();
+    let both = BijectiveZoomOut {
+        k_final: 30,
+        step: 2,
+        subsample: None,
+    }
+    .refine(&p.basis_n, &basis_copy, c.view(), None)
+    .unwrap();
+    assert_eq!(both.forward.t, perm);
+    assert_eq!(both.backward.t, inverse);
+    assert_eq!(both.forward.c.dim(), (30, 30));
+    assert_eq!(both.backward.c.dim(), (30, 30));
+
+    // The perturbed map of the posed pair, as in the plain ZoomOut test, on samples and
+    // with a zero feature column (it changes no distance).
+    let k = 12;
+    let mut c = fmap_from_pointmap(&p.basis_m, &p.basis_n, &p.truth, k, k).unwrap();
+    for ((i, j), v) in c.indexed_iter_mut() {
+        *v += 0.15 * (((i * 31 + j * 17) % 11) as f64 / 5.0 - 1.0);
+    }
+    let nn = NearestNeighbor::default();
+    let start = nn
+        .recover(head(&p.basis_m, k), head(&p.basis_n, k), c.view())
+        .unwrap();
+    let sample = Subsample::farthest_point(&p.mesh_m, &p.mesh_n, 300).unwrap();
+    let zoom = BijectiveZoomOut {
+        k_final: 50,
+        step: 2,
+        subsample: Some(sample),
+    };
+    let (fm, fn_) = (
+        Array2::zeros((p.mesh_m.n_vertices(), 1)),
+        Array2::zeros((p.mesh_n.n_vertices(), 1)),
+    );
+    let features = Features {
+        m: fm.view(),
+        n: fn_.view(),
+    };
+    let with = zoom
+        .refine(&p.basis_m, &p.basis_n, c.view(), Some(features))
+        .unwrap();
+    let without = zoom.refine(&p.basis_m, &p.basis_n, c.view(), None).unwrap();
+    assert_eq!(with, without);
+    let e_start = error(&p.mesh_m, &start, &p.truth);
+    let e_forward = error(&p.mesh_m, &with.forward.t, &p.truth);
+    println!("start {e_start:.4}, bijective zoomout {e_forward:.4}");
+    assert!(e_forward < e_start);
+    // The backward map M → N nearly inverts the forward one: most of M's vertices come
+    // back within a small distance of where they started.
+    let back: f64 = (0..p.mesh_m.n_vertices())
+        .map(|v| {
+            (p.mesh_m.vertices()[with.forward.t[with.backward.t[v]]] - p.mesh_m.vertices()[v])
+                .norm()
+        })
+        .sum::<f64>()
+        / p.mesh_m.n_vertices() as f64
+        / p.mesh_m.total_area().sqrt();
+    assert!(back < 0.05, "round trip {back}");
+
+    // Features that do not fit the shapes are refused.
+    let short = Array2::zeros((3, 1));
+    let wrong = Features {
+        m: short.view(),
+        n: fn_.view(),
+    };
+    assert!(zoom
+        .refine(&p.basis_m, &p.basis_n, c.view(), Some(wrong))
+        .is_err());
 }

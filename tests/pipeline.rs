@@ -3,7 +3,8 @@
 
 use bfm_eval::{score_map, GeodesicRows, Shape};
 use bfm_pipeline::{
-    match_shapes, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent, Stage,
+    match_shapes, LaplacianKind, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent,
+    Stage,
 };
 use bfm_shapes::pose_pair;
 
@@ -42,6 +43,32 @@ fn default_pipeline_matches_the_pose_pair_and_zoomout_helps() {
     assert!(refined <= initial + 1e-9, "ZoomOut {initial} → {refined}");
     for stage in Stage::ALL {
         assert!(result.timings.seconds(stage) > 0.0, "{stage} not timed");
+    }
+}
+
+#[test]
+fn the_bijective_refinement_and_the_robust_laplacian_match_the_pose_pair() {
+    let pair = pose_pair(2000, 1).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    for options in [
+        MatchOptions {
+            refine: RefineKind::Bijective,
+            ..small()
+        },
+        MatchOptions {
+            laplacian: LaplacianKind::Robust,
+            ..small()
+        },
+    ] {
+        let result = match_shapes(a, b, &options, &mut Silent).unwrap();
+        let refined = error(&pair, &result.map);
+        // As the default (≈ 0.015; a symmetric flip would be ≈ 0.3).
+        assert!(
+            refined < 0.04,
+            "{} / {}: error {refined}",
+            options.refine,
+            options.laplacian
+        );
     }
 }
 

@@ -5,7 +5,7 @@
 use bfm_assign::{AugmentedNearestNeighbor, NearestNeighbor, PointMapRecovery, Search};
 use bfm_mesh::VertexAreaKind;
 use bfm_refine::Subsample;
-use ndarray::Array2;
+use ndarray::{Array2, Axis};
 
 use crate::shape::PreparedShape;
 
@@ -56,22 +56,38 @@ pub(crate) fn nn_step(
     sample: Option<&Subsample>,
     weight: f64,
 ) -> Box<dyn PointMapRecovery> {
-    if weight <= 0.0 || a.detail.is_empty() || b.detail.is_empty() {
+    let Some((features_m, features_n)) = detail_features(a, b, weight) else {
         return Box::new(NearestNeighbor::default());
-    }
-    let column = |shape: &PreparedShape, at: Option<&[usize]>| {
-        let norm = areas_and_norm(shape).1.sqrt();
-        let scale = if norm > 0.0 { weight / norm } else { 0.0 };
-        match at {
-            Some(at) => Array2::from_shape_fn((at.len(), 1), |(i, _)| scale * shape.detail[at[i]]),
-            None => {
-                Array2::from_shape_fn((shape.detail.len(), 1), |(v, _)| scale * shape.detail[v])
-            }
-        }
+    };
+    let (features_m, features_n) = match sample {
+        Some(s) => (
+            features_m.select(Axis(0), &s.m),
+            features_n.select(Axis(0), &s.n),
+        ),
+        None => (features_m, features_n),
     };
     Box::new(AugmentedNearestNeighbor {
-        features_m: column(b, sample.map(|s| s.m.as_slice())),
-        features_n: column(a, sample.map(|s| s.n.as_slice())),
+        features_m,
+        features_n,
         search: Search::Auto,
     })
+}
+
+/// The shell detail of B and of A on all their vertices, one column each, scaled to unit
+/// `L²` norm on its shape (the norm of one basis function) times `weight`; `None` when
+/// `weight` is 0 or a shape was prepared without its detail.
+pub(crate) fn detail_features(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    weight: f64,
+) -> Option<(Array2<f64>, Array2<f64>)> {
+    if weight <= 0.0 || a.detail.is_empty() || b.detail.is_empty() {
+        return None;
+    }
+    let column = |shape: &PreparedShape| {
+        let norm = areas_and_norm(shape).1.sqrt();
+        let scale = if norm > 0.0 { weight / norm } else { 0.0 };
+        Array2::from_shape_fn((shape.detail.len(), 1), |(v, _)| scale * shape.detail[v])
+    };
+    Some((column(b), column(a)))
 }

@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use bfm_descriptors::{DescriptorKind, ShellDetail};
 use bfm_fmap::LbfgsOptions;
-use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay};
+use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay, Robust};
 use bfm_mesh::VertexAreaKind;
 
 /// A value that is not one of a choice's names.
@@ -67,9 +67,14 @@ pub enum LaplacianKind {
     Ancws,
     /// Cotangent weights on the intrinsic Delaunay triangulation, lumped mass.
     Intrinsic,
+    /// The robust Laplacian of Sharp & Crane 2020 ([`bfm_laplace::Robust`]): the tufted
+    /// cover of the faces, mollified and flipped to intrinsic Delaunay; defined on
+    /// non-manifold meshes too, and equal to `intrinsic` (with barycentric areas) on a
+    /// closed manifold mesh.
+    Robust,
 }
 
-named_choice!(LaplacianKind, "laplacian", { Cws => "cws", Ancws => "ancws", Intrinsic => "intrinsic" });
+named_choice!(LaplacianKind, "laplacian", { Cws => "cws", Ancws => "ancws", Intrinsic => "intrinsic", Robust => "robust" });
 
 impl LaplacianKind {
     /// The discretization this choice names.
@@ -79,6 +84,7 @@ impl LaplacianKind {
             LaplacianKind::Cws => Box::new(Cotangent),
             LaplacianKind::Ancws => Box::new(AreaNormalizedCotangent { areas }),
             LaplacianKind::Intrinsic => Box::new(IntrinsicDelaunay { areas }),
+            LaplacianKind::Robust => Box::new(Robust::default()),
         }
     }
 }
@@ -105,9 +111,22 @@ pub enum RefineKind {
     Icp,
     /// ZoomOut from the initial size to the size of the bases.
     Zoomout,
+    /// ZoomOut in both directions at once, each point map also asked to invert the other
+    /// direction's ([`bfm_refine::BijectiveZoomOut`]; the bijectivity term of Ren et al.
+    /// 2021). About four times the cost of [`RefineKind::Zoomout`]; the screening of the
+    /// start search grows its candidates with plain ZoomOut.
+    Bijective,
 }
 
-named_choice!(RefineKind, "refinement", { None => "none", Icp => "icp", Zoomout => "zoomout" });
+impl RefineKind {
+    /// Whether this refinement grows the map to `k_basis` functions (ZoomOut, plain or
+    /// bijective).
+    pub fn grows(self) -> bool {
+        matches!(self, Self::Zoomout | Self::Bijective)
+    }
+}
+
+named_choice!(RefineKind, "refinement", { None => "none", Icp => "icp", Zoomout => "zoomout", Bijective => "bijective" });
 
 /// How the functional-map energy is minimized.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -257,7 +276,9 @@ impl StartSearch {
     /// This search made for pairs of different species (animals of several kinds): every
     /// distinct sign start screened ([`StartSearch::kept`] and
     /// [`StartSearch::kept_widened`] 32, all of the default 2⁵), ranked by
-    /// [`CandidateRank::Extrinsic`], no final round. On SMAL_r_train's tuning pairs it
+    /// [`CandidateRank::Extrinsic`] with the overlap test off ([`StartSearch::min_overlap`]
+    /// 0: the test keeps the correct starts out where the descriptor solve is turned, and
+    /// the waiver alone does not let all of them back), no final round. On SMAL_r_train's tuning pairs it
     /// halves the error of turned-around animals; on FAUST's it turns some humans around
     /// (docs/results.md, "Non-isometric pairs").
     /// `StartSearch::default().extrinsic()` is the search of `bfm eval`'s method
@@ -268,6 +289,7 @@ impl StartSearch {
             kept_widened: 32,
             final_below: 0.0,
             rank: CandidateRank::Extrinsic,
+            min_overlap: 0.0,
             ..self
         }
     }
@@ -347,8 +369,8 @@ pub enum CandidateRank {
     /// cannot tell it from the correct map (docs/experiments.md, "Extrinsic rank"). A
     /// human body turned around, though, fits about as well as the correct map (its front
     /// and back are alike at low frequency, and a change of pose costs the correct map
-    /// more): not the default, see [`StartSearch::extrinsic`]. With this rank the overlap
-    /// test is off ([`crate::choose`]).
+    /// more): not the default, see [`StartSearch::extrinsic`], which also turns the overlap
+    /// test off ([`StartSearch::min_overlap`] 0).
     Extrinsic,
 }
 
@@ -500,6 +522,10 @@ impl MatchOptions {
             k_basis: self.start_search.screen_k.unwrap_or(self.k_basis),
             detail_weight: 0.0,
             extrinsic_weight: 0.0,
+            refine: match self.refine {
+                RefineKind::Bijective => RefineKind::Zoomout,
+                other => other,
+            },
             ..self.clone()
         }
     }

@@ -1,11 +1,11 @@
 //! Point maps from functional maps: the recovery method and the refinement.
 
 use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
-use bfm_refine::{Icp, ZoomOut};
+use bfm_refine::{BijectiveZoomOut, Features, Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
 
-use crate::detail::nn_step;
+use crate::detail::{detail_features, nn_step};
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, RecoveryKind, RefineKind};
 use crate::shape::{subsample, PreparedShape};
@@ -62,6 +62,23 @@ pub fn refine(
         }
         .refine(&b.basis, &a.basis, c, &plain)?;
         (refined.c, Some(refined.t))
+    } else if options.refine == RefineKind::Bijective {
+        let features = detail_features(a, b, options.detail_weight);
+        let refined = BijectiveZoomOut {
+            k_final: options.k_basis,
+            step: options.zoomout_step,
+            subsample,
+        }
+        .refine(
+            &b.basis,
+            &a.basis,
+            c,
+            features.as_ref().map(|(m, n)| Features {
+                m: m.view(),
+                n: n.view(),
+            }),
+        )?;
+        (refined.forward.c, Some(refined.forward.t))
     } else {
         let step = nn_step(a, b, subsample.as_ref(), options.detail_weight);
         let zoomout = ZoomOut {
@@ -98,7 +115,7 @@ pub fn refine_chosen(
     method: &dyn PointMapRecovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
     match (screened, options.regrow) {
-        (Some(screened), Some(regrow)) if options.refine == RefineKind::Zoomout => {
+        (Some(screened), Some(regrow)) if options.refine.grows() => {
             let (k_rows, k_cols) = screened.c.dim();
             let k = options.k_basis.saturating_sub(regrow).max(options.k_fmap);
             let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);

@@ -362,8 +362,8 @@ pub struct CandidateScore {
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
 /// on less than `search.min_overlap` of A are out ([`eligible`]: unless the test is waived
-/// because everything it admits is poorly oriented, or the rank is
-/// [`crate::CandidateRank::Extrinsic`], which sees the turned maps the overlap test keeps out);
+/// because everything it admits is poorly oriented; `min_overlap = 0` turns the test off, as
+/// [`StartSearch::extrinsic`] does: its rank sees the turned maps the test keeps out);
 /// among the rest, those whose orientation agreement is within
 /// `search.orientation_tolerance` of the best one compete, and the lowest `search.rank`
 /// wins (energy, detail residual, detail residual per covered fraction of B, or extrinsic
@@ -395,8 +395,7 @@ pub fn choose(scores: &[CandidateScore], search: &StartSearch) -> Option<usize> 
 
 /// Which of `scores` may compete at all: those that pass the overlap test
 /// ([`StartSearch::min_overlap`]; none when none does), or every one when the test is
-/// waived ([`StartSearch::overlap_waiver`]) or the rank is
-/// [`crate::CandidateRank::Extrinsic`].
+/// waived ([`StartSearch::overlap_waiver`]).
 pub fn eligible(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
     if overlap_waived(scores, search) {
         vec![true; scores.len()]
@@ -414,11 +413,11 @@ pub fn overlap_waived(scores: &[CandidateScore], search: &StartSearch) -> bool {
     best_passing.is_finite() && best_passing < best - search.overlap_waiver
 }
 
-/// Which of `scores` pass the overlap test (all with the extrinsic rank).
+/// Which of `scores` pass the overlap test ([`StartSearch::min_overlap`]; all when it is 0).
 fn overlap_passes(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
     scores
         .iter()
-        .map(|s| search.rank.uses_extrinsic() || s.overlap >= search.min_overlap)
+        .map(|s| s.overlap >= search.min_overlap)
         .collect()
 }
 
@@ -486,7 +485,7 @@ mod tests {
     }
 
     #[test]
-    fn the_extrinsic_rank_keeps_candidates_that_overlap_nothing() {
+    fn the_extrinsic_search_keeps_candidates_that_overlap_nothing() {
         let with = |agreement: f64, overlap: f64, extrinsic: f64| CandidateScore {
             extrinsic: Some(extrinsic),
             ..score(agreement, 1.0, 0.1, overlap)
@@ -497,17 +496,21 @@ mod tests {
             with(0.9, 0.0, 1e-3),
             with(0.5, 0.0, 1e-4),
         ];
+        let search = |tolerance: f64| StartSearch {
+            orientation_tolerance: tolerance,
+            ..StartSearch::default().extrinsic()
+        };
+        assert_eq!(search(0.1).min_overlap, 0.0);
+        assert_eq!(choose(&scores, &search(0.1)), Some(1));
+        assert_eq!(choose(&scores, &search(1.0)), Some(2));
+        // The rank alone keeps the overlap test.
         assert_eq!(
             choose(&scores, &rule(0.1, 0.2, CandidateRank::Extrinsic)),
-            Some(1)
+            Some(0)
         );
         assert_eq!(
             choose(&scores, &rule(0.1, 0.2, CandidateRank::Detail)),
             Some(0)
-        );
-        assert_eq!(
-            choose(&scores, &rule(1.0, 0.2, CandidateRank::Extrinsic)),
-            Some(2)
         );
     }
 

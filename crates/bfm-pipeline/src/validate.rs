@@ -220,7 +220,7 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
 /// maps fitted on it.
 fn check_samples(options: &MatchOptions) -> Result<(), PipelineError> {
     let search = &options.start_search;
-    let zoomout = options.refine == RefineKind::Zoomout;
+    let zoomout = options.refine.grows();
     if search.is_on() {
         // The sign starts are upsampled to `k_fmap` on the samples, and with ZoomOut the
         // screening grows them to `screen_k` (or `k_basis`) there.
@@ -241,7 +241,7 @@ fn check_samples(options: &MatchOptions) -> Result<(), PipelineError> {
     }
     if let Some(samples) = options.refine_samples {
         let (needed, what) = match options.refine {
-            RefineKind::Zoomout => (options.k_basis, "`k_basis`"),
+            RefineKind::Zoomout | RefineKind::Bijective => (options.k_basis, "`k_basis`"),
             RefineKind::Icp => (options.k_fmap, "`k_fmap`"),
             RefineKind::None => (0, ""),
         };

@@ -51,7 +51,11 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
     }
 
     /// The first `k_m` / `k_n` columns of the embeddings of the domain.
-    fn embeddings(&self, k_m: usize, k_n: usize) -> (ArrayView2<'_, f64>, ArrayView2<'_, f64>) {
+    pub(crate) fn embeddings(
+        &self,
+        k_m: usize,
+        k_n: usize,
+    ) -> (ArrayView2<'_, f64>, ArrayView2<'_, f64>) {
         match self {
             Domain::Full { basis_m, basis_n } => (
                 basis_m.eigenvectors().slice_move(s![.., ..k_m]),

@@ -7,6 +7,9 @@
 //! - [`Icp`]: orthogonal ICP (Ovsjanikov et al. 2012) at fixed size;
 //! - [`ZoomOut`]: spectral upsampling from `k` to `k_final` functions, `step` at a time
 //!   (Melzi et al. 2019);
+//! - [`BijectiveZoomOut`]: ZoomOut in both directions at once, each point map also asked
+//!   to invert the other direction's (the bijectivity term of Ren et al. 2021, "Discrete
+//!   Optimization for Shape Matching");
 //! - [`ExtrinsicAlignment`]: matching in the spectral embedding beside the 3D positions,
 //!   N's positions carried onto M by a rigid motion and a smooth deformation fitted to the
 //!   current map (coarse to fine, in the spirit of Smooth Shells).
@@ -45,6 +48,7 @@
 //! ```
 
 mod align;
+mod bijective;
 mod domain;
 mod error;
 mod icp;
@@ -52,6 +56,7 @@ mod subsample;
 mod zoomout;
 
 pub use align::{fit_positions, fit_residual, rigid_fit, ExtrinsicAlignment};
+pub use bijective::{BijectiveRefined, BijectiveZoomOut, Features};
 pub use error::RefineError;
 pub use icp::Icp;
 pub use subsample::{euclidean_farthest_points, Subsample};

@@ -107,6 +107,11 @@ pub struct PipelineArgs {
     /// the best of all (1: never).
     #[arg(long, default_value_t = StartSearch::default().overlap_waiver)]
     pub overlap_waiver: f64,
+    /// A sign start competes only if it sends at least this fraction of A where the
+    /// descriptor solve's map does (0: every start competes; default 0.2, and 0 with
+    /// --start-rank extrinsic).
+    #[arg(long)]
+    pub min_overlap: Option<f64>,
     /// In the final round, another candidate replaces the screened choice only when its
     /// final map ranks lower by more than this fraction.
     #[arg(long, default_value_t = StartSearch::default().final_margin)]
@@ -123,7 +128,8 @@ pub struct PipelineArgs {
     /// detail residual divided by the fraction of B the map covers; folds cover less),
     /// detail (how well the map carries the extrinsic shell detail over; sees front/back
     /// rotations), energy, or extrinsic (the residual of the map's extrinsic alignment on
-    /// the samples; sees animals turned head to tail; no overlap test). For animals of
+    /// the samples; sees animals turned head to tail; no overlap test unless --min-overlap
+    /// says so). For animals of
     /// different species: --start-rank extrinsic --sign-starts 32 --sign-starts-widened 32
     /// --final-below 0 (`bfm eval`'s method bfm-extrinsic).
     #[arg(long, default_value_t = StartSearch::default().rank)]
@@ -225,6 +231,10 @@ impl PipelineArgs {
                 finalists: self.finalists,
                 confirm_overlap: self.confirm_overlap,
                 overlap_waiver: self.overlap_waiver,
+                min_overlap: self.min_overlap.unwrap_or(match self.start_rank {
+                    CandidateRank::Extrinsic => 0.0,
+                    _ => StartSearch::default().min_overlap,
+                }),
                 final_margin: self.final_margin,
                 repair: self.repair == Switch::On,
                 repair_k: self.repair_k,
@@ -269,6 +279,7 @@ pub const FIELD_FLAGS: &[(&str, &str)] = &[
     ("start_search.final_below", "--final-below"),
     ("start_search.confirm_overlap", "--confirm-overlap"),
     ("start_search.overlap_waiver", "--overlap-waiver"),
+    ("start_search.min_overlap", "--min-overlap"),
     ("start_search.finalists", "--finalists"),
     ("start_search.final_margin", "--final-margin"),
     ("start_search.repair_k", "--repair-k"),

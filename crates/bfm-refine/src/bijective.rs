@@ -1,0 +1,195 @@
+//! Bijective ZoomOut: ZoomOut in both directions at once, each direction's
+//! nearest-neighbour step also asked to invert the other direction's map.
+//!
+//! This is the bijectivity term of Ren, Melzi, Wonka & Ovsjanikov, "Discrete Optimization
+//! for Shape Matching" (SGP 2021), with their coupling term: a map `T: N → M` should be
+//! the point map of `C` (`k_N × k_M`, coefficients on M to coefficients on N) *and* the
+//! inverse of the reverse map `T': M → N` with its functional map `D` (`k_M × k_N`). For a
+//! vertex `i` of N, `Π_{MN} Φ_N ≈ Φ_M D` says `Φ_N[T'(w)] ≈ Φ_M[w] D`, so `T` inverting
+//! `T'` asks `Φ_N[i] ≈ Φ_M[T(i)] D`; ZoomOut's own step asks `Φ_N[i] ≈ Φ_M[T(i)] Cᵀ`. Each
+//! step minimizes the mean of both squared distances (plus optional feature columns),
+//! which is plain ZoomOut when `D = Cᵀ` is the exact inverse, and penalizes a vertex of M
+//! that many vertices of N map to: its images under `D` cannot all agree.
+
+use bfm_assign::{nearest_rows, Search};
+use bfm_fmap::Basis;
+use ndarray::{concatenate, Array2, ArrayView2, Axis};
+
+use crate::domain::{check_start, Domain};
+use crate::error::RefineError;
+use crate::subsample::Subsample;
+use crate::Refined;
+
+/// Bijective ZoomOut: from `C` (`k_N × k_M`), both directions are grown `step` functions at
+/// a time to `k_final`, each direction's point map matching `[Φ_N, Φ_N]` against
+/// `[Φ_M Cᵀ, Φ_M D]` (both halves weighted ½ in the squared distance), with the reverse map
+/// `D` starting from `Cᵀ` (the inverse of an orthonormal map).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BijectiveZoomOut {
+    /// Final size of both maps (at most the size of both bases).
+    pub k_final: usize,
+    /// Functions added per iteration (≥ 1).
+    pub step: usize,
+    /// Iterate on these vertices only (the final point maps are on all vertices).
+    pub subsample: Option<Subsample>,
+}
+
+/// Per-vertex feature columns compared beside the embeddings in both directions (the same
+/// `f` quantities on both shapes, scaled by the caller; rows are all vertices of each
+/// shape).
+#[derive(Debug, Clone, Copy)]
+pub struct Features<'a> {
+    /// Features of M (`n_M × f`).
+    pub m: ArrayView2<'a, f64>,
+    /// Features of N (`n_N × f`).
+    pub n: ArrayView2<'a, f64>,
+}
+
+/// Both directions of a [`BijectiveZoomOut`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BijectiveRefined {
+    /// The map N → M: `c` is `k_final × k_final` (coefficients on M to N), `t` N's images.
+    pub forward: Refined,
+    /// The map M → N: `c` coefficients on N to M, `t` M's images.
+    pub backward: Refined,
+}
+
+impl BijectiveZoomOut {
+    /// Refines `c` (`k_N × k_M`) and its reverse to `k_final × k_final`, with the final
+    /// point maps on all vertices; `features` (when given) are matched beside the
+    /// embeddings in every step.
+    pub fn refine<BM, BN>(
+        &self,
+        basis_m: &BM,
+        basis_n: &BN,
+        c: ArrayView2<'_, f64>,
+        features: Option<Features<'_>>,
+    ) -> Result<BijectiveRefined, RefineError>
+    where
+        BM: Basis + ?Sized,
+        BN: Basis + ?Sized,
+    {
+        check_start(basis_m, basis_n, c)?;
+        let (k_n0, k_m0) = c.dim();
+        if self.step == 0 {
+            return Err(RefineError::InvalidParameter(
+                "bijective ZoomOut step must be at least 1".into(),
+            ));
+        }
+        if self.k_final < k_n0.max(k_m0) || self.k_final > basis_m.k().min(basis_n.k()) {
+            return Err(RefineError::DimensionMismatch(format!(
+                "k_final = {} must lie between the size of C ({k_n0}×{k_m0}) and the bases' sizes ({}, {})",
+                self.k_final,
+                basis_m.k(),
+                basis_n.k()
+            )));
+        }
+        if let Some(f) = features {
+            if f.m.nrows() != basis_m.n()
+                || f.n.nrows() != basis_n.n()
+                || f.m.ncols() != f.n.ncols()
+            {
+                return Err(RefineError::DimensionMismatch(format!(
+                    "features {}×{} and {}×{} for shapes of {} (M) and {} (N) vertices",
+                    f.m.nrows(),
+                    f.m.ncols(),
+                    f.n.nrows(),
+                    f.n.ncols(),
+                    basis_m.n(),
+                    basis_n.n()
+                )));
+            }
+            if f.m.iter().chain(f.n.iter()).any(|v| !v.is_finite()) {
+                return Err(RefineError::InvalidParameter(
+                    "features have non-finite entries".into(),
+                ));
+            }
+        }
+        let reversed = self.subsample.as_ref().map(|s| Subsample {
+            m: s.n.clone(),
+            n: s.m.clone(),
+        });
+        let forward = Domain::new(basis_m, basis_n, self.subsample.as_ref())?;
+        let backward = Domain::new(basis_n, basis_m, reversed.as_ref())?;
+        let sampled = |rows: ArrayView2<'_, f64>, at: Option<&Vec<usize>>| match at {
+            Some(at) => rows.select(Axis(0), at),
+            None => rows.to_owned(),
+        };
+        let (f_m, f_n) = match features {
+            Some(f) => (
+                Some(sampled(f.m, self.subsample.as_ref().map(|s| &s.m))),
+                Some(sampled(f.n, self.subsample.as_ref().map(|s| &s.n))),
+            ),
+            None => (None, None),
+        };
+        let mut c = c.to_owned();
+        let mut d = c.t().to_owned();
+        let mut iterations = 0;
+        while c.nrows() < self.k_final || c.ncols() < self.k_final {
+            let t = step(&forward, c.view(), d.view(), f_m.as_ref(), f_n.as_ref())?;
+            let t_back = step(&backward, d.view(), c.view(), f_n.as_ref(), f_m.as_ref())?;
+            let k_n = (c.nrows() + self.step).min(self.k_final);
+            let k_m = (c.ncols() + self.step).min(self.k_final);
+            c = forward.fmap(&t, k_n, k_m)?;
+            d = backward.fmap(&t_back, k_m, k_n)?;
+            iterations += 1;
+        }
+        let (full_forward, full_backward) = (
+            Domain::new(basis_m, basis_n, None)?,
+            Domain::new(basis_n, basis_m, None)?,
+        );
+        let (f_m, f_n) = (
+            features.map(|f| f.m.to_owned()),
+            features.map(|f| f.n.to_owned()),
+        );
+        let t = step(
+            &full_forward,
+            c.view(),
+            d.view(),
+            f_m.as_ref(),
+            f_n.as_ref(),
+        )?;
+        let t_back = step(
+            &full_backward,
+            d.view(),
+            c.view(),
+            f_n.as_ref(),
+            f_m.as_ref(),
+        )?;
+        Ok(BijectiveRefined {
+            forward: Refined { c, t, iterations },
+            backward: Refined {
+                c: d,
+                t: t_back,
+                iterations,
+            },
+        })
+    }
+}
+
+/// One direction's point map N → M on `domain`: each row of `[Φ_N, Φ_N, F_N] / …` to the
+/// nearest row of `[Φ_M Cᵀ, Φ_M D, F_M]`, the two embedding halves weighted `1/√2`.
+fn step<BM: Basis + ?Sized, BN: Basis + ?Sized>(
+    domain: &Domain<'_, BM, BN>,
+    c: ArrayView2<'_, f64>,
+    d: ArrayView2<'_, f64>,
+    features_m: Option<&Array2<f64>>,
+    features_n: Option<&Array2<f64>>,
+) -> Result<Vec<usize>, RefineError> {
+    let (phi_m, phi_n) = domain.embeddings(c.ncols(), c.nrows());
+    let half = std::f64::consts::FRAC_1_SQRT_2;
+    let coupled = phi_m.dot(&c.t()) * half;
+    let inverted = phi_m.dot(&d) * half;
+    let query = phi_n.to_owned() * half;
+    let mut targets = vec![coupled.view(), inverted.view()];
+    let mut queries = vec![query.view(), query.view()];
+    if let (Some(fm), Some(fn_)) = (features_m, features_n) {
+        targets.push(fm.view());
+        queries.push(fn_.view());
+    }
+    let joined = |blocks: &[ArrayView2<'_, f64>]| {
+        concatenate(Axis(1), blocks).map_err(|e| RefineError::DimensionMismatch(e.to_string()))
+    };
+    let (targets, queries) = (joined(&targets)?, joined(&queries)?);
+    Ok(nearest_rows(targets.view(), queries.view(), Search::Auto))
+}
