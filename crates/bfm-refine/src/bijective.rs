@@ -13,9 +13,9 @@
 
 use bfm_assign::{nearest_rows, Search};
 use bfm_fmap::Basis;
-use ndarray::{concatenate, Array2, ArrayView2, Axis};
+use ndarray::{concatenate, ArrayView2, Axis};
 
-use crate::domain::{check_start, Domain};
+use crate::domain::{check_growth, Domain};
 use crate::error::RefineError;
 use crate::subsample::Subsample;
 use crate::Refined;
@@ -69,21 +69,14 @@ impl BijectiveZoomOut {
         BM: Basis + ?Sized,
         BN: Basis + ?Sized,
     {
-        check_start(basis_m, basis_n, c)?;
-        let (k_n0, k_m0) = c.dim();
-        if self.step == 0 {
-            return Err(RefineError::InvalidParameter(
-                "bijective ZoomOut step must be at least 1".into(),
-            ));
-        }
-        if self.k_final < k_n0.max(k_m0) || self.k_final > basis_m.k().min(basis_n.k()) {
-            return Err(RefineError::DimensionMismatch(format!(
-                "k_final = {} must lie between the size of C ({k_n0}×{k_m0}) and the bases' sizes ({}, {})",
-                self.k_final,
-                basis_m.k(),
-                basis_n.k()
-            )));
-        }
+        check_growth(
+            basis_m,
+            basis_n,
+            c,
+            self.k_final,
+            self.step,
+            "bijective ZoomOut",
+        )?;
         if let Some(f) = features {
             if f.m.nrows() != basis_m.n()
                 || f.n.nrows() != basis_n.n()
@@ -111,23 +104,22 @@ impl BijectiveZoomOut {
         });
         let forward = Domain::new(basis_m, basis_n, self.subsample.as_ref())?;
         let backward = Domain::new(basis_n, basis_m, reversed.as_ref())?;
-        let sampled = |rows: ArrayView2<'_, f64>, at: Option<&Vec<usize>>| match at {
-            Some(at) => rows.select(Axis(0), at),
-            None => rows.to_owned(),
+        // The features on the samples (the given rows themselves without a subsample).
+        let everywhere = features.map(|f| (f.m, f.n));
+        let sampled = match (features, self.subsample.as_ref()) {
+            (Some(f), Some(s)) => Some((f.m.select(Axis(0), &s.m), f.n.select(Axis(0), &s.n))),
+            _ => None,
         };
-        let (f_m, f_n) = match features {
-            Some(f) => (
-                Some(sampled(f.m, self.subsample.as_ref().map(|s| &s.m))),
-                Some(sampled(f.n, self.subsample.as_ref().map(|s| &s.n))),
-            ),
-            None => (None, None),
+        let on_samples = match &sampled {
+            Some((m, n)) => Some((m.view(), n.view())),
+            None => everywhere,
         };
         let mut c = c.to_owned();
         let mut d = c.t().to_owned();
         let mut iterations = 0;
         while c.nrows() < self.k_final || c.ncols() < self.k_final {
-            let t = step(&forward, c.view(), d.view(), f_m.as_ref(), f_n.as_ref())?;
-            let t_back = step(&backward, d.view(), c.view(), f_n.as_ref(), f_m.as_ref())?;
+            let t = step(&forward, c.view(), d.view(), on_samples)?;
+            let t_back = step(&backward, d.view(), c.view(), swapped(on_samples))?;
             let k_n = (c.nrows() + self.step).min(self.k_final);
             let k_m = (c.ncols() + self.step).min(self.k_final);
             c = forward.fmap(&t, k_n, k_m)?;
@@ -138,24 +130,8 @@ impl BijectiveZoomOut {
             Domain::new(basis_m, basis_n, None)?,
             Domain::new(basis_n, basis_m, None)?,
         );
-        let (f_m, f_n) = (
-            features.map(|f| f.m.to_owned()),
-            features.map(|f| f.n.to_owned()),
-        );
-        let t = step(
-            &full_forward,
-            c.view(),
-            d.view(),
-            f_m.as_ref(),
-            f_n.as_ref(),
-        )?;
-        let t_back = step(
-            &full_backward,
-            d.view(),
-            c.view(),
-            f_n.as_ref(),
-            f_m.as_ref(),
-        )?;
+        let t = step(&full_forward, c.view(), d.view(), everywhere)?;
+        let t_back = step(&full_backward, d.view(), c.view(), swapped(everywhere))?;
         Ok(BijectiveRefined {
             forward: Refined { c, t, iterations },
             backward: Refined {
@@ -167,14 +143,19 @@ impl BijectiveZoomOut {
     }
 }
 
+/// Features of M and N as features of N and M (for the reverse direction).
+fn swapped<T>(features: Option<(T, T)>) -> Option<(T, T)> {
+    features.map(|(m, n)| (n, m))
+}
+
 /// One direction's point map N → M on `domain`: each row of `[Φ_N, Φ_N, F_N] / …` to the
-/// nearest row of `[Φ_M Cᵀ, Φ_M D, F_M]`, the two embedding halves weighted `1/√2`.
+/// nearest row of `[Φ_M Cᵀ, Φ_M D, F_M]`, the two embedding halves weighted `1/√2`;
+/// `features` are `(F_M, F_N)` on the domain's rows.
 fn step<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     domain: &Domain<'_, BM, BN>,
     c: ArrayView2<'_, f64>,
     d: ArrayView2<'_, f64>,
-    features_m: Option<&Array2<f64>>,
-    features_n: Option<&Array2<f64>>,
+    features: Option<(ArrayView2<'_, f64>, ArrayView2<'_, f64>)>,
 ) -> Result<Vec<usize>, RefineError> {
     let (phi_m, phi_n) = domain.embeddings(c.ncols(), c.nrows());
     let half = std::f64::consts::FRAC_1_SQRT_2;
@@ -183,9 +164,9 @@ fn step<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     let query = phi_n.to_owned() * half;
     let mut targets = vec![coupled.view(), inverted.view()];
     let mut queries = vec![query.view(), query.view()];
-    if let (Some(fm), Some(fn_)) = (features_m, features_n) {
-        targets.push(fm.view());
-        queries.push(fn_.view());
+    if let Some((fm, fn_)) = features {
+        targets.push(fm);
+        queries.push(fn_);
     }
     let joined = |blocks: &[ArrayView2<'_, f64>]| {
         concatenate(Axis(1), blocks).map_err(|e| RefineError::DimensionMismatch(e.to_string()))

@@ -125,3 +125,31 @@ pub(crate) fn check_start<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     }
     Ok(())
 }
+
+/// Checks a ZoomOut's start and its growth (`name` names the refinement in the errors):
+/// `c` fits the bases, `step ≥ 1`, and `k_final` lies between the size of `c` and the
+/// bases' sizes.
+pub(crate) fn check_growth<BM: Basis + ?Sized, BN: Basis + ?Sized>(
+    basis_m: &BM,
+    basis_n: &BN,
+    c: ArrayView2<'_, f64>,
+    k_final: usize,
+    step: usize,
+    name: &str,
+) -> Result<(), RefineError> {
+    check_start(basis_m, basis_n, c)?;
+    if step == 0 {
+        return Err(RefineError::InvalidParameter(format!(
+            "{name} step must be at least 1"
+        )));
+    }
+    let (k_n0, k_m0) = c.dim();
+    if k_final < k_n0.max(k_m0) || k_final > basis_m.k().min(basis_n.k()) {
+        return Err(RefineError::DimensionMismatch(format!(
+            "k_final = {k_final} must lie between the size of C ({k_n0}×{k_m0}) and the bases' sizes ({}, {})",
+            basis_m.k(),
+            basis_n.k()
+        )));
+    }
+    Ok(())
+}

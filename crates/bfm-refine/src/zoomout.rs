@@ -4,7 +4,7 @@ use bfm_assign::PointMapRecovery;
 use bfm_fmap::Basis;
 use ndarray::{Array2, ArrayView2};
 
-use crate::domain::{check_start, Domain};
+use crate::domain::{check_growth, Domain};
 use crate::error::RefineError;
 use crate::subsample::Subsample;
 use crate::Refined;
@@ -74,21 +74,7 @@ impl ZoomOut {
         BN: Basis + ?Sized,
         R: PointMapRecovery + ?Sized,
     {
-        check_start(basis_m, basis_n, c)?;
-        if self.step == 0 {
-            return Err(RefineError::InvalidParameter(
-                "ZoomOut step must be at least 1".into(),
-            ));
-        }
-        let (k_n0, k_m0) = c.dim();
-        if self.k_final < k_n0.max(k_m0) || self.k_final > basis_m.k().min(basis_n.k()) {
-            return Err(RefineError::DimensionMismatch(format!(
-                "k_final = {} must lie between the size of C ({k_n0}×{k_m0}) and the bases' sizes ({}, {})",
-                self.k_final,
-                basis_m.k(),
-                basis_n.k()
-            )));
-        }
+        check_growth(basis_m, basis_n, c, self.k_final, self.step, "ZoomOut")?;
         let domain = Domain::new(basis_m, basis_n, self.subsample.as_ref())?;
         let mut c: Array2<f64> = c.to_owned();
         let mut iterations = 0;
