@@ -138,6 +138,7 @@ fn point_cloud_sphere_gives_spherical_harmonics() {
     assert!((area - 4.0 * PI).abs() < 0.002 * 4.0 * PI, "area {area}");
     let basis = ShiftInvertLanczos::default().solve(&op, 9).unwrap();
     let l = basis.eigenvalues();
+    println!("mass {area:.4} (4π = {:.4}), eigenvalues {l:?}", 4.0 * PI);
     assert!(l[0].abs() < 1e-8, "{l:?}");
     for (i, &got) in l.iter().enumerate().skip(1) {
         let exact = if i < 4 { 2.0 } else { 6.0 };

@@ -215,8 +215,8 @@ fn jittered_flat_cloud_is_close_to_linear_precision() {
     let energy = dot(&f, &wf);
     assert!((energy - 13.0).abs() < 0.02 * 13.0, "energy {energy}");
     let x: Vec<f64> = points.iter().map(|p| p.x).collect();
-    let energy = dot(&x, &apply(&op.stiffness, &x));
-    assert!((energy - 1.0).abs() < 0.02, "energy {energy}");
+    let energy_x = dot(&x, &apply(&op.stiffness, &x));
+    assert!((energy_x - 1.0).abs() < 0.02, "energy {energy_x}");
     // Pointwise, W f is small against the terms it sums, away from the boundary.
     let (mut residual, mut terms) = (0.0, 0.0);
     for (i, row) in op.stiffness.row_iter().enumerate() {
@@ -234,6 +234,10 @@ fn jittered_flat_cloud_is_close_to_linear_precision() {
     let relative = (residual / terms).sqrt();
     assert!(relative < 0.1, "relative residual {relative}");
     let area: f64 = lumped(&op).iter().sum();
+    println!(
+        "energies {energy_x:.4} (x, exact 1) and {energy:.4} (2x − 3y, exact 13); \
+         relative residual {relative:.4}; mass {area}"
+    );
     assert!((area - 1.0).abs() < 1e-9, "area {area}");
 }
 
