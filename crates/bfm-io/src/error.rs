@@ -88,7 +88,8 @@ pub enum IoErrorKind {
         corners: usize,
     },
     /// The mesh has no vertices or no faces, e.g.
-    /// `the file has 1234 vertices and no faces (point clouds are not read)`.
+    /// `the file has 1234 vertices and no faces: a point cloud, not a mesh (read it as a
+    /// shape)` when a mesh was asked for.
     #[error("{}", empty_message(*vertices, *faces))]
     Empty {
         /// Number of vertices.
@@ -198,7 +199,7 @@ fn empty_message(vertices: usize, faces: usize) -> String {
             plural(f, "face", "faces")
         ),
         (v, _) => format!(
-            "the file has {} and no faces (point clouds are not read)",
+            "the file has {} and no faces: a point cloud, not a mesh (read it as a shape)",
             plural(v, "vertex", "vertices")
         ),
     }

@@ -8,13 +8,13 @@
 use std::fs::File;
 use std::path::Path;
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{Shape, TriMesh};
 
 use crate::correspondence::{self, IndexBase};
 use crate::error::{IoError, IoErrorKind};
 use crate::npy::{self, DenseMatrix, NpyDtype};
 use crate::ply::{self, PlyEncoding};
-use crate::{obj, off};
+use crate::{obj, off, xyz};
 
 /// A mesh file format, chosen by file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,21 +30,134 @@ pub enum MeshFormat {
 impl MeshFormat {
     /// The format of `path` from its (case-insensitive) extension.
     pub fn from_path(path: &Path) -> Result<Self, IoError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match ext.as_deref() {
+        match ShapeFormat::from_path(path) {
+            Ok(ShapeFormat::Off) => Ok(Self::Off),
+            Ok(ShapeFormat::Ply) => Ok(Self::Ply),
+            Ok(ShapeFormat::Obj) => Ok(Self::Obj),
+            Ok(ShapeFormat::Xyz | ShapeFormat::Npy) => Err(unsupported(
+                path,
+                "mesh",
+                "is a point-cloud format (expected .off, .ply or .obj)",
+            )),
+            Err(_) => Err(unsupported(path, "mesh", "(expected .off, .ply or .obj)")),
+        }
+    }
+}
+
+/// A shape file format (a mesh or a point cloud), chosen by file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShapeFormat {
+    /// `.off`: a mesh, or a cloud when the header announces no faces.
+    Off,
+    /// `.ply`: a mesh, or a cloud without a `face` element.
+    Ply,
+    /// `.obj`: a mesh, or a cloud of `v` lines without `f` lines.
+    Obj,
+    /// `.xyz` or `.pts`: a cloud as text, `x y z` per line ([`crate::xyz`]).
+    Xyz,
+    /// `.npy`: a cloud as an `n × 3` NumPy array ([`crate::npy::parse_cloud`]).
+    Npy,
+}
+
+impl ShapeFormat {
+    /// The format of `path` from its (case-insensitive) extension.
+    pub fn from_path(path: &Path) -> Result<Self, IoError> {
+        match extension(path).as_deref() {
             Some("off") => Ok(Self::Off),
             Some("ply") => Ok(Self::Ply),
             Some("obj") => Ok(Self::Obj),
-            other => Err(IoError::new(IoErrorKind::Unsupported(format!(
-                "mesh extension `{}` (expected .off, .ply or .obj)",
-                other.unwrap_or("")
-            )))
-            .in_file(path)),
+            Some("xyz" | "pts") => Ok(Self::Xyz),
+            Some("npy") => Ok(Self::Npy),
+            _ => Err(unsupported(
+                path,
+                "shape",
+                "(expected .off, .ply or .obj for a mesh or a cloud, .xyz, .pts or .npy for a cloud)",
+            )),
         }
     }
+}
+
+/// The lower-case extension of `path`.
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+}
+
+/// "{noun} extension `xyz` {what}", naming the file.
+fn unsupported(path: &Path, noun: &str, what: &str) -> IoError {
+    IoError::new(IoErrorKind::Unsupported(format!(
+        "{noun} extension `{}` {what}",
+        extension(path).unwrap_or_default()
+    )))
+    .in_file(path)
+}
+
+/// Reads a mesh or a point cloud, the format chosen by the file extension
+/// ([`ShapeFormat`]): a PLY, OBJ or OFF file with vertices and no faces is a cloud.
+///
+/// ```
+/// use bfm_io::{read_shape, write_shape};
+/// use bfm_mesh::{Point3, PointCloud, Shape};
+///
+/// let dir = std::env::temp_dir().join(format!("bfm-io-shape-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// let cloud = Shape::Cloud(PointCloud::new(vec![Point3::new(0.0, 1.0, 2.0); 1])?);
+/// for name in ["scan.ply", "scan.obj", "scan.off", "scan.xyz", "scan.pts", "scan.npy"] {
+///     write_shape(dir.join(name), &cloud)?;
+///     assert_eq!(read_shape(dir.join(name))?, cloud);
+/// }
+/// // A mesh reader refuses a cloud, saying what it is.
+/// let err = bfm_io::read_mesh(dir.join("scan.ply")).unwrap_err();
+/// assert!(err.to_string().ends_with("scan.ply: the file has 1 vertex and no faces: a point \
+///     cloud, not a mesh (read it as a shape)"));
+/// std::fs::remove_dir_all(&dir)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn read_shape(path: impl AsRef<Path>) -> Result<Shape, IoError> {
+    let path = path.as_ref();
+    ShapeFormat::from_path(path)?;
+    with_bytes(path, |bytes| parse_shape(path, bytes))
+}
+
+/// Parses the contents of the shape file `path`, already in memory: the format is chosen
+/// by the extension of `path` (which is not opened) and errors name it.
+pub fn parse_shape(path: impl AsRef<Path>, bytes: &[u8]) -> Result<Shape, IoError> {
+    let path = path.as_ref();
+    let result = match ShapeFormat::from_path(path)? {
+        ShapeFormat::Off => off::parse_shape(bytes),
+        ShapeFormat::Ply => ply::parse_shape(bytes),
+        ShapeFormat::Obj => obj::parse_shape(bytes),
+        ShapeFormat::Xyz => xyz::parse(bytes).map(Shape::Cloud),
+        ShapeFormat::Npy => npy::parse_cloud(bytes).map(Shape::Cloud),
+    };
+    result.map_err(|e| e.in_file(path))
+}
+
+/// Writes a mesh or a point cloud, the format chosen by the file extension (PLY: binary
+/// little endian; `.npy`: `f64`). A mesh written to a point format (`.xyz`, `.pts`,
+/// `.npy`) is an error: its faces would be lost.
+pub fn write_shape(path: impl AsRef<Path>, shape: &Shape) -> Result<(), IoError> {
+    let path = path.as_ref();
+    let format = ShapeFormat::from_path(path)?;
+    let cloud = match (shape, format) {
+        (Shape::Cloud(cloud), _) => Some(cloud),
+        (Shape::Mesh(_), ShapeFormat::Xyz | ShapeFormat::Npy) => {
+            return Err(unsupported(
+                path,
+                "shape",
+                "holds points only: a mesh would lose its faces (write .off, .ply or .obj)",
+            ))
+        }
+        (Shape::Mesh(_), _) => None,
+    };
+    with_file(path, |file| match format {
+        ShapeFormat::Off => off::write_shape(file, shape),
+        ShapeFormat::Ply => ply::write_shape(file, shape, None, PlyEncoding::BinaryLittleEndian),
+        ShapeFormat::Obj => obj::write_shape(file, shape),
+        ShapeFormat::Xyz => xyz::write(file, cloud.expect("a cloud")),
+        ShapeFormat::Npy => npy::write_cloud(file, cloud.expect("a cloud"), NpyDtype::F64),
+    })
 }
 
 /// Reads a mesh, the format chosen by the file extension.

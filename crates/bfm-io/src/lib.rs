@@ -4,6 +4,9 @@
 //!
 //! - meshes: [OFF](off) (ASCII), [PLY](ply) (ASCII, binary little and big endian) and
 //!   [OBJ](obj), chosen by extension in [`read_mesh`] / [`write_mesh`];
+//! - shapes, a mesh or a point cloud ([`Shape`]): [`read_shape`] / [`write_shape`] read a
+//!   PLY, OBJ or OFF file with vertices and no faces as a [`PointCloud`], and clouds as
+//!   text ([`xyz`]: `.xyz`, `.pts`) or as an `n × 3` `.npy` array;
 //! - vertex correspondences: `.map` ([`read_map`] with an explicit [`IndexBase`],
 //!   [`write_map`] writes 0-based) and 1-based `.vts` ground truth ([`read_vts`]);
 //! - dense matrices (eigenvectors, descriptors) as NumPy `.npy` ([`read_npy`],
@@ -92,13 +95,15 @@ mod polygons;
 mod sniff;
 mod text;
 mod triangulate;
+pub mod xyz;
 
-pub use bfm_mesh::TriMesh;
+pub use bfm_mesh::{PointCloud, Shape, TriMesh};
 pub use correspondence::IndexBase;
 pub use error::{IoError, IoErrorKind};
 pub use files::{
-    parse_map, parse_mesh, parse_npy, parse_vts, read_map, read_mesh, read_npy, read_vts,
-    write_map, write_mesh, write_npy, write_ply, write_vts, MeshFormat,
+    parse_map, parse_mesh, parse_npy, parse_shape, parse_vts, read_map, read_mesh, read_npy,
+    read_shape, read_vts, write_map, write_mesh, write_npy, write_ply, write_shape, write_vts,
+    MeshFormat, ShapeFormat,
 };
 pub use npy::{DenseMatrix, NpyDtype};
 pub use ply::PlyEncoding;

@@ -10,6 +10,8 @@
 
 use std::io::{BufWriter, Read, Write};
 
+use bfm_mesh::{Point3, PointCloud};
+
 use crate::error::{plural, show_token, IoError, IoErrorKind};
 use crate::sniff;
 
@@ -136,6 +138,63 @@ pub fn parse(bytes: &[u8]) -> Result<DenseMatrix, IoError> {
     let matrix = DenseMatrix::from_row_major(header.rows, header.cols, data)?;
     matrix.check_finite()?;
     Ok(matrix)
+}
+
+/// Parses an `n × 3` `.npy` array held in memory as a point cloud, one row per point.
+///
+/// ```
+/// use bfm_io::npy::{self, DenseMatrix, NpyDtype};
+/// let matrix = DenseMatrix::from_row_major(2, 3, vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0])?;
+/// let mut bytes = Vec::new();
+/// npy::write(&mut bytes, &matrix, NpyDtype::F32)?;
+/// assert_eq!(npy::parse_cloud(&bytes)?.points()[1], bfm_mesh::Point3::new(1.0, 2.0, 3.0));
+/// let wide = DenseMatrix::from_row_major(1, 4, vec![0.0; 4])?;
+/// bytes.clear();
+/// npy::write(&mut bytes, &wide, NpyDtype::F64)?;
+/// assert_eq!(
+///     npy::parse_cloud(&bytes).unwrap_err().to_string(),
+///     "<input>: a point cloud is an n × 3 array (x, y, z per row); this one is 1 × 4"
+/// );
+/// # Ok::<(), bfm_io::IoError>(())
+/// ```
+pub fn parse_cloud(bytes: &[u8]) -> Result<PointCloud, IoError> {
+    let matrix = parse(bytes)?;
+    if matrix.cols != 3 {
+        return Err(malformed(&format!(
+            "a point cloud is an n × 3 array (x, y, z per row); this one is {} × {}",
+            matrix.rows, matrix.cols
+        )));
+    }
+    if matrix.rows == 0 {
+        return Err(IoError::new(IoErrorKind::Empty {
+            vertices: 0,
+            faces: 0,
+        }));
+    }
+    let points = matrix
+        .data
+        .chunks_exact(3)
+        .map(|xyz| Point3::new(xyz[0], xyz[1], xyz[2]))
+        .collect();
+    Ok(PointCloud::new(points)?)
+}
+
+/// Writes `cloud` as an `n × 3` `.npy` array, one row per point.
+pub fn write_cloud<W: Write>(
+    writer: W,
+    cloud: &PointCloud,
+    dtype: NpyDtype,
+) -> Result<(), IoError> {
+    let data = cloud
+        .points()
+        .iter()
+        .flat_map(|p| [p.x, p.y, p.z])
+        .collect();
+    write(
+        writer,
+        &DenseMatrix::from_row_major(cloud.n_points(), 3, data)?,
+        dtype,
+    )
 }
 
 /// Writes `matrix` as a version 1.0, C-order, little endian `.npy` file.

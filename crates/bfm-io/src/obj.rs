@@ -15,11 +15,11 @@
 
 use std::io::{BufWriter, Read, Write};
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{Point3, Shape, TriMesh};
 
 use crate::error::{IoError, IoErrorKind};
 use crate::number::{parse_i64, write_values};
-use crate::polygons::{finite_vertex, Polygons};
+use crate::polygons::{finite_vertex, mesh_of, parts_of, Polygons};
 use crate::sniff;
 use crate::text::Cursor;
 
@@ -30,8 +30,15 @@ pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
     parse(&bytes)
 }
 
-/// Parses an OBJ mesh held in memory.
+/// Parses an OBJ mesh held in memory; a file with `v` lines and no `f` lines is an error
+/// ([`parse_shape`] reads it as a point cloud).
 pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
+    parse_shape(bytes).and_then(mesh_of)
+}
+
+/// Parses an OBJ file held in memory: a mesh, or a point cloud when it has `v` lines and
+/// no `f` lines.
+pub fn parse_shape(bytes: &[u8]) -> Result<Shape, IoError> {
     let mut vertices = Vec::new();
     let mut polygons = Polygons::with_capacity(0);
     let mut corners = Vec::new();
@@ -73,18 +80,32 @@ pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
             sniff::hint(bytes, Some(sniff::Kind::Obj))
         ))));
     }
-    polygons.into_mesh(vertices)
+    polygons.into_shape(vertices)
 }
 
 /// Writes `mesh` as OBJ (`v` and `f` statements, 1-based indices).
 pub fn write<W: Write>(writer: W, mesh: &TriMesh) -> Result<(), IoError> {
+    write_parts(writer, mesh.vertices(), mesh.faces())
+}
+
+/// Writes a mesh or a point cloud (`v` statements only) as OBJ.
+pub fn write_shape<W: Write>(writer: W, shape: &Shape) -> Result<(), IoError> {
+    let (vertices, faces) = parts_of(shape);
+    write_parts(writer, vertices, faces)
+}
+
+fn write_parts<W: Write>(
+    writer: W,
+    vertices: &[Point3<f64>],
+    faces: &[[u32; 3]],
+) -> Result<(), IoError> {
     let mut out = BufWriter::new(writer);
-    for p in mesh.vertices() {
+    for p in vertices {
         out.write_all(b"v ")?;
         write_values(&mut out, p.coords.as_slice())?;
         out.write_all(b"\n")?;
     }
-    for [a, b, c] in mesh.faces() {
+    for [a, b, c] in faces {
         writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1)?;
     }
     out.flush()?;

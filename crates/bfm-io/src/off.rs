@@ -10,11 +10,11 @@
 
 use std::io::{BufWriter, Read, Write};
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{Point3, Shape, TriMesh};
 
 use crate::error::{plural, show_token, IoError, IoErrorKind};
 use crate::number::{parse_u64, write_values};
-use crate::polygons::{finite_vertex, Polygons};
+use crate::polygons::{finite_vertex, mesh_of, parts_of, Polygons};
 use crate::sniff;
 use crate::text::Cursor;
 
@@ -25,8 +25,15 @@ pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
     parse(&bytes)
 }
 
-/// Parses an OFF mesh held in memory.
+/// Parses an OFF mesh held in memory; a file with vertices and no faces is an error
+/// ([`parse_shape`] reads it as a point cloud).
 pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
+    parse_shape(bytes).and_then(mesh_of)
+}
+
+/// Parses an OFF file held in memory: a mesh, or a point cloud when the header announces
+/// no faces.
+pub fn parse_shape(bytes: &[u8]) -> Result<Shape, IoError> {
     let mut cursor = Cursor::new(bytes, Some(b'#'));
     let (n_vertices, n_faces) = header(&mut cursor, bytes)?;
     let mut vertices = Vec::with_capacity(n_vertices.min(bytes.len() / 6));
@@ -57,7 +64,7 @@ pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
             plural(n_faces, "face", "faces")
         ))));
     }
-    polygons.into_mesh(vertices)
+    polygons.into_shape(vertices)
 }
 
 /// Parses the keyword and the vertex and face counts of the file `bytes`.
@@ -119,13 +126,27 @@ fn next_line(cursor: &mut Cursor<'_>, expected: impl FnOnce() -> String) -> Resu
 
 /// Writes `mesh` as ASCII OFF.
 pub fn write<W: Write>(writer: W, mesh: &TriMesh) -> Result<(), IoError> {
+    write_parts(writer, mesh.vertices(), mesh.faces())
+}
+
+/// Writes a mesh or a point cloud (no faces) as ASCII OFF.
+pub fn write_shape<W: Write>(writer: W, shape: &Shape) -> Result<(), IoError> {
+    let (vertices, faces) = parts_of(shape);
+    write_parts(writer, vertices, faces)
+}
+
+fn write_parts<W: Write>(
+    writer: W,
+    vertices: &[Point3<f64>],
+    faces: &[[u32; 3]],
+) -> Result<(), IoError> {
     let mut out = BufWriter::new(writer);
-    writeln!(out, "OFF\n{} {} 0", mesh.n_vertices(), mesh.n_faces())?;
-    for p in mesh.vertices() {
+    writeln!(out, "OFF\n{} {} 0", vertices.len(), faces.len())?;
+    for p in vertices {
         write_values(&mut out, p.coords.as_slice())?;
         out.write_all(b"\n")?;
     }
-    for [a, b, c] in mesh.faces() {
+    for [a, b, c] in faces {
         writeln!(out, "3 {a} {b} {c}")?;
     }
     out.flush()?;

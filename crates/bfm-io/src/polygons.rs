@@ -5,7 +5,7 @@
 //! index against the final vertex count, so errors name the face and its line even for
 //! formats (OBJ, PLY) where faces may precede vertices.
 
-use bfm_mesh::{Point3, TriMesh};
+use bfm_mesh::{Point3, PointCloud, Shape, TriMesh};
 
 use crate::error::{IoError, IoErrorKind};
 use crate::triangulate::Triangulator;
@@ -60,6 +60,15 @@ impl Polygons {
         Ok(())
     }
 
+    /// The shape of `vertices` and these polygons: a [`PointCloud`] when there are
+    /// vertices and no polygons, otherwise the mesh of [`Polygons::into_mesh`].
+    pub(crate) fn into_shape(self, vertices: Vec<Point3<f64>>) -> Result<Shape, IoError> {
+        if !vertices.is_empty() && self.len() == 0 {
+            return Ok(Shape::Cloud(PointCloud::new(vertices)?));
+        }
+        self.into_mesh(vertices).map(Shape::Mesh)
+    }
+
     /// Validates indices against the vertices, triangulates (see
     /// [`crate::triangulate`]) and builds the mesh.
     pub(crate) fn into_mesh(self, vertices: Vec<Point3<f64>>) -> Result<TriMesh, IoError> {
@@ -110,6 +119,26 @@ impl Polygons {
                 })?;
         }
         Ok(TriMesh::new(vertices, triangles)?)
+    }
+}
+
+/// The mesh of a parsed shape; a point cloud is [`IoErrorKind::Empty`] (vertices, no
+/// faces).
+pub(crate) fn mesh_of(shape: Shape) -> Result<TriMesh, IoError> {
+    match shape {
+        Shape::Mesh(mesh) => Ok(mesh),
+        Shape::Cloud(cloud) => Err(IoError::new(IoErrorKind::Empty {
+            vertices: cloud.n_points(),
+            faces: 0,
+        })),
+    }
+}
+
+/// The vertices and faces of `shape` (none for a cloud), for the writers.
+pub(crate) fn parts_of(shape: &Shape) -> (&[Point3<f64>], &[[u32; 3]]) {
+    match shape {
+        Shape::Mesh(mesh) => (mesh.vertices(), mesh.faces()),
+        Shape::Cloud(cloud) => (cloud.points(), &[]),
     }
 }
 

@@ -99,8 +99,11 @@ fn seeds_are_valid() {
     let seeds = seeds();
     assert!(seeds.len() >= 10, "{} seed files", seeds.len());
     for (name, bytes) in &seeds {
-        if let Err(e) = &fuzz_check::read(name, bytes)[0] {
-            panic!("seed {e}");
+        // Some reader of the extension (the mesh or the shape reader, the matrix or the
+        // cloud reader) accepts every seed.
+        let results = fuzz_check::read(name, bytes);
+        if !results.iter().any(Result::is_ok) {
+            panic!("seed {}", results[0].as_ref().unwrap_err());
         }
         check(name, bytes, "seed");
     }

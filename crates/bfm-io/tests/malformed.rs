@@ -137,7 +137,7 @@ fn off_errors_name_line_and_problem() {
     );
     assert_eq!(
         message(off::parse(b"OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")),
-        "<input>: the file has 3 vertices and no faces (point clouds are not read)"
+        "<input>: the file has 3 vertices and no faces: a point cloud, not a mesh (read it as a shape)"
     );
 }
 
@@ -407,7 +407,7 @@ fn obj_errors() {
         ),
         (
             "v 0 0 0\nv 1 0 0\nv 0 1 0\n",
-            "<input>: the file has 3 vertices and no faces (point clouds are not read)",
+            "<input>: the file has 3 vertices and no faces: a point cloud, not a mesh (read it as a shape)",
         ),
         ("f 1 2 3\n", "<input>: the file has 1 face but no vertices"),
         (
@@ -663,14 +663,14 @@ fn meshes_without_faces_say_so() {
     }
     assert_eq!(
         message(bfm_io::parse_mesh("scan.off", cloud.as_bytes())),
-        "scan.off: the file has 1234 vertices and no faces (point clouds are not read)"
+        "scan.off: the file has 1234 vertices and no faces: a point cloud, not a mesh (read it as a shape)"
     );
     let ply_cloud = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
         property float y\nproperty float z\nelement face 0\n\
         property list uchar int vertex_indices\nend_header\n0 0 0\n";
     assert_eq!(
         message(bfm_io::parse_mesh("scan.ply", ply_cloud.as_bytes())),
-        "scan.ply: the file has 1 vertex and no faces (point clouds are not read)"
+        "scan.ply: the file has 1 vertex and no faces: a point cloud, not a mesh (read it as a shape)"
     );
 }
 

@@ -3,7 +3,7 @@
 
 mod common;
 
-use bfm_io::{correspondence, npy, obj, off, ply, DenseMatrix, IndexBase, IoError, NpyDtype};
+use bfm_io::{correspondence, npy, obj, off, ply, xyz, DenseMatrix, IndexBase, IoError, NpyDtype};
 use common::wavy_grid;
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -85,6 +85,13 @@ fn obj_file() -> Vec<u8> {
     bytes
 }
 
+fn ply_cloud_file() -> Vec<u8> {
+    let cloud = bfm_io::Shape::Cloud(bfm_io::PointCloud::from(&wavy_grid(3)));
+    let mut bytes = Vec::new();
+    ply::write_shape(&mut bytes, &cloud, None, ply::PlyEncoding::Ascii).unwrap();
+    bytes
+}
+
 fn npy_file() -> Vec<u8> {
     let m = DenseMatrix::from_row_major(3, 2, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap();
     let mut bytes = Vec::new();
@@ -129,5 +136,19 @@ proptest! {
     #[test]
     fn npy_never_panics(bytes in prop_oneof![arbitrary_bytes(), with_prefix(b"\x93NUMPY\x01\x00"), mutated(npy_file())]) {
         one_line(npy::parse(&bytes))?;
+        one_line(npy::parse_cloud(&bytes))?;
+    }
+
+    #[test]
+    fn clouds_never_panic(bytes in prop_oneof![
+        arbitrary_bytes(),
+        with_prefix(b"3\n0 0 0\n"),
+        mutated(b"2\n0 0 0 255\n1.5 -2 3e-7\n".to_vec()),
+        mutated(ply_cloud_file()),
+    ]) {
+        one_line(xyz::parse(&bytes))?;
+        one_line(ply::parse_shape(&bytes))?;
+        one_line(obj::parse_shape(&bytes))?;
+        one_line(off::parse_shape(&bytes))?;
     }
 }

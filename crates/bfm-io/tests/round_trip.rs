@@ -244,3 +244,56 @@ fn npy_reads_fortran_order_big_endian_and_1d() {
     let v = npy::parse(&npy_file(1, dict, &data)).unwrap();
     assert_eq!((v.rows(), v.cols(), v.data()), (2, 1, &[0.5, 1.5][..]));
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Any cloud (finite coordinates of any magnitude) reads back bit for bit from every
+    /// shape format, in file order, and the mesh readers refuse it naming what it is.
+    #[test]
+    fn clouds_round_trip_through_every_shape_format(
+        coords in proptest::collection::vec(
+            proptest::array::uniform3(proptest::num::f64::NORMAL | proptest::num::f64::ZERO),
+            1..40,
+        ),
+        exponent in -300i32..300,
+    ) {
+        let scale = 2f64.powi(exponent);
+        let points = coords
+            .iter()
+            .map(|c| bfm_mesh::Point3::new(c[0], c[1], c[2]) * scale)
+            .filter(|p| p.iter().all(|x| x.abs() <= bfm_mesh::MAX_COORDINATE))
+            .collect::<Vec<_>>();
+        proptest::prop_assume!(!points.is_empty());
+        let cloud = bfm_io::Shape::Cloud(bfm_io::PointCloud::new(points).unwrap());
+        let dir = temp_dir("cloud-prop");
+        for name in ["c.ply", "c.obj", "c.off", "c.xyz", "c.pts", "c.npy"] {
+            let path = dir.join(name);
+            bfm_io::write_shape(&path, &cloud).unwrap();
+            proptest::prop_assert_eq!(&bfm_io::read_shape(&path).unwrap(), &cloud, "{}", name);
+            if !name.ends_with("xyz") && !name.ends_with("pts") && !name.ends_with("npy") {
+                let message = read_mesh(&path).unwrap_err().to_string();
+                proptest::prop_assert!(message.contains("no faces: a point cloud"), "{}", message);
+            }
+        }
+        for encoding in [PlyEncoding::Ascii, PlyEncoding::BinaryBigEndian] {
+            let mut bytes = Vec::new();
+            ply::write_shape(&mut bytes, &cloud, None, encoding).unwrap();
+            proptest::prop_assert_eq!(&ply::parse_shape(&bytes).unwrap(), &cloud);
+        }
+    }
+}
+
+#[test]
+fn a_mesh_is_not_written_to_a_point_format() {
+    let dir = temp_dir("mesh-as-points");
+    let mesh = bfm_io::Shape::Mesh(unit_square());
+    for name in ["m.xyz", "m.npy"] {
+        let e = bfm_io::write_shape(dir.join(name), &mesh).unwrap_err();
+        assert!(e.to_string().contains("a mesh would lose its faces"), "{e}");
+    }
+    bfm_io::write_shape(dir.join("m.ply"), &mesh).unwrap();
+    assert_eq!(bfm_io::read_shape(dir.join("m.ply")).unwrap(), mesh);
+    let e = read_mesh(dir.join("m.xyz")).unwrap_err();
+    assert!(e.to_string().contains("is a point-cloud format"), "{e}");
+}

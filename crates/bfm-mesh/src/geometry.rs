@@ -17,6 +17,19 @@ pub struct BoundingBox {
 }
 
 impl BoundingBox {
+    /// The bounding box of `points` (non-empty).
+    pub fn of(points: &[Point3<f64>]) -> Self {
+        let mut min = points[0];
+        let mut max = min;
+        for p in points {
+            for k in 0..3 {
+                min[k] = min[k].min(p[k]);
+                max[k] = max[k].max(p[k]);
+            }
+        }
+        BoundingBox { min, max }
+    }
+
     /// Length of the diagonal.
     pub fn diagonal(&self) -> f64 {
         (self.max - self.min).norm()
@@ -145,15 +158,7 @@ impl TriMesh {
 
     /// Axis-aligned bounding box of the vertices.
     pub fn bounding_box(&self) -> BoundingBox {
-        let mut min = self.vertices()[0];
-        let mut max = min;
-        for p in self.vertices() {
-            for k in 0..3 {
-                min[k] = min[k].min(p[k]);
-                max[k] = max[k].max(p[k]);
-            }
-        }
-        BoundingBox { min, max }
+        BoundingBox::of(self.vertices())
     }
 
     /// Area-weighted centroid of the surface (vertex mean if the area is zero), computed

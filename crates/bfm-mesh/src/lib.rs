@@ -2,6 +2,8 @@
 //!
 //! The triangle mesh shared by every crate of bfm:
 //!
+//! * [`PointCloud`]: points alone, and [`Shape`], what a shape file holds (a mesh or a
+//!   cloud);
 //! * [`TriMesh`]: vertices and faces (`[u32; 3]`, counter-clockwise seen from outside),
 //!   validated on construction (non-empty, finite coordinates, valid distinct indices);
 //! * [`Edges`]: unique undirected edges, `face_edges()[f][i]` being the edge opposite corner
@@ -56,6 +58,7 @@
 //! ```
 
 mod boundary;
+mod cloud;
 mod components;
 mod error;
 mod fans;
@@ -70,6 +73,7 @@ mod topology;
 mod trimesh;
 mod union_find;
 
+pub use cloud::{PointCloud, Shape};
 pub use components::Components;
 pub use error::MeshError;
 pub use geometry::BoundingBox;

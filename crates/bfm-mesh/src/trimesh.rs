@@ -116,7 +116,7 @@ impl TriMesh {
     }
 }
 
-fn check_vertices(vertices: &[Point3<f64>]) -> Result<(), MeshError> {
+pub(crate) fn check_vertices(vertices: &[Point3<f64>]) -> Result<(), MeshError> {
     if vertices.len() > u32::MAX as usize {
         return Err(MeshError::TooManyVertices(vertices.len()));
     }

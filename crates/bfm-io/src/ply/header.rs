@@ -89,7 +89,8 @@ pub(crate) fn parse(cursor: &mut Cursor<'_>, bytes: &[u8]) -> Result<Header, IoE
     Ok(header)
 }
 
-/// Checks that the header describes a triangle mesh this crate can read.
+/// Checks that the header describes a triangle mesh or a point cloud (no `face` element)
+/// this crate can read.
 fn validate(header: &Header) -> Result<(), IoErrorKind> {
     let element = |name: &str| {
         header
@@ -110,11 +111,13 @@ fn validate(header: &Header) -> Result<(), IoErrorKind> {
             }
         }
     }
-    let face = element("face")?;
-    let lists: Vec<_> = FACE_LISTS
-        .iter()
-        .filter_map(|n| face.properties.get(*n))
-        .collect();
+    let lists: Vec<_> = match header.elements.iter().find(|e| e.name == "face") {
+        Some(face) => FACE_LISTS
+            .iter()
+            .filter_map(|n| face.properties.get(*n))
+            .collect(),
+        None => return check_properties(header),
+    };
     match lists.as_slice() {
         [p] => match p.data_type {
             PropertyType::List(_, ScalarType::Float | ScalarType::Double)
@@ -138,6 +141,11 @@ fn validate(header: &Header) -> Result<(), IoErrorKind> {
             ))
         }
     }
+    check_properties(header)
+}
+
+/// Checks that every element with entries has properties.
+fn check_properties(header: &Header) -> Result<(), IoErrorKind> {
     if let Some(e) = header
         .elements
         .iter()

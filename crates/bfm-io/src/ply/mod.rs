@@ -21,11 +21,12 @@ mod write;
 
 use std::io::Read;
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{Shape, TriMesh};
 
 use crate::error::IoError;
+use crate::polygons::mesh_of;
 
-pub use write::{write, PlyEncoding};
+pub use write::{write, write_shape, PlyEncoding};
 
 /// Reads a PLY mesh from `reader`.
 pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
@@ -34,7 +35,14 @@ pub fn read<R: Read>(mut reader: R) -> Result<TriMesh, IoError> {
     parse(&bytes)
 }
 
-/// Parses a PLY mesh held in memory.
+/// Parses a PLY mesh held in memory; a file with vertices and no faces is an error
+/// ([`parse_shape`] reads it as a point cloud).
 pub fn parse(bytes: &[u8]) -> Result<TriMesh, IoError> {
-    payload::read_mesh(bytes)
+    parse_shape(bytes).and_then(mesh_of)
+}
+
+/// Parses a PLY file held in memory: a mesh, or a point cloud when it has a `vertex`
+/// element and no (or an empty) `face` element.
+pub fn parse_shape(bytes: &[u8]) -> Result<Shape, IoError> {
+    payload::read_shape(bytes)
 }

@@ -10,7 +10,7 @@
 
 use std::fmt;
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::Shape;
 use ply_rs::parser::Parser;
 use ply_rs::ply::{ElementDef, Encoding, Property, PropertyAccess, PropertyType, ScalarType};
 
@@ -20,8 +20,8 @@ use crate::number::{parse_f64, parse_i64};
 use crate::polygons::{finite_vertex, Polygons};
 use crate::text::Cursor;
 
-/// Parses a whole PLY file.
-pub(crate) fn read_mesh(bytes: &[u8]) -> Result<TriMesh, IoError> {
+/// Parses a whole PLY file: a mesh, or a cloud for a file without faces.
+pub(crate) fn read_shape(bytes: &[u8]) -> Result<Shape, IoError> {
     let mut cursor = Cursor::new(bytes, None);
     let header = header::parse(&mut cursor, bytes)?;
     let mut body = match header.encoding {
@@ -47,7 +47,7 @@ pub(crate) fn read_mesh(bytes: &[u8]) -> Result<TriMesh, IoError> {
         }
     }
     body.finish()?;
-    polygons.into_mesh(vertices)
+    polygons.into_shape(vertices)
 }
 
 /// One entry of an element, for messages: `vertex 3 of 100`.

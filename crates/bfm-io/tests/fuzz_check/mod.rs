@@ -4,46 +4,57 @@
 
 use std::path::Path;
 
-use bfm_io::{off, parse_map, parse_mesh, parse_npy, parse_vts, IndexBase, IoError, TriMesh};
+use bfm_io::{
+    off, parse_map, parse_mesh, parse_npy, parse_shape, parse_vts, IndexBase, IoError, Shape,
+};
 
 /// The file extensions with a reader.
-pub const EXTENSIONS: [&str; 6] = ["off", "obj", "ply", "map", "vts", "npy"];
+pub const EXTENSIONS: [&str; 8] = ["off", "obj", "ply", "map", "vts", "npy", "xyz", "pts"];
 
 /// Runs the readers that the extension of `name` selects on `bytes`: for `.map` files
-/// 0-based (checked against 4 target vertices) and then 1-based. A mesh is returned,
-/// other results are dropped.
-pub fn read(name: &str, bytes: &[u8]) -> Vec<Result<Option<TriMesh>, IoError>> {
+/// 0-based (checked against 4 target vertices) and then 1-based; for a shape format the
+/// mesh reader (except for the point formats) and the shape reader; for `.npy` the
+/// matrix and the point-cloud readers. A mesh or cloud is returned, other results are
+/// dropped.
+pub fn read(name: &str, bytes: &[u8]) -> Vec<Result<Option<Shape>, IoError>> {
     match Path::new(name).extension().and_then(|e| e.to_str()) {
         Some("map") => vec![
             parse_map(name, bytes, IndexBase::Zero, Some(4)).map(|_| None),
             parse_map(name, bytes, IndexBase::One, None).map(|_| None),
         ],
         Some("vts") => vec![parse_vts(name, bytes, Some(4)).map(|_| None)],
-        Some("npy") => vec![parse_npy(name, bytes).map(|_| None)],
-        _ => vec![parse_mesh(name, bytes).map(Some)],
+        Some("npy") => vec![
+            parse_npy(name, bytes).map(|_| None),
+            parse_shape(name, bytes).map(Some),
+        ],
+        Some("xyz" | "pts") => vec![parse_shape(name, bytes).map(Some)],
+        _ => vec![
+            parse_mesh(name, bytes).map(|mesh| Some(Shape::Mesh(mesh))),
+            parse_shape(name, bytes).map(Some),
+        ],
     }
 }
 
 /// Checks what the readers of [`read`] make of `bytes`: a valid result (an accepted
-/// mesh must survive an OFF round trip unchanged) or a one-line error that starts with
+/// mesh or cloud must survive an OFF round trip unchanged) or a one-line error that starts with
 /// `name` and contains no Rust debug text. Returns the first violation.
 pub fn check(name: &str, bytes: &[u8]) -> Result<(), String> {
     read(name, bytes)
         .into_iter()
         .try_for_each(|result| match result {
             Ok(None) => Ok(()),
-            Ok(Some(mesh)) => round_trip(&mesh),
+            Ok(Some(shape)) => round_trip(&shape),
             Err(e) => check_error(name, &e),
         })
 }
 
-/// Whether `mesh` reads back unchanged after writing it as OFF.
-fn round_trip(mesh: &TriMesh) -> Result<(), String> {
+/// Whether `shape` reads back unchanged after writing it as OFF.
+fn round_trip(shape: &Shape) -> Result<(), String> {
     let mut text = Vec::new();
-    off::write(&mut text, mesh).map_err(|e| format!("cannot write: {e}"))?;
-    match off::parse(&text) {
-        Ok(again) if again == *mesh => Ok(()),
-        Ok(_) => Err("the OFF round trip changed the mesh".into()),
+    off::write_shape(&mut text, shape).map_err(|e| format!("cannot write: {e}"))?;
+    match off::parse_shape(&text) {
+        Ok(again) if again == *shape => Ok(()),
+        Ok(_) => Err("the OFF round trip changed the shape".into()),
         Err(e) => Err(format!("the written mesh does not read back: {e}")),
     }
 }
