@@ -6,7 +6,7 @@ use bfm_pipeline::{
     match_shapes, LaplacianKind, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent,
     Stage,
 };
-use bfm_shapes::pose_pair;
+use bfm_shapes::{pose_pair, VertexCloud};
 
 /// Mean geodesic error / √area(B) of `map` on every 4th vertex of A.
 fn error(pair: &bfm_shapes::PosePair, map: &[usize]) -> f64 {
@@ -146,4 +146,35 @@ fn impossible_options_are_clear_errors() {
             other => panic!("expected an invalid-option error, got {other:?}"),
         }
     }
+}
+
+#[test]
+fn the_pose_pair_given_as_shuffled_clouds_matches_as_well_as_the_meshes() {
+    let pair = pose_pair(2000, 1).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let (cloud_a, cloud_b) = (VertexCloud::new(a, 7), VertexCloud::new(b, 11));
+    let meshes = error(
+        &pair,
+        &match_shapes(a, b, &small(), &mut Silent).unwrap().map,
+    );
+    let result = match_shapes(&cloud_a.cloud, &cloud_b.cloud, &small(), &mut Silent).unwrap();
+    assert_eq!(result.map.len(), cloud_a.cloud.n_points());
+    let points: Vec<u32> = result.map.iter().map(|&j| j as u32).collect();
+    let map: Vec<usize> = cloud_a
+        .to_vertex_map(&points, &cloud_b)
+        .into_iter()
+        .map(|v| v as usize)
+        .collect();
+    let clouds = error(&pair, &map);
+    println!("pose pair (2000 vertices): meshes {meshes:.4}, shuffled vertex clouds {clouds:.4}");
+    // Measured: meshes ≈ 0.015, clouds ≈ 0.009 (a symmetric flip would be ≈ 0.3).
+    assert!(clouds < 0.04, "clouds: error {clouds} (meshes {meshes})");
+    // A cloud too small for its neighbourhoods is refused before any work.
+    let tiny = bfm_mesh::PointCloud::new(cloud_a.cloud.points()[..10].to_vec()).unwrap();
+    let e = match_shapes(&tiny, b, &small(), &mut Silent).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("`cloud_neighbors` = 8..30 is outside 2..10"),
+        "{e}"
+    );
 }

@@ -1,5 +1,6 @@
-//! Which pairs of a pair list to evaluate: `all`, `every:N`, `first:N`, or one part of a
-//! split, `tuning:FILE` / `validation:FILE`.
+//! Which pairs of a pair list to evaluate: `all`, `every:N`, `first:N`, one part of a
+//! split, `tuning:FILE` / `validation:FILE`, or one selection of another's pairs
+//! (`tuning:FILE+every:4`).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -10,7 +11,9 @@ use crate::error::EvalError;
 
 /// A subset of a pair list, parsed from `all`, `every:N` (items 0, N, 2N, ...), `first:N`
 /// (the first N items), N ≥ 1, or a part of a [`Split`]: `tuning:FILE` (the pairs whose two
-/// shapes are both listed in FILE) and `validation:FILE` (every other pair).
+/// shapes are both listed in FILE) and `validation:FILE` (every other pair); `A+B` is
+/// selection B of the pairs that A selects (`tuning:FILE+every:4`: every 4th tuning pair;
+/// the text is split at its last `+`).
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub enum PairSelection {
     /// Every item.
@@ -22,6 +25,8 @@ pub enum PairSelection {
     First(usize),
     /// One part of a split of the shapes.
     Split(Split, SplitPart),
+    /// The second selection applied to the pairs the first selects.
+    Then(Box<PairSelection>, Box<PairSelection>),
 }
 
 /// Which part of a [`Split`] a selection takes.
@@ -98,11 +103,18 @@ impl PairSelection {
     /// The selected positions of a list of `len` items, ascending; a split selects by
     /// shape names, so it needs [`PairSelection::select`] and selects nothing here.
     pub fn indices(&self, len: usize) -> Vec<usize> {
-        match *self {
+        match self {
             PairSelection::All => (0..len).collect(),
-            PairSelection::Every(n) => (0..len).step_by(n.max(1)).collect(),
-            PairSelection::First(n) => (0..len.min(n)).collect(),
+            PairSelection::Every(n) => (0..len).step_by((*n).max(1)).collect(),
+            PairSelection::First(n) => (0..len.min(*n)).collect(),
             PairSelection::Split(..) => Vec::new(),
+            PairSelection::Then(first, then) => {
+                let kept = first.indices(len);
+                then.indices(kept.len())
+                    .into_iter()
+                    .map(|i| kept[i])
+                    .collect()
+            }
         }
     }
 
@@ -123,6 +135,7 @@ impl PairSelection {
                 .filter(|pair| split.part_of(pair) == *part)
                 .cloned()
                 .collect(),
+            PairSelection::Then(first, then) => then.select(&first.select(pairs)),
             positional => positional.apply(pairs),
         }
     }
@@ -139,6 +152,12 @@ impl FromStr for PairSelection {
         let text = s.trim();
         if text == "all" {
             return Ok(PairSelection::All);
+        }
+        if let Some((first, then)) = text.rsplit_once('+') {
+            return Ok(PairSelection::Then(
+                Box::new(first.parse()?),
+                Box::new(then.parse()?),
+            ));
         }
         let (kind, count) = text
             .split_once(':')
@@ -179,6 +198,7 @@ impl fmt::Display for PairSelection {
             PairSelection::Split(split, SplitPart::Validation) => {
                 write!(f, "validation:{}", split.path.display())
             }
+            PairSelection::Then(first, then) => write!(f, "{first}+{then}"),
         }
     }
 }
@@ -194,6 +214,13 @@ mod tests {
             ("every:10", PairSelection::Every(10)),
             ("first:3", PairSelection::First(3)),
             (" every: 2 ", PairSelection::Every(2)),
+            (
+                "first:10+every:3",
+                PairSelection::Then(
+                    Box::new(PairSelection::First(10)),
+                    Box::new(PairSelection::Every(3)),
+                ),
+            ),
         ] {
             let parsed: PairSelection = text.parse().unwrap();
             assert_eq!(parsed, sel);
@@ -244,6 +271,14 @@ mod tests {
             Pair::new("cat2", "cat0"),
             Pair::new("cat1", "cat0"),
         ];
+        let every_other = PairSelection::Then(
+            Box::new(PairSelection::Split(split.clone(), SplitPart::Tuning)),
+            Box::new(PairSelection::Every(2)),
+        );
+        assert_eq!(every_other.select(&pairs), [pairs[0].clone()]);
+        let items: Vec<u32> = (0..25).collect();
+        let thinned = "first:10+every:3".parse::<PairSelection>().unwrap();
+        assert_eq!(thinned.apply(&items), [0, 3, 6, 9]);
         let tuning = PairSelection::Split(split.clone(), SplitPart::Tuning).select(&pairs);
         let validation = PairSelection::Split(split, SplitPart::Validation).select(&pairs);
         assert_eq!(tuning, [pairs[0].clone(), pairs[3].clone()]);

@@ -106,7 +106,10 @@ pub use delaunay::{
 pub use mass::lumped_mass;
 pub use mollify::{mollify, Mollified, DEFAULT_MOLLIFICATION};
 pub use operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
-pub use pointcloud::{point_cloud_laplacian, COLLINEAR_TOLERANCE, DEFAULT_NEIGHBORS};
+pub use pointcloud::{
+    orient_normals, point_cloud_laplacian, point_cloud_mesh, CloudNeighbors, ADAPTIVE_STEP,
+    COLLINEAR_TOLERANCE, DEFAULT_NEIGHBORS,
+};
 pub use robust::robust_laplacian;
 pub use schemes::{AreaNormalizedCotangent, Cotangent, IntrinsicDelaunay, Robust};
 pub use stiffness::cotangent_stiffness;

@@ -1,9 +1,11 @@
 //! The point-cloud Laplacian of Sharp & Crane (2020; the `robust_laplacian` package): the
 //! robust Laplacian of the union of local Delaunay triangulations.
 
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashSet};
 use std::num::NonZeroUsize;
 
-use bfm_mesh::{IntrinsicMesh, MeshError, Point3, Vector3, EDGE_LENGTH_RANGE};
+use bfm_mesh::{IntrinsicMesh, MeshError, Point3, TriMesh, Vector3, EDGE_LENGTH_RANGE};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Matrix3, SymmetricEigen};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
@@ -90,10 +92,18 @@ impl Robust {
         points: &[Point3<f64>],
         n_neighbors: usize,
     ) -> Result<LaplaceOperator, LaplaceError> {
-        check_cloud(points, n_neighbors)?;
-        let neighbors = nearest_neighbors(points, n_neighbors)?;
-        check_not_collinear(points)?;
-        let soup = local_triangulations(points, &neighbors)?;
+        self.assemble_cloud(points, CloudNeighbors::Fixed(n_neighbors))
+    }
+
+    /// [`Robust::assemble_point_cloud`] with the neighbourhoods of `neighborhood` (with
+    /// [`CloudNeighbors::Fixed`], the same).
+    pub fn assemble_cloud(
+        &self,
+        points: &[Point3<f64>],
+        neighborhood: CloudNeighbors,
+    ) -> Result<LaplaceOperator, LaplaceError> {
+        let neighbors = cloud_neighbors(points, neighborhood)?;
+        let soup = local_triangulations(points, local_rings(points, &neighbors, neighborhood)?)?;
         let op = robust_laplacian(
             &soup,
             FaceOrder::Angular(points),
@@ -102,6 +112,100 @@ impl Robust {
         )?;
         Ok(op.scaled(1.0 / 3.0))
     }
+}
+
+/// How many nearest neighbours each point's local triangulation is built from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CloudNeighbors {
+    /// The same number for every point, as the `robust_laplacian` package does (30 by
+    /// default there, [`DEFAULT_NEIGHBORS`]).
+    Fixed(usize),
+    /// Per point, the fewest from `min` on (in steps of [`ADAPTIVE_STEP`], at most `max`)
+    /// whose local Delaunay ring is closed and settled: no farther neighbour could change
+    /// it. Evenly sampled surfaces settle at few neighbours, which keeps a neighbourhood
+    /// from reaching across thin parts (limbs, tails) of coarse clouds; unevenly sampled
+    /// parts take more.
+    Adaptive {
+        /// The neighbours tried first.
+        min: usize,
+        /// The most neighbours taken.
+        max: usize,
+    },
+}
+
+impl CloudNeighbors {
+    /// The adaptive neighbourhoods from 8 to [`DEFAULT_NEIGHBORS`] neighbours.
+    pub const DEFAULT_ADAPTIVE: CloudNeighbors = CloudNeighbors::Adaptive {
+        min: 8,
+        max: DEFAULT_NEIGHBORS,
+    };
+
+    /// The most neighbours a point takes.
+    pub fn max(&self) -> usize {
+        match *self {
+            CloudNeighbors::Fixed(k) => k,
+            CloudNeighbors::Adaptive { max, .. } => max,
+        }
+    }
+}
+
+/// `8..30` (adaptive) or `30` (fixed).
+impl std::fmt::Display for CloudNeighbors {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CloudNeighbors::Fixed(k) => write!(f, "{k}"),
+            CloudNeighbors::Adaptive { min, max } => write!(f, "{min}..{max}"),
+        }
+    }
+}
+
+/// Parses `K` (fixed) or `MIN..MAX` (adaptive, `2 ≤ MIN ≤ MAX`).
+impl std::str::FromStr for CloudNeighbors {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let count = |t: &str| {
+            t.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{s}` is not K or MIN..MAX (whole numbers)"))
+        };
+        let parsed = match s.split_once("..") {
+            Some((min, max)) => CloudNeighbors::Adaptive {
+                min: count(min)?,
+                max: count(max)?,
+            },
+            None => CloudNeighbors::Fixed(count(s)?),
+        };
+        match parsed {
+            CloudNeighbors::Adaptive { min, max } if min < 2 || min > max => Err(format!(
+                "`{s}`: the neighbours must run from at least 2 up (MIN ≤ MAX)"
+            )),
+            _ => Ok(parsed),
+        }
+    }
+}
+
+/// How many neighbours [`CloudNeighbors::Adaptive`] adds at a time.
+pub const ADAPTIVE_STEP: usize = 4;
+
+/// The checks of a cloud and `neighborhood` ([`check_cloud`], [`check_not_collinear`]),
+/// then every point's `neighborhood.max()` nearest neighbours, nearest first.
+fn cloud_neighbors(
+    points: &[Point3<f64>],
+    neighborhood: CloudNeighbors,
+) -> Result<Vec<Vec<u32>>, LaplaceError> {
+    if let CloudNeighbors::Adaptive { min, max } = neighborhood {
+        if min < 2 || min > max {
+            return Err(LaplaceError::InvalidNeighborCount {
+                n_neighbors: min,
+                n_points: points.len(),
+            });
+        }
+    }
+    check_cloud(points, neighborhood.max())?;
+    let neighbors = nearest_neighbors(points, neighborhood.max())?;
+    check_not_collinear(points)?;
+    Ok(neighbors)
 }
 
 /// The checks on the input that need no neighbours.
@@ -212,20 +316,25 @@ fn tangent_basis(normal: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (u, normal.cross(&u))
 }
 
+/// The offsets from point `i` to its neighbours `around`.
+fn offsets_at(points: &[Point3<f64>], i: usize, around: &[u32]) -> Vec<Vector3<f64>> {
+    around
+        .iter()
+        .map(|&j| points[j as usize] - points[i])
+        .collect()
+}
+
 /// The triangles incident to point `i` in the Delaunay triangulation of it and its
-/// neighbours `around` projected to its tangent plane, counter-clockwise in that plane,
-/// starting at `i`.
+/// neighbours `around` projected to its tangent plane (perpendicular to the unit
+/// `normal`), counter-clockwise seen from the side `normal` points to, starting at `i`.
 fn triangles_at(
     points: &[Point3<f64>],
     i: usize,
     around: &[u32],
+    normal: &Vector3<f64>,
 ) -> Result<Vec<[u32; 3]>, LaplaceError> {
-    let center = points[i];
-    let offsets: Vec<Vector3<f64>> = around
-        .iter()
-        .map(|&j| points[j as usize] - center)
-        .collect();
-    let (u, v) = tangent_basis(&normal(&offsets));
+    let offsets = offsets_at(points, i, around);
+    let (u, v) = tangent_basis(normal);
     let scale = offsets.iter().map(|d| d.norm()).fold(0.0, f64::max);
     // Coordinates in [−1, 1]; spade refuses non-zero magnitudes below its minimum.
     let flush = |x: f64| {
@@ -260,18 +369,99 @@ fn triangles_at(
         .collect())
 }
 
-/// The union over all points of their [`triangles_at`], in point order, as a soup with 3D
-/// side lengths.
-fn local_triangulations(
+/// One point's part of a cloud's local triangulations.
+struct LocalRing {
+    /// The unit normal of the point's tangent plane (of arbitrary sign).
+    normal: Vector3<f64>,
+    /// Its triangles, counter-clockwise around `normal`, each starting at the point.
+    triangles: Vec<[u32; 3]>,
+}
+
+/// Every point's [`LocalRing`] from its nearest `neighbors` (nearest first), taking as
+/// many of them as `neighborhood` says.
+fn local_rings(
     points: &[Point3<f64>],
     neighbors: &[Vec<u32>],
-) -> Result<IntrinsicMesh, LaplaceError> {
-    let per_point = neighbors
+    neighborhood: CloudNeighbors,
+) -> Result<Vec<LocalRing>, LaplaceError> {
+    neighbors
         .iter()
         .enumerate()
-        .map(|(i, around)| triangles_at(points, i, around))
-        .collect::<Result<Vec<_>, _>>()?;
-    let faces: Vec<[u32; 3]> = per_point.into_iter().flatten().collect();
+        .map(|(i, around)| local_ring(points, i, around, neighborhood))
+        .collect()
+}
+
+/// The [`LocalRing`] of point `i` from the first `k` of its neighbours `around`: all of
+/// them for [`CloudNeighbors::Fixed`]; for [`CloudNeighbors::Adaptive`], from `min` on,
+/// [`ADAPTIVE_STEP`] more at a time, the first `k` whose ring [`is_settled`].
+fn local_ring(
+    points: &[Point3<f64>],
+    i: usize,
+    around: &[u32],
+    neighborhood: CloudNeighbors,
+) -> Result<LocalRing, LaplaceError> {
+    let mut k = match neighborhood {
+        CloudNeighbors::Fixed(_) => around.len(),
+        CloudNeighbors::Adaptive { min, .. } => min.min(around.len()),
+    };
+    loop {
+        let used = &around[..k];
+        let normal = normal(&offsets_at(points, i, used));
+        let triangles = triangles_at(points, i, used, &normal)?;
+        let ring = LocalRing { normal, triangles };
+        if k == around.len() {
+            return Ok(ring);
+        }
+        let next = (points[around[k] as usize] - points[i]).norm();
+        if is_settled(points, i, &ring, next) {
+            return Ok(ring);
+        }
+        k = (k + ADAPTIVE_STEP).min(around.len());
+    }
+}
+
+/// Whether the ring of point `i` is closed (every ring vertex is in two of its triangles,
+/// so the point is inside its neighbourhood) and settled: no point at distance `next` or
+/// more can change it, as every triangle's circumcircle in the tangent plane lies within
+/// that distance of the point (a point outside a triangle's circumcircle does not break
+/// it in the Delaunay triangulation). Points are measured in 3D and projected to the
+/// plane, where they can only come closer, so this is the test on the neighbours
+/// themselves.
+fn is_settled(points: &[Point3<f64>], i: usize, ring: &LocalRing, next: f64) -> bool {
+    let mut starts: Vec<u32> = ring.triangles.iter().map(|t| t[1]).collect();
+    let mut ends: Vec<u32> = ring.triangles.iter().map(|t| t[2]).collect();
+    starts.sort_unstable();
+    ends.sort_unstable();
+    if starts.is_empty() || starts != ends {
+        return false;
+    }
+    let (u, v) = tangent_basis(&ring.normal);
+    let plane = |j: u32| {
+        let d = points[j as usize] - points[i];
+        (u.dot(&d), v.dot(&d))
+    };
+    ring.triangles.iter().all(|&[_, b, c]| {
+        let ((ax, ay), (bx, by)) = (plane(b), plane(c));
+        let det = 2.0 * (ax * by - ay * bx);
+        let (a2, b2) = (ax * ax + ay * ay, bx * bx + by * by);
+        let centre = ((by * a2 - ay * b2) / det, (ax * b2 - bx * a2) / det);
+        // The circumcircle passes through the point itself: its farthest point is twice
+        // the centre's distance away.
+        2.0 * centre.0.hypot(centre.1) < next
+    })
+}
+
+/// The union over all points of their ring's triangles, in point order.
+fn local_triangles(rings: Vec<LocalRing>) -> Vec<[u32; 3]> {
+    rings.into_iter().flat_map(|r| r.triangles).collect()
+}
+
+/// The triangles of `rings` as a soup with 3D side lengths.
+fn local_triangulations(
+    points: &[Point3<f64>],
+    rings: Vec<LocalRing>,
+) -> Result<IntrinsicMesh, LaplaceError> {
+    let faces = local_triangles(rings);
     let lengths = faces
         .iter()
         .map(|f: &[u32; 3]| {
@@ -289,3 +479,182 @@ fn local_triangulations(
 fn insertion(e: spade::InsertionError) -> LaplaceError {
     LaplaceError::Unsupported(format!("local Delaunay triangulation failed: {e:?}"))
 }
+
+/// The triangle mesh of a point cloud's local triangulations, consistently oriented: the
+/// surface the cloud's extrinsic stages (normals, orientation, geodesic distances,
+/// farthest-point samples) work on, beside its [`point_cloud_laplacian`].
+///
+/// 1. the nearest neighbours (as many as `neighborhood` says), the normal and the local
+///    Delaunay triangles of every point, as in [`Robust::assemble_cloud`];
+/// 2. the normals oriented consistently over the edges of those triangles
+///    ([`orient_normals`]), and each point's triangles made counter-clockwise around its
+///    oriented normal;
+/// 3. their union, each triangle once (in the orientation it was first found in, in point
+///    order), is the mesh's faces on the cloud's points, in their order.
+///
+/// The result is usually not manifold (the local triangulations of neighbouring points
+/// need not agree), which the stages that take it allow. It is invariant under rigid
+/// motions and uniform scaling (faces up to the same rounding as the Laplacian's), and
+/// for a closed surface its faces are oriented outwards. Errors as for
+/// [`Robust::assemble_point_cloud`].
+///
+/// ```
+/// use bfm_laplace::{point_cloud_mesh, CloudNeighbors};
+/// use bfm_mesh::Point3;
+///
+/// // Points on the unit sphere (a Fibonacci spiral).
+/// let n = 400;
+/// let points: Vec<Point3<f64>> = (0..n)
+///     .map(|i| {
+///         let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+///         let phi = i as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+///         let r = (1.0 - z * z).sqrt();
+///         Point3::new(r * phi.cos(), r * phi.sin(), z)
+///     })
+///     .collect();
+/// let mesh = point_cloud_mesh(&points, CloudNeighbors::DEFAULT_ADAPTIVE)?;
+/// assert_eq!(mesh.n_vertices(), n);
+/// // Every face is oriented outwards, and the faces cover about the sphere's area 4π.
+/// for f in 0..mesh.n_faces() {
+///     let [p, q, r] = mesh.face_points(f);
+///     assert!((q - p).cross(&(r - p)).dot(&p.coords) > 0.0);
+/// }
+/// assert!((mesh.total_area() / (4.0 * std::f64::consts::PI) - 1.0).abs() < 0.1);
+/// # Ok::<(), bfm_laplace::LaplaceError>(())
+/// ```
+pub fn point_cloud_mesh(
+    points: &[Point3<f64>],
+    neighborhood: CloudNeighbors,
+) -> Result<TriMesh, LaplaceError> {
+    let neighbors = cloud_neighbors(points, neighborhood)?;
+    let mut rings = local_rings(points, &neighbors, neighborhood)?;
+    let edges: Vec<Vec<u32>> = rings
+        .iter()
+        .map(|ring| {
+            ring.triangles
+                .iter()
+                .flat_map(|&[_, b, c]| [b, c])
+                .collect()
+        })
+        .collect();
+    let mut oriented: Vec<Vector3<f64>> = rings.iter().map(|ring| ring.normal).collect();
+    orient_normals(points, &edges, &mut oriented);
+    for (ring, after) in rings.iter_mut().zip(&oriented) {
+        if ring.normal.dot(after) < 0.0 {
+            ring.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        }
+    }
+    let mut seen = HashSet::new();
+    let faces = local_triangles(rings)
+        .into_iter()
+        .filter(|f| {
+            let mut key = *f;
+            key.sort_unstable();
+            seen.insert(key)
+        })
+        .collect();
+    Ok(TriMesh::new(points.to_vec(), faces)?)
+}
+
+/// Flips unit `normals` (one per point, of arbitrary sign) to a consistent orientation,
+/// as Hoppe, DeRose, Duchamp, McDonald & Stuetzle (1992, "Surface reconstruction from
+/// unorganized points") do: over the graph `adjacent` (made symmetric; e.g. the points'
+/// nearest neighbours or their local triangulations' edges), a minimum spanning tree
+/// with the weight `1 − |nᵢ · nⱼ|` (nearly parallel normals first) is grown per connected
+/// component, and each normal reached is flipped to agree with its tree parent's. Then
+/// each component is flipped as a whole if its normals point inwards on the whole: if
+/// the flux `Σᵢ nᵢ · (pᵢ − c)` of the positions about the component's centroid `c` (by
+/// the divergence theorem, about three times the enclosed volume per point's area for a
+/// closed surface sampled evenly) is negative.
+pub fn orient_normals(points: &[Point3<f64>], adjacent: &[Vec<u32>], normals: &mut [Vector3<f64>]) {
+    let n = points.len();
+    let mut graph: Vec<Vec<u32>> = adjacent.to_vec();
+    for (i, around) in adjacent.iter().enumerate() {
+        for &j in around {
+            graph[j as usize].push(i as u32);
+        }
+    }
+    for around in &mut graph {
+        around.sort_unstable();
+        around.dedup();
+    }
+    let mut reached = vec![false; n];
+    for seed in 0..n {
+        if reached[seed] {
+            continue;
+        }
+        let mut component = Vec::new();
+        let mut heap = BinaryHeap::from([Edge {
+            weight: 0.0,
+            to: seed,
+            from: seed,
+        }]);
+        while let Some(Edge { to, from, .. }) = heap.pop() {
+            if reached[to] {
+                continue;
+            }
+            reached[to] = true;
+            component.push(to);
+            if normals[to].dot(&normals[from]) < 0.0 {
+                normals[to] = -normals[to];
+            }
+            for &j in &graph[to] {
+                let j = j as usize;
+                if !reached[j] {
+                    let weight = 1.0 - normals[to].dot(&normals[j]).abs();
+                    heap.push(Edge {
+                        weight,
+                        to: j,
+                        from: to,
+                    });
+                }
+            }
+        }
+        let centroid = component
+            .iter()
+            .map(|&i| points[i].coords)
+            .sum::<Vector3<f64>>()
+            / component.len() as f64;
+        let flux: f64 = component
+            .iter()
+            .map(|&i| normals[i].dot(&(points[i].coords - centroid)))
+            .sum();
+        if flux < 0.0 {
+            for &i in &component {
+                normals[i] = -normals[i];
+            }
+        }
+    }
+}
+
+/// A candidate tree edge of [`orient_normals`], the lightest first out of a
+/// [`BinaryHeap`] (ties by the lower point indices, so the tree is deterministic).
+struct Edge {
+    weight: f64,
+    to: usize,
+    from: usize,
+}
+
+impl Ord for Edge {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .weight
+            .total_cmp(&self.weight)
+            .then(other.to.cmp(&self.to))
+            .then(other.from.cmp(&self.from))
+    }
+}
+
+impl PartialOrd for Edge {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Edge {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Edge {}

@@ -113,6 +113,52 @@ impl Shape {
     }
 }
 
+/// A borrowed [`Shape`]: what the functions that take a mesh or a cloud accept, so that
+/// `&TriMesh`, `&PointCloud` and `&Shape` can all be passed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeRef<'a> {
+    /// A triangle mesh.
+    Mesh(&'a TriMesh),
+    /// A point cloud.
+    Cloud(&'a PointCloud),
+}
+
+impl ShapeRef<'_> {
+    /// The vertex (point) positions.
+    pub fn vertices(&self) -> &[Point3<f64>] {
+        match self {
+            ShapeRef::Mesh(mesh) => mesh.vertices(),
+            ShapeRef::Cloud(cloud) => cloud.points(),
+        }
+    }
+
+    /// Number of vertices (points).
+    pub fn n_vertices(&self) -> usize {
+        self.vertices().len()
+    }
+}
+
+impl<'a> From<&'a TriMesh> for ShapeRef<'a> {
+    fn from(mesh: &'a TriMesh) -> Self {
+        ShapeRef::Mesh(mesh)
+    }
+}
+
+impl<'a> From<&'a PointCloud> for ShapeRef<'a> {
+    fn from(cloud: &'a PointCloud) -> Self {
+        ShapeRef::Cloud(cloud)
+    }
+}
+
+impl<'a> From<&'a Shape> for ShapeRef<'a> {
+    fn from(shape: &'a Shape) -> Self {
+        match shape {
+            Shape::Mesh(mesh) => ShapeRef::Mesh(mesh),
+            Shape::Cloud(cloud) => ShapeRef::Cloud(cloud),
+        }
+    }
+}
+
 impl From<TriMesh> for Shape {
     fn from(mesh: TriMesh) -> Self {
         Shape::Mesh(mesh)

@@ -73,7 +73,7 @@ mod topology;
 mod trimesh;
 mod union_find;
 
-pub use cloud::{PointCloud, Shape};
+pub use cloud::{PointCloud, Shape, ShapeRef};
 pub use components::Components;
 pub use error::MeshError;
 pub use geometry::BoundingBox;

@@ -24,7 +24,8 @@ pub struct Repaired {
 
 /// What [`repair`] dropped, in counts. The dropped vertices are the
 /// [`RepairReport::unreferenced_vertices`], the [`RepairReport::degenerate_vertices`] and
-/// the [`RepairReport::component_vertices`]; every other vertex is kept.
+/// the [`RepairReport::component_vertices`], and, for a point cloud, the
+/// [`RepairReport::duplicate_points`]; every other vertex is kept.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RepairReport {
     /// Vertices of the input that no face uses.
@@ -44,6 +45,9 @@ pub struct RepairReport {
     pub component_vertices: usize,
     /// The dropped components' share of the area of the non-degenerate faces, in `[0, 1)`.
     pub component_area: f64,
+    /// Points of a point cloud at the same position as an earlier point, merged into it
+    /// (a mesh's vertices are never merged: [`repair`] leaves this 0).
+    pub duplicate_points: usize,
 }
 
 impl RepairReport {
@@ -54,11 +58,15 @@ impl RepairReport {
             && self.duplicate_faces == 0
             && self.degenerate_vertices == 0
             && self.dropped_components == 0
+            && self.duplicate_points == 0
     }
 
     /// Vertices dropped in all.
     pub fn dropped_vertices(&self) -> usize {
-        self.unreferenced_vertices + self.degenerate_vertices + self.component_vertices
+        self.unreferenced_vertices
+            + self.degenerate_vertices
+            + self.component_vertices
+            + self.duplicate_points
     }
 }
 
@@ -89,6 +97,10 @@ impl fmt::Display for RepairReport {
         if self.duplicate_faces > 0 {
             let what = ("duplicate face", "duplicate faces");
             parts.push(plural(self.duplicate_faces, what.0, what.1));
+        }
+        if self.duplicate_points > 0 {
+            let what = ("duplicate point", "duplicate points");
+            parts.push(plural(self.duplicate_points, what.0, what.1));
         }
         if self.unreferenced_vertices > 0 {
             let what = ("unreferenced vertex", "unreferenced vertices");

@@ -1,15 +1,20 @@
 //! Input conditioning, the pipeline's first stage: each shape is matched as its repaired
 //! largest component ([`bfm_mesh::repair`]), centred on its area-weighted centroid and
 //! scaled to unit area ([`TriMesh::area_normalized`]); maps come back on the input's
-//! vertices ([`ConditionedMesh::extend_map`]).
+//! vertices ([`ConditionedMesh::extend_map`]). A point cloud is first given the oriented
+//! mesh of its local triangulations ([`point_cloud_mesh`]), which every later stage
+//! works on beside the cloud's own Laplacian.
 //!
 //! After this stage no part of the pipeline sees the input's units: every radius, width,
 //! time scale and tolerance downstream is taken on a unit-area shape, so a uniform scale,
 //! a translation or a rigid motion of either input does not change the map (up to
 //! rounding; a scale by a power of two leaves the conditioned mesh bit for bit the same).
 
+use std::collections::HashMap;
+
 use bfm_assign::KdTree;
-use bfm_mesh::{repair, RepairReport, TriMesh};
+use bfm_laplace::{point_cloud_mesh, CloudNeighbors};
+use bfm_mesh::{repair, Point3, RepairReport, ShapeRef, TriMesh};
 use ndarray::Array2;
 
 use crate::error::PipelineError;
@@ -30,12 +35,64 @@ pub struct ConditionedMesh {
     pub representative: Vec<u32>,
     /// What the repair dropped ([`RepairReport::is_empty`] for a clean input).
     pub repair: RepairReport,
+    /// When the input was a point cloud, the neighbours its local triangulations were
+    /// built with: [`ConditionedMesh::mesh`] is then the mesh of those triangulations
+    /// ([`point_cloud_mesh`]), and its Laplacian is the cloud's
+    /// ([`bfm_laplace::Robust::assemble_cloud`] with the same neighbourhoods).
+    pub cloud_neighbors: Option<CloudNeighbors>,
 }
 
 impl ConditionedMesh {
-    /// Repairs and normalizes `input`; `label` (`'A'` or `'B'`) names the shape in errors
-    /// (a mesh whose every face is degenerate has nothing to match).
+    /// Repairs and normalizes the mesh `input`; `label` (`'A'` or `'B'`) names the shape in
+    /// errors (a mesh whose every face is degenerate has nothing to match).
     pub fn new(input: &TriMesh, label: char) -> Result<Self, PipelineError> {
+        Self::condition(input, label, None)
+    }
+
+    /// [`ConditionedMesh::new`] for a mesh; a point cloud has its duplicate points merged
+    /// (each stands for the first point at its position,
+    /// [`RepairReport::duplicate_points`]) and is then meshed by [`point_cloud_mesh`] with
+    /// the neighbourhoods `cloud_neighbors` (a cloud with not more distinct points than
+    /// neighbours cannot be).
+    pub fn of_shape<'s>(
+        input: impl Into<ShapeRef<'s>>,
+        cloud_neighbors: CloudNeighbors,
+        label: char,
+    ) -> Result<Self, PipelineError> {
+        match input.into() {
+            ShapeRef::Mesh(mesh) => Self::new(mesh, label),
+            ShapeRef::Cloud(cloud) => {
+                let (distinct, first) = distinct_points(cloud.points());
+                let points: Vec<Point3<f64>> = distinct
+                    .iter()
+                    .map(|&i| cloud.points()[i as usize])
+                    .collect();
+                let mesh = point_cloud_mesh(&points, cloud_neighbors).map_err(|source| {
+                    PipelineError::Laplace {
+                        shape: label,
+                        source,
+                    }
+                })?;
+                let mut conditioned = Self::condition(&mesh, label, Some(cloud_neighbors))?;
+                // From the distinct points back to the input's.
+                for v in &mut conditioned.kept {
+                    *v = distinct[*v as usize];
+                }
+                conditioned.representative = first
+                    .iter()
+                    .map(|&d| conditioned.representative[d as usize])
+                    .collect();
+                conditioned.repair.duplicate_points = cloud.n_points() - distinct.len();
+                Ok(conditioned)
+            }
+        }
+    }
+
+    fn condition(
+        input: &TriMesh,
+        label: char,
+        cloud_neighbors: Option<CloudNeighbors>,
+    ) -> Result<Self, PipelineError> {
         let repaired = repair(input).map_err(|source| PipelineError::Mesh {
             shape: label,
             source,
@@ -46,6 +103,7 @@ impl ConditionedMesh {
             kept: repaired.kept,
             representative,
             repair: repaired.report,
+            cloud_neighbors,
         })
     }
 
@@ -75,6 +133,26 @@ impl ConditionedMesh {
             .map(|&r| target.input_vertex(map[r as usize]))
             .collect()
     }
+}
+
+/// The points at distinct positions (the first of each position, ascending) and, for
+/// every point, the index among them of the first point at its position.
+fn distinct_points(points: &[Point3<f64>]) -> (Vec<u32>, Vec<u32>) {
+    let mut seen = HashMap::new();
+    let mut distinct = Vec::new();
+    let first = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            // −0.0 and 0.0 are one position.
+            let key = p.coords.map(|x| (x + 0.0).to_bits());
+            *seen.entry((key.x, key.y, key.z)).or_insert_with(|| {
+                distinct.push(i as u32);
+                distinct.len() as u32 - 1
+            })
+        })
+        .collect();
+    (distinct, first)
 }
 
 /// For every vertex of `input`, its index among `kept` (ascending input vertices) when it is
@@ -167,5 +245,32 @@ mod tests {
         assert!(e.unwrap_err().to_string().contains("(1, 700)"));
         let pairs = conditioned_landmarks(&conditioned, &conditioned, &[(0, 1)]).unwrap();
         assert_eq!(pairs, vec![(7, 0)]);
+    }
+
+    #[test]
+    fn a_cloud_is_meshed_with_its_duplicate_points_merged() {
+        let sphere = bfm_shapes::icosphere(3);
+        let mut points = sphere.vertices().to_vec();
+        points.push(points[5]);
+        points.insert(0, points[9] * 1.0);
+        let cloud = bfm_mesh::PointCloud::new(points).unwrap();
+        let conditioned =
+            ConditionedMesh::of_shape(&cloud, CloudNeighbors::DEFAULT_ADAPTIVE, 'A').unwrap();
+        assert_eq!(conditioned.repair.duplicate_points, 2);
+        assert_eq!(conditioned.mesh.n_vertices(), sphere.n_vertices());
+        assert_eq!(conditioned.n_input_vertices(), sphere.n_vertices() + 2);
+        // Point 0 is the first at vertex 9's position; point 10 (vertex 9) stands for it.
+        assert_eq!(conditioned.input_vertex(0), 0);
+        let last = sphere.n_vertices() + 1;
+        assert_eq!(conditioned.conditioned_vertex(10), Some(0));
+        assert_eq!(
+            conditioned.conditioned_vertex(last),
+            conditioned.conditioned_vertex(6)
+        );
+        assert!((conditioned.mesh.total_area() - 1.0).abs() < 1e-12);
+        assert!(conditioned
+            .repair
+            .to_string()
+            .contains("2 duplicate points"));
     }
 }

@@ -3,7 +3,7 @@
 
 use bfm_assign::{coverage, many_to_one};
 use bfm_descriptors::ConstraintSet;
-use bfm_mesh::TriMesh;
+use bfm_mesh::ShapeRef;
 use bfm_spectral::Basis;
 use ndarray::Array2;
 
@@ -70,16 +70,18 @@ pub struct MatchResult {
     pub timings: Timings,
 }
 
-/// Matches two meshes fully automatically (every stage as `options` says): conditions and
-/// prepares both ([`PreparedShape::pair`]), then [`match_prepared`]. The map is on the
-/// input vertices; a uniform scale, translation or rigid motion of either mesh leaves it
-/// unchanged (up to rounding).
-pub fn match_shapes(
-    a: &TriMesh,
-    b: &TriMesh,
+/// Matches two shapes fully automatically (every stage as `options` says): conditions and
+/// prepares both ([`PreparedShape::pair`]), then [`match_prepared`]. Either shape may be
+/// a mesh (`&TriMesh`) or a point cloud (`&PointCloud`; a `&Shape` is either). The map is
+/// on the input vertices (points); a uniform scale, translation or rigid motion of either
+/// shape leaves it unchanged (up to rounding).
+pub fn match_shapes<'a, 'b>(
+    a: impl Into<ShapeRef<'a>>,
+    b: impl Into<ShapeRef<'b>>,
     options: &MatchOptions,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
+    let (a, b) = (a.into(), b.into());
     check_options(a, b, options)?;
     let mut timings = Timings::default();
     let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {

@@ -6,7 +6,9 @@ use std::str::FromStr;
 
 use bfm_descriptors::{DescriptorKind, ShellDetail};
 use bfm_fmap::LbfgsOptions;
-use bfm_laplace::{AreaNormalizedCotangent, Cotangent, Discretization, IntrinsicDelaunay, Robust};
+use bfm_laplace::{
+    AreaNormalizedCotangent, CloudNeighbors, Cotangent, Discretization, IntrinsicDelaunay, Robust,
+};
 use bfm_mesh::VertexAreaKind;
 
 /// A value that is not one of a choice's names.
@@ -406,8 +408,14 @@ named_choice!(CandidateRank, "candidate rank", {
 /// Every option of [`crate::match_shapes`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchOptions {
-    /// Discretization of both shapes.
+    /// Discretization of both shapes when they are meshes (a point cloud always has the
+    /// point-cloud Laplacian, [`bfm_laplace::point_cloud_laplacian`]).
     pub laplacian: LaplacianKind,
+    /// Nearest neighbours of each point of a point cloud in its local triangulation
+    /// ([`bfm_laplace::Robust::assemble_cloud`], [`bfm_laplace::point_cloud_mesh`]):
+    /// adaptive from 8 to 30 by default ([`CloudNeighbors::DEFAULT_ADAPTIVE`]); unused for
+    /// meshes.
+    pub cloud_neighbors: CloudNeighbors,
     /// Eigenpairs computed per shape (the final size of ZoomOut).
     pub k_basis: usize,
     /// Size of the initial functional map (`k_fmap × k_fmap`).
@@ -475,6 +483,7 @@ impl Default for MatchOptions {
     fn default() -> Self {
         Self {
             laplacian: LaplacianKind::Ancws,
+            cloud_neighbors: CloudNeighbors::DEFAULT_ADAPTIVE,
             k_basis: 100,
             k_fmap: 30,
             descriptors: vec![DescriptorKind::Wks, DescriptorKind::Detail],

@@ -2,7 +2,8 @@
 
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_geodesic::FastMarching;
-use bfm_mesh::TriMesh;
+use bfm_laplace::Robust;
+use bfm_mesh::{ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
@@ -32,20 +33,26 @@ pub struct PreparedShape {
 }
 
 impl PreparedShape {
-    /// Conditions `mesh` ([`ConditionedMesh::new`]), assembles the chosen Laplacian of the
-    /// conditioned mesh and solves its first `options.k_basis` eigenpairs. `label` (`'A'`
-    /// or `'B'`) names the shape in errors.
-    pub fn new(mesh: &TriMesh, options: &MatchOptions, label: char) -> Result<Self, PipelineError> {
-        let input = ConditionedMesh::new(mesh, label)?;
+    /// Conditions `shape`, a mesh or a point cloud ([`ConditionedMesh::of_shape`] with
+    /// `options.cloud_neighbors`), assembles the chosen Laplacian of the conditioned mesh
+    /// (of a cloud: the point-cloud Laplacian of its conditioned points, whatever
+    /// `options.laplacian` says) and solves its first `options.k_basis` eigenpairs. `label`
+    /// (`'A'` or `'B'`) names the shape in errors.
+    pub fn new<'s>(
+        shape: impl Into<ShapeRef<'s>>,
+        options: &MatchOptions,
+        label: char,
+    ) -> Result<Self, PipelineError> {
+        let input = ConditionedMesh::of_shape(shape, options.cloud_neighbors, label)?;
         let mesh = &input.mesh;
-        let operator = options
-            .laplacian
-            .discretization()
-            .assemble(mesh)
-            .map_err(|source| PipelineError::Laplace {
-                shape: label,
-                source,
-            })?;
+        let operator = match input.cloud_neighbors {
+            Some(neighbors) => Robust::default().assemble_cloud(mesh.vertices(), neighbors),
+            None => options.laplacian.discretization().assemble(mesh),
+        }
+        .map_err(|source| PipelineError::Laplace {
+            shape: label,
+            source,
+        })?;
         let solver = ShiftInvertLanczos {
             seed: options.seed,
             ..Default::default()
@@ -93,12 +100,13 @@ impl PreparedShape {
         &self.input.mesh
     }
 
-    /// Both shapes, prepared in parallel.
-    pub fn pair(
-        a: &TriMesh,
-        b: &TriMesh,
+    /// Both shapes (meshes or clouds), prepared in parallel.
+    pub fn pair<'a, 'b>(
+        a: impl Into<ShapeRef<'a>>,
+        b: impl Into<ShapeRef<'b>>,
         options: &MatchOptions,
     ) -> Result<(PreparedShape, PreparedShape), PipelineError> {
+        let (a, b) = (a.into(), b.into());
         let (pa, pb) = rayon::join(
             || PreparedShape::new(a, options, 'A'),
             || PreparedShape::new(b, options, 'B'),

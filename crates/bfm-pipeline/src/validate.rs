@@ -7,7 +7,8 @@
 //! field a message can name).
 
 use bfm_descriptors::DescriptorKind;
-use bfm_mesh::TriMesh;
+use bfm_laplace::CloudNeighbors;
+use bfm_mesh::ShapeRef;
 
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, RefineKind};
@@ -16,6 +17,7 @@ use crate::options::{MatchOptions, RefineKind};
 /// message between backticks.
 pub const OPTION_FIELDS: &[&str] = &[
     "k_basis",
+    "cloud_neighbors",
     "k_fmap",
     "descriptors",
     "landmarks",
@@ -54,12 +56,29 @@ pub const OPTION_FIELDS: &[&str] = &[
 /// shapes.
 /// [`crate::match_shapes`] and [`crate::match_prepared`] call it first; a front end can
 /// call it as soon as the meshes are read.
-pub fn check_options(
-    a: &TriMesh,
-    b: &TriMesh,
+pub fn check_options<'a, 'b>(
+    a: impl Into<ShapeRef<'a>>,
+    b: impl Into<ShapeRef<'b>>,
     options: &MatchOptions,
 ) -> Result<(), PipelineError> {
+    let (a, b) = (a.into(), b.into());
     check_values(options)?;
+    for (shape, label) in [(a, 'A'), (b, 'B')] {
+        let (k, n) = (options.cloud_neighbors, shape.n_vertices());
+        if matches!(shape, ShapeRef::Cloud(_)) && !(2..n).contains(&k.max()) {
+            return invalid(format!(
+                "`cloud_neighbors` = {k} is outside 2..{n}: shape {label} is a cloud of {n} \
+                 points, each triangulated with up to that many of the others"
+            ));
+        }
+        if let CloudNeighbors::Adaptive { min, max } = k {
+            if min < 2 || min > max {
+                return invalid(format!(
+                    "`cloud_neighbors` = {k}: an adaptive range needs 2 ≤ MIN ≤ MAX"
+                ));
+            }
+        }
+    }
     check_sizes(a.n_vertices(), b.n_vertices(), options)?;
     check_samples(options)?;
     for &(i, j) in &options.landmarks {

@@ -7,6 +7,8 @@
 //! - [`Figure`]: a posable humanoid (torso, head, two-segment arms and legs) whose surface
 //!   is a smooth union of capsules, meshed independently per pose ([`Figure::mesh`]), with
 //!   a near-isometric ground-truth map between poses ([`ground_truth`], [`pose_pair`]).
+//! - [`VertexCloud`]: a mesh's vertices as a shuffled point cloud, with the maps between
+//!   points and vertices.
 //!
 //! ```
 //! use bfm_shapes::{ground_truth, Figure, FigureParams, Pose};
@@ -38,6 +40,7 @@
 //! ```
 
 mod check;
+mod cloud;
 mod cylinder;
 mod error;
 mod figure;
@@ -45,6 +48,7 @@ mod grid;
 mod sphere;
 mod torus;
 
+pub use cloud::VertexCloud;
 pub use cylinder::cylinder;
 pub use error::ShapeError;
 pub use figure::{

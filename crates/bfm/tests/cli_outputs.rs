@@ -77,3 +77,82 @@ fn descriptors_and_match_write_their_files() {
     assert_eq!(map.len(), n_a);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn every_command_takes_point_clouds() {
+    let dir = scratch("clouds");
+    let pair = bfm::shapes::pose_pair(1000, 4).unwrap();
+    let cloud_a = bfm::shapes::VertexCloud::new(pair.a.mesh(), 1);
+    let cloud_b = bfm::shapes::VertexCloud::new(pair.b.mesh(), 2);
+    let (a, b) = (dir.join("scan_a.ply"), dir.join("scan_b.xyz"));
+    bfm::io::write_shape(&a, &bfm::mesh::Shape::Cloud(cloud_a.cloud.clone())).unwrap();
+    bfm::io::write_shape(&b, &bfm::mesh::Shape::Cloud(cloud_b.cloud.clone())).unwrap();
+    let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let n_a = cloud_a.cloud.n_points();
+
+    let info = bfm(&["info", a_s]);
+    assert!(info.contains("point cloud (no faces)"), "{info}");
+    assert!(
+        info.contains(&format!("points:              {n_a}")),
+        "{info}"
+    );
+
+    let values = dir.join("values.npy");
+    let spectrum = bfm(&[
+        "spectrum",
+        a_s,
+        "--k",
+        "12",
+        "--values",
+        values.to_str().unwrap(),
+    ]);
+    assert!(
+        spectrum.contains("point-cloud Laplacian, 8..30 neighbours"),
+        "{spectrum}"
+    );
+    let values = bfm::io::read_npy(&values).unwrap();
+    assert_eq!((values.rows(), values.cols()), (12, 1));
+    assert!(values.data()[0].abs() < 1e-8 && values.data()[1] > 0.0);
+
+    let wks = dir.join("wks.npy");
+    bfm(&[
+        "descriptors",
+        b_s,
+        "--kind",
+        "wks",
+        "--k",
+        "30",
+        "--out",
+        wks.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        bfm::io::read_npy(&wks).unwrap().rows(),
+        cloud_b.cloud.n_points()
+    );
+
+    let distances = dir.join("d.txt");
+    bfm(&[
+        "geodesic",
+        a_s,
+        "--source",
+        "3",
+        "--out",
+        distances.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&distances).unwrap();
+    assert_eq!(text.lines().count(), n_a);
+
+    // A face-less PLY to a text cloud: one line per point of A, each a point of B.
+    let map = dir.join("a_b.map");
+    let m = map.to_str().unwrap();
+    bfm(&[
+        "match", a_s, b_s, "--out", m, "--k", "40", "--k-fmap", "15", "--quiet",
+    ]);
+    let points = bfm::io::read_map(
+        &map,
+        bfm::io::IndexBase::Zero,
+        Some(cloud_b.cloud.n_points()),
+    )
+    .unwrap();
+    assert_eq!(points.len(), n_a);
+}

@@ -281,3 +281,102 @@ fn permuting_the_points_permutes_the_operator() {
     let b = point_cloud_laplacian(&permuted, k).unwrap();
     assert_same(&a, &b, &p, 1.0);
 }
+
+/// `nu × nv` points of the torus with radii 1 and `r` (jittered in both angles), with the
+/// outward unit normal at each.
+fn torus_cloud(nu: usize, nv: usize, r: f64) -> (Vec<Point3<f64>>, Vec<Vector3<f64>>) {
+    let mut rng = Rng::new(3);
+    let tau = std::f64::consts::TAU;
+    let (mut points, mut normals) = (Vec::new(), Vec::new());
+    for i in 0..nu {
+        for j in 0..nv {
+            let u = tau * (i as f64 + 0.3 * rng.uniform()) / nu as f64;
+            let v = tau * (j as f64 + 0.3 * rng.uniform()) / nv as f64;
+            let normal = Vector3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
+            let ring = Vector3::new(u.cos(), u.sin(), 0.0);
+            points.push(Point3::from(ring + r * normal));
+            normals.push(normal);
+        }
+    }
+    (points, normals)
+}
+
+/// The share of the area of `mesh`'s faces whose normal points the way of the sum of the
+/// `normals` at their corners.
+fn outward_share(mesh: &bfm_mesh::TriMesh, normals: &[Vector3<f64>]) -> f64 {
+    let (mut outward, mut total) = (0.0, 0.0);
+    for (f, face) in mesh.faces().iter().enumerate() {
+        let [p, q, r] = mesh.face_points(f);
+        let n = (q - p).cross(&(r - p));
+        let expected: Vector3<f64> = face.iter().map(|&v| normals[v as usize]).sum();
+        total += n.norm();
+        if n.dot(&expected) > 0.0 {
+            outward += n.norm();
+        }
+    }
+    outward / total
+}
+
+/// The faces of `mesh` as sorted vertex triples, renamed by `p` (vertex `v` → `p[v]`).
+fn face_set(mesh: &bfm_mesh::TriMesh, p: &[usize]) -> std::collections::BTreeSet<[usize; 3]> {
+    mesh.faces()
+        .iter()
+        .map(|f| {
+            let mut t = f.map(|v| p[v as usize]);
+            t.sort_unstable();
+            t
+        })
+        .collect()
+}
+
+#[test]
+fn the_cloud_mesh_of_a_torus_faces_outwards_and_moves_with_the_cloud() {
+    let (points, normals) = torus_cloud(60, 24, 0.35);
+    let mesh = crate::point_cloud_mesh(&points, crate::CloudNeighbors::DEFAULT_ADAPTIVE).unwrap();
+    let share = outward_share(&mesh, &normals);
+    let area = mesh.total_area() / (4.0 * std::f64::consts::PI.powi(2) * 0.35);
+    println!("torus cloud (1440 points, adaptive neighbourhoods): {:.2}% of the area faces outwards, area {area:.3} of the torus's", 100.0 * share);
+    assert!(share > 0.97, "outward share {share}");
+    assert!((1.0..1.15).contains(&area), "area ratio {area}");
+
+    // A rigid motion, a scaling by 8 and a reversal of the point order give the same faces.
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0);
+    let n = points.len();
+    let moved: Vec<Point3<f64>> = (0..n)
+        .rev()
+        .map(|i| rotation * points[i] * 8.0 + Vector3::new(5.0, -2.0, 1.0))
+        .collect();
+    let again = crate::point_cloud_mesh(&moved, crate::CloudNeighbors::DEFAULT_ADAPTIVE).unwrap();
+    let reversed: Vec<usize> = (0..n).map(|i| n - 1 - i).collect();
+    let identity: Vec<usize> = (0..n).collect();
+    assert_eq!(face_set(&again, &identity), face_set(&mesh, &reversed));
+    let moved_normals: Vec<Vector3<f64>> = (0..n).rev().map(|i| rotation * normals[i]).collect();
+    assert!(outward_share(&again, &moved_normals) > 0.97);
+}
+
+#[test]
+fn every_component_of_a_cloud_is_oriented_outwards() {
+    // Two spheres apart, one inside out in point order: both come out facing outwards.
+    let sphere = |centre: Vector3<f64>, n: usize| -> Vec<Point3<f64>> {
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        (0..n)
+            .map(|i| {
+                let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+                let t = golden * i as f64;
+                let r = (1.0 - z * z).sqrt();
+                Point3::from(centre + Vector3::new(r * t.cos(), r * t.sin(), z))
+            })
+            .collect()
+    };
+    let (a, b) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(5.0, 0.0, 0.0));
+    let mut points = sphere(a, 300);
+    points.extend(sphere(b, 200).into_iter().rev());
+    let normals: Vec<Vector3<f64>> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p.coords - if i < 300 { a } else { b }).normalize())
+        .collect();
+    let mesh = crate::point_cloud_mesh(&points, crate::CloudNeighbors::DEFAULT_ADAPTIVE).unwrap();
+    assert_eq!(mesh.report().n_components, 2);
+    assert!(outward_share(&mesh, &normals) > 0.999);
+}

@@ -1,15 +1,17 @@
 //! `bfm demo`: the built-in example, end to end — two poses of the articulated figure,
 //! matched by the full pipeline, scored against their built-in ground truth, and shown
-//! side by side with colors carried through the map.
+//! side by side with colors carried through the map. With `--cloud`, the poses are
+//! matched as point clouds: their vertices alone, each in a shuffled order.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use bfm::eval::{score_map, GeodesicRows, Shape};
-use bfm::io::{write_map, write_mesh, write_ply, PlyEncoding};
-use bfm::mesh::TriMesh;
+use bfm::eval::{score_map, GeodesicRows};
+use bfm::io::{write_map, write_mesh, write_ply, write_shape, PlyEncoding};
+use bfm::mesh::{Shape, TriMesh};
 use bfm::pipeline::match_shapes;
 use bfm::render::{position_colors, render_side_by_side, transfer_colors, RenderOptions};
+use bfm::shapes::VertexCloud;
 
 use super::info::describe;
 use super::paths::create_output_dir;
@@ -31,6 +33,10 @@ pub struct Args {
     /// Seed of the poses and of the meshing.
     #[arg(long, default_value = "1")]
     pose_seed: u64,
+    /// Match the poses as point clouds: each pose's vertices alone, shuffled (written as
+    /// face-less PLY files); the map is scored and shown on the meshes.
+    #[arg(long)]
+    cloud: bool,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
@@ -47,7 +53,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let (a_file, b_file) = (args.out.join("figure_a.off"), args.out.join("figure_b.off"));
     check_pipeline((a, &a_file), (b, &b_file), &options)?;
     for (name, mesh) in [("figure_a", a), ("figure_b", b)] {
-        let files = write_shape(&args.out, name, mesh)?;
+        let files = write_mesh_files(&args.out, name, mesh)?;
         println!("{name}: {}", files.join(", "));
         print!("{}", describe(mesh, &mesh.report()));
     }
@@ -55,10 +61,46 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     write_map(&gt_file, &pair.a_to_b)?;
     println!("generated both poses and the ground truth in {generated:.2} s");
 
-    let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))
-        .map_err(|e| pipeline_error(e, &a_file, &b_file))?;
-    let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
     let map_file = args.out.join("figure_a_figure_b.map");
+    let (result, map, mut written) = if args.cloud {
+        let clouds = [
+            VertexCloud::new(a, args.pose_seed),
+            VertexCloud::new(b, args.pose_seed + 1),
+        ];
+        let [cloud_a, cloud_b] = &clouds;
+        let mut files = Vec::new();
+        for (name, cloud) in [("figure_a_cloud", cloud_a), ("figure_b_cloud", cloud_b)] {
+            let path = args.out.join(format!("{name}.ply"));
+            write_shape(&path, &Shape::Cloud(cloud.cloud.clone()))?;
+            println!(
+                "{name}: {} ({} points, shuffled)",
+                path.display(),
+                cloud.cloud.n_points()
+            );
+            files.push(path);
+        }
+        let cloud_gt = args.out.join("figure_a_cloud_figure_b_cloud.gt.map");
+        write_map(&cloud_gt, &cloud_a.to_point_map(&pair.a_to_b, cloud_b))?;
+        files.push(cloud_gt);
+        let (a_file, b_file) = (&files[0], &files[1]);
+        let result = match_shapes(
+            &cloud_a.cloud,
+            &cloud_b.cloud,
+            &options,
+            &mut StageSpinner::new(true),
+        )
+        .map_err(|e| pipeline_error(e, a_file, b_file))?;
+        let points: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+        let cloud_map = args.out.join("figure_a_cloud_figure_b_cloud.map");
+        write_map(&cloud_map, &points)?;
+        files.push(cloud_map);
+        (result, cloud_a.to_vertex_map(&points, cloud_b), files)
+    } else {
+        let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))
+            .map_err(|e| pipeline_error(e, &a_file, &b_file))?;
+        let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+        (result, map, Vec::new())
+    };
     write_map(&map_file, &map)?;
 
     let t = Instant::now();
@@ -82,7 +124,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     .and_then(|image| image.write_png(&png))
     .map_err(|e| CliError::Invalid(format!("rendering: {e}")))?;
 
-    println!("matched figure_a → figure_b:");
+    let what = if args.cloud { " as point clouds" } else { "" };
+    println!("matched figure_a → figure_b{what}:");
     for (stage, seconds) in &result.timings.stages {
         println!("  {:<12} {seconds:>7.2} s", stage.name());
     }
@@ -93,7 +136,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     );
     println!("  many-to-one vertices: {}", result.many_to_one);
     println!("files in {}:", args.out.display());
-    for file in [&map_file, &gt_file, &ply_a, &ply_b, &png] {
+    written.extend([map_file, gt_file, ply_a, ply_b, png]);
+    for file in &written {
         println!("  {}", file.display());
     }
     println!("total {:.2} s", start.elapsed().as_secs_f64());
@@ -110,15 +154,15 @@ fn score_against(
 ) -> Result<(f64, usize), CliError> {
     let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(SCORE_STRIDE).collect();
     let images: Vec<u32> = template.iter().map(|&v| truth[v as usize]).collect();
-    let source = Shape::new("figure_a", a.clone(), template, None)?;
-    let target = Shape::new("figure_b", b.clone(), images, None)?;
+    let source = bfm::eval::Shape::new("figure_a", a.clone(), template, None)?;
+    let target = bfm::eval::Shape::new("figure_b", b.clone(), images, None)?;
     let rows = GeodesicRows::compute("figure_b", b, &target.ground_truth_vertices())?;
     let score = score_map(&source, &target, &rows, map, "demo map")?;
     Ok((score.direct.mean, score.n_points))
 }
 
 /// Writes `mesh` as OFF and PLY under `dir/name.*`; returns the written paths.
-fn write_shape(dir: &Path, name: &str, mesh: &TriMesh) -> Result<Vec<String>, CliError> {
+fn write_mesh_files(dir: &Path, name: &str, mesh: &TriMesh) -> Result<Vec<String>, CliError> {
     ["off", "ply"]
         .iter()
         .map(|ext| {

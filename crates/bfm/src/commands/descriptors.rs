@@ -1,5 +1,6 @@
-//! `bfm descriptors MESH --kind hks|wks|keypoints|regions|detail --out FILE`: one descriptor
-//! family of a mesh, as .npy (rows = vertices) or, for keypoints, as text.
+//! `bfm descriptors SHAPE --kind hks|wks|keypoints|regions|detail --out FILE`: one
+//! descriptor family of a mesh or point cloud, as .npy (rows = vertices) or, for
+//! keypoints, as text.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -9,13 +10,14 @@ use bfm::geodesic::FastMarching;
 use bfm::pipeline::LaplacianKind;
 
 use super::paths::{check_output_file, require_file};
-use super::{assemble, check_k, eigenpairs, write_array};
+use super::{check_k, eigenpairs, write_array, CloudArgs, ShapeFile};
 use crate::error::CliError;
 
 /// Arguments of `bfm descriptors`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Mesh file (.off, .ply or .obj).
+    /// Mesh file (.off, .ply or .obj) or point cloud (such a file without faces, .xyz,
+    /// .pts, or an n×3 .npy; its local triangulations stand for its surface).
     mesh: PathBuf,
     /// Family: hks, wks, keypoints (text: vertex, persistence, value per line) or regions
     /// (indicator functions of the salient regions, one column each) or detail (the
@@ -28,9 +30,12 @@ pub struct Args {
     /// Eigenpairs of the Laplace–Beltrami basis the descriptors are computed from.
     #[arg(long, default_value_t = 100)]
     k: usize,
-    /// Discretization of the Laplace–Beltrami operator.
+    /// Discretization of the Laplace–Beltrami operator of a mesh (a point cloud always has
+    /// the point-cloud Laplacian).
     #[arg(long, default_value_t = LaplacianKind::Ancws)]
     laplacian: LaplacianKind,
+    #[command(flatten)]
+    cloud: CloudArgs,
 }
 
 /// Computes the family and writes it.
@@ -38,15 +43,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     require_file(&args.mesh, "mesh")?;
     check_output_file(&args.out, "--out", &[&args.mesh])?;
-    let mesh = bfm::io::read_mesh(&args.mesh)?;
-    check_k(args.k, &mesh, &args.mesh)?;
-    let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
+    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let mesh = &shape.mesh;
+    check_k(args.k, mesh, &args.mesh)?;
+    let operator = shape.operator(args.laplacian, &args.mesh)?;
     let basis = eigenpairs(&operator, args.k, &args.mesh)?;
-    let fmm = FastMarching::from_mesh(&mesh)
+    let fmm = FastMarching::from_mesh(mesh)
         .map_err(CliError::in_file(&args.mesh, "geodesic distances"))?;
     let step = format!("{} descriptors (--k {})", args.kind, args.k);
     let described = CliError::in_file(&args.mesh, &step);
-    let context = ShapeContext::new(&mesh, &basis)
+    let context = ShapeContext::new(mesh, &basis)
         .and_then(|c| c.with_geodesic(&fmm))
         .map_err(&described)?;
     let params = DescriptorParams::default();

@@ -10,7 +10,9 @@ use bfm::eval::{
     GeodesicCache, IndexBase, Pair, PairRecord, PairSelection, Shape,
 };
 use bfm::io::write_map;
+use bfm::mesh::ShapeRef;
 use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
+use bfm::shapes::VertexCloud;
 
 use super::paths::create_output_dir;
 use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs};
@@ -24,7 +26,8 @@ pub struct Args {
     dataset: PathBuf,
     /// Pairs to run: all, every:N, first:N, or a part of a split of the shapes:
     /// tuning:FILE (both shapes listed in FILE) or validation:FILE (every other pair);
-    /// bench/splits/ holds the declared splits of the shared benchmarks.
+    /// bench/splits/ holds the declared splits of the shared benchmarks. A+B selects B of
+    /// the pairs A selects (tuning:FILE+every:4).
     #[arg(long, default_value = "all")]
     pairs: PairSelection,
     /// Methods to run, comma-separated: bfm (the pipeline as configured by the options
@@ -54,6 +57,11 @@ pub struct Args {
     /// (regression check; finite and non-negative).
     #[arg(long)]
     max_mean_error: Option<f64>,
+    /// Match every shape as a point cloud: its vertices alone, in a shuffled order (the
+    /// same for the same shape name). The maps are written and scored on the meshes'
+    /// vertices, so the errors compare with those of the meshes.
+    #[arg(long)]
+    as_clouds: bool,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
@@ -96,12 +104,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         load_pair_shapes(&dataset, &pairs)?
     };
+    let clouds: HashMap<String, VertexCloud> = if args.as_clouds {
+        shapes
+            .iter()
+            .map(|(name, shape)| (name.clone(), VertexCloud::new(&shape.mesh, name_seed(name))))
+            .collect()
+    } else {
+        HashMap::new()
+    };
+    let inputs = Inputs {
+        shapes: &shapes,
+        clouds: &clouds,
+    };
     for (_, options) in &methods {
         for pair in &pairs {
-            let (a, b) = (&shapes[&pair.a], &shapes[&pair.b]);
             check_pipeline(
-                (&a.mesh, &dataset.mesh_path(&pair.a)),
-                (&b.mesh, &dataset.mesh_path(&pair.b)),
+                (inputs.shape(&pair.a), &dataset.mesh_path(&pair.a)),
+                (inputs.shape(&pair.b), &dataset.mesh_path(&pair.b)),
                 options,
             )?;
         }
@@ -140,7 +159,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         };
         score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
     } else {
-        run_methods(args, &dataset, &pairs, &shapes, &methods, &mut cache)?
+        run_methods(args, &dataset, &pairs, &inputs, &methods, &mut cache)?
     };
     write_csv(args.out.join("pairs.csv"), &records)?;
     write_json(args.out.join("pairs.json"), &records)?;
@@ -187,12 +206,46 @@ fn check_regression(records: &[PairRecord], limit: f64) -> Result<(), CliError> 
     Ok(())
 }
 
+/// The shapes of the selected pairs, and their vertex clouds when they are matched as
+/// clouds (`--as-clouds`).
+struct Inputs<'a> {
+    shapes: &'a HashMap<String, Shape>,
+    clouds: &'a HashMap<String, VertexCloud>,
+}
+
+impl Inputs<'_> {
+    /// What the matcher is given for the shape `name`: its cloud, or its mesh.
+    fn shape(&self, name: &str) -> ShapeRef<'_> {
+        match self.clouds.get(name) {
+            Some(cloud) => ShapeRef::Cloud(&cloud.cloud),
+            None => ShapeRef::Mesh(&self.shapes[name].mesh),
+        }
+    }
+
+    /// A map from the matcher (on the points of the clouds, or on the vertices) on the
+    /// vertices of the meshes.
+    fn vertex_map(&self, a: &str, b: &str, map: &[usize]) -> Vec<u32> {
+        let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
+        match (self.clouds.get(a), self.clouds.get(b)) {
+            (Some(a), Some(b)) => a.to_vertex_map(&map, b),
+            _ => map,
+        }
+    }
+}
+
+/// A seed of the shuffled order of the shape `name` (FNV-1a of the name).
+fn name_seed(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
 /// Runs every method on every pair and scores the maps.
 fn run_methods(
     args: &Args,
     dataset: &Dataset,
     pairs: &[Pair],
-    shapes: &HashMap<String, Shape>,
+    inputs: &Inputs<'_>,
     methods: &[(String, MatchOptions)],
     cache: &mut GeodesicCache,
 ) -> Result<Vec<PairRecord>, CliError> {
@@ -200,11 +253,12 @@ fn run_methods(
     for (name, options) in methods {
         let dir = args.out.join("maps").join(name);
         for pair in pairs {
-            let (a, b) = (&shapes[&pair.a], &shapes[&pair.b]);
-            let result = match_shapes(&a.mesh, &b.mesh, options, &mut Silent).map_err(|e| {
+            let (a, b) = (&inputs.shapes[&pair.a], &inputs.shapes[&pair.b]);
+            let (shape_a, shape_b) = (inputs.shape(&pair.a), inputs.shape(&pair.b));
+            let result = match_shapes(shape_a, shape_b, options, &mut Silent).map_err(|e| {
                 pipeline_error(e, &dataset.mesh_path(&pair.a), &dataset.mesh_path(&pair.b))
             })?;
-            let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+            let map = inputs.vertex_map(&pair.a, &pair.b, &result.map);
             let file = dir.join(pair.map_file_name());
             write_map(&file, &map)?;
             let rows = cache.rows(b)?;

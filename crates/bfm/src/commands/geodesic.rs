@@ -1,4 +1,5 @@
-//! `bfm geodesic MESH (--source V | --all)`: geodesic distances.
+//! `bfm geodesic SHAPE (--source V | --all)`: geodesic distances on a mesh, or on the
+//! local triangulations of a point cloud.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -9,6 +10,7 @@ use bfm::io::{write_npy, DenseMatrix, NpyDtype};
 use bfm::mesh::TriMesh;
 
 use super::paths::{check_output_file, require_file};
+use super::{CloudArgs, ShapeFile};
 use crate::error::CliError;
 
 /// Distance solver (`--method`).
@@ -26,9 +28,10 @@ pub enum Method {
 #[derive(Debug, clap::Args)]
 #[command(group(clap::ArgGroup::new("sources").required(true).args(["source", "all"])))]
 pub struct Args {
-    /// Mesh file (.off, .ply or .obj).
+    /// Mesh file (.off, .ply or .obj) or point cloud (such a file without faces, .xyz,
+    /// .pts, or an n×3 .npy; distances are measured on its local triangulations).
     mesh: PathBuf,
-    /// Source vertex (0-based): writes one distance per line, each in the shortest text
+    /// Source vertex (point) (0-based): writes one distance per line, each in the shortest text
     /// that reads back as the same number (`1e-160`, `0.25`, `inf` where unreachable).
     #[arg(long)]
     source: Option<usize>,
@@ -44,6 +47,8 @@ pub struct Args {
     /// Output file.
     #[arg(long)]
     out: PathBuf,
+    #[command(flatten)]
+    cloud: CloudArgs,
 }
 
 /// Computes and writes the distances.
@@ -56,7 +61,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             args.max_memory_gib
         )));
     }
-    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let mesh = shape.mesh;
     if let Some(v) = args.source.filter(|&v| v >= mesh.n_vertices()) {
         return Err(CliError::Invalid(format!(
             "--source {v} is not a vertex of {} ({} vertices, numbered from 0)",

@@ -1,26 +1,73 @@
-//! `bfm info MESH`: counts, area, topology and validation problems.
+//! `bfm info SHAPE`: counts, area, topology and validation problems of a mesh; of a point
+//! cloud, its points, extent and the surface of its local triangulations.
 
 use std::path::PathBuf;
 
-use bfm::mesh::{MeshReport, TriMesh};
+use bfm::laplace::{point_cloud_mesh, CloudNeighbors, Robust};
+use bfm::mesh::{MeshReport, PointCloud, Shape, TriMesh};
 
 use super::paths::require_file;
+use super::CloudArgs;
 use crate::error::CliError;
 
 /// Arguments of `bfm info`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Mesh file (.off, .ply or .obj).
+    /// Mesh file (.off, .ply or .obj) or point cloud (such a file without faces, .xyz,
+    /// .pts, or an n×3 .npy).
     mesh: PathBuf,
+    #[command(flatten)]
+    cloud: CloudArgs,
 }
 
-/// Reads the mesh and prints its statistics and problems.
+/// Reads the shape and prints its statistics and problems.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    require_file(&args.mesh, "mesh")?;
-    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    require_file(&args.mesh, "shape")?;
+    let shape = bfm::io::read_shape(&args.mesh)?;
     println!("{}", args.mesh.display());
-    print!("{}", describe(&mesh, &mesh.report()));
+    match &shape {
+        Shape::Mesh(mesh) => print!("{}", describe(mesh, &mesh.report())),
+        Shape::Cloud(cloud) => print!("{}", describe_cloud(cloud, args.cloud.cloud_neighbors)),
+    }
     Ok(())
+}
+
+/// The statistics block of a point cloud: its points and extent, and the area and
+/// components of the mesh of its local triangulations with `n_neighbors` neighbours (or
+/// why the cloud cannot be triangulated).
+fn describe_cloud(cloud: &PointCloud, n_neighbors: CloudNeighbors) -> String {
+    let bbox = cloud.bounding_box();
+    let mut out = format!(
+        "  kind:                point cloud (no faces)\n  points:              {}\n  \
+         bounding box:        [{}, {}, {}] – [{}, {}, {}]\n",
+        cloud.n_points(),
+        readable(bbox.min.x, 4),
+        readable(bbox.min.y, 4),
+        readable(bbox.min.z, 4),
+        readable(bbox.max.x, 4),
+        readable(bbox.max.y, 4),
+        readable(bbox.max.z, 4),
+    );
+    let surface = Robust::default()
+        .assemble_cloud(cloud.points(), n_neighbors)
+        .and_then(|operator| {
+            point_cloud_mesh(cloud.points(), n_neighbors).map(|mesh| (operator, mesh))
+        });
+    match surface {
+        Ok((operator, mesh)) => {
+            let report = mesh.report();
+            out.push_str(&format!(
+                "  local triangulations ({n_neighbors} neighbours):\n    \
+                 area:              {}\n    triangles:         {}\n    \
+                 components:        {}\n  problems:            none\n",
+                readable(operator.mass.vertex_weights().iter().sum(), 6),
+                mesh.n_faces(),
+                report.n_components,
+            ));
+        }
+        Err(e) => out.push_str(&format!("  problems:            1\n    - {e}\n")),
+    }
+    out
 }
 
 /// `value` with `digits` decimals, in exponent form outside `[1e-3, 1e7)` (so that a mesh

@@ -1,10 +1,12 @@
-//! `bfm match A B --out A_B.map`: the fully automatic pipeline between two meshes.
+//! `bfm match A B --out A_B.map`: the fully automatic pipeline between two shapes, each a
+//! mesh or a point cloud.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use bfm::descriptors::LandmarkPairs;
 use bfm::io::write_map;
+use bfm::mesh::Shape;
 use bfm::pipeline::{match_shapes, MatchResult, COLLAPSE_COVERAGE};
 
 use super::paths::{check_output_file, default_map_name, require_file};
@@ -14,11 +16,12 @@ use crate::error::CliError;
 /// Arguments of `bfm match`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Source mesh A (.off, .ply or .obj).
+    /// Source shape A: a mesh (.off, .ply or .obj) or a point cloud (such a file without
+    /// faces, .xyz, .pts, or an n×3 .npy).
     a: PathBuf,
-    /// Target mesh B.
+    /// Target shape B (a mesh or a point cloud).
     b: PathBuf,
-    /// Output map: line i = 0-based vertex of B for vertex i of A
+    /// Output map: line i = 0-based vertex (point) of B for vertex (point) i of A
     /// (default: A_B.map in the current directory, from the file stems). Its folder must
     /// exist, and it must not be one of the inputs.
     #[arg(long)]
@@ -38,8 +41,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     let mut options = args.pipeline.options()?;
-    require_file(&args.a, "mesh A")?;
-    require_file(&args.b, "mesh B")?;
+    require_file(&args.a, "shape A")?;
+    require_file(&args.b, "shape B")?;
     let mut inputs = vec![args.a.as_path(), args.b.as_path()];
     if let Some(path) = &args.landmarks {
         require_file(path, "--landmarks")?;
@@ -56,8 +59,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             out
         }
     };
-    let a = bfm::io::read_mesh(&args.a)?;
-    let b = bfm::io::read_mesh(&args.b)?;
+    let a = bfm::io::read_shape(&args.a)?;
+    let b = bfm::io::read_shape(&args.b)?;
     if let Some(path) = &args.landmarks {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CliError::Invalid(format!("--landmarks {}: {e}", path.display())))?;
@@ -68,11 +71,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     check_pipeline((&a, &args.a), (&b, &args.b), &options)?;
     if !args.quiet {
         eprintln!(
-            "bfm match: {} ({} vertices) → {} ({} vertices)",
+            "bfm match: {} ({}) → {} ({})",
             args.a.display(),
-            a.n_vertices(),
+            counted(&a),
             args.b.display(),
-            b.n_vertices()
+            counted(&b)
         );
     }
     let result = match_shapes(&a, &b, &options, &mut StageSpinner::new(args.quiet))
@@ -100,6 +103,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// `1234 vertices`, or `1234 points (a cloud)`.
+fn counted(shape: &Shape) -> String {
+    match shape {
+        Shape::Mesh(mesh) => format!("{} vertices", mesh.n_vertices()),
+        Shape::Cloud(cloud) => format!("{} points, a cloud", cloud.n_points()),
+    }
 }
 
 /// One line on stderr per shape that the input conditioning repaired.

@@ -10,6 +10,8 @@ mod paths;
 mod pipeline_args;
 mod spectrum;
 
+use bfm::laplace::{point_cloud_mesh, CloudNeighbors, Robust};
+use bfm::mesh::{Shape, TriMesh};
 use clap::{Parser, Subcommand};
 
 use crate::error::CliError;
@@ -24,19 +26,22 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Print counts, area, topology and every validation problem of a mesh.
+    /// Print counts, area, topology and every validation problem of a mesh (of a point
+    /// cloud: its points, extent and local triangulations).
     Info(info::Args),
     /// Generate the built-in pose pair of the articulated figure, write it with its ground
     /// truth, and print its statistics.
     Demo(demo::Args),
-    /// Laplace–Beltrami eigenpairs: eigenvalues, residual, timings; optionally the
-    /// eigenvectors as .npy.
+    /// Laplace–Beltrami eigenpairs of a mesh or point cloud: eigenvalues, residual,
+    /// timings; optionally the eigenvectors and eigenvalues as .npy.
     Spectrum(spectrum::Args),
-    /// Geodesic distances from one vertex (text) or between all vertices (.npy).
+    /// Geodesic distances from one vertex (text) or between all vertices (.npy) of a mesh
+    /// or point cloud.
     Geodesic(geodesic::Args),
     /// Match shape A to shape B fully automatically and write the point map A → B.
     Match(match_shapes::Args),
-    /// One descriptor family of a mesh (HKS, WKS, keypoints, salient regions).
+    /// One descriptor family of a mesh or point cloud (HKS, WKS, keypoints, salient
+    /// regions, shell detail).
     Descriptors(descriptors::Args),
     /// Run the pipeline (or score external maps) on a benchmark's test pairs: geodesic
     /// errors, matching rates, maps, CSV/JSON and an MR-curve plot.
@@ -56,9 +61,70 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
+/// How a point cloud given to a single-shape command is triangulated.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CloudArgs {
+    /// Neighbours of each point in a point cloud's local triangulations: K, or MIN..MAX
+    /// for the fewest in that range that settle each point's ring.
+    #[arg(long, default_value_t = CloudNeighbors::DEFAULT_ADAPTIVE)]
+    pub cloud_neighbors: CloudNeighbors,
+}
+
+/// A shape file as the single-shape commands work on it: a mesh as it is, or a point
+/// cloud as the mesh of its local triangulations ([`point_cloud_mesh`]), which has the
+/// cloud's points as vertices, in their order.
+pub struct ShapeFile {
+    /// The mesh, or the cloud's mesh.
+    pub mesh: TriMesh,
+    /// For a cloud, the neighbourhoods it was triangulated with (its Laplacian is the
+    /// point-cloud Laplacian with the same).
+    pub cloud: Option<CloudNeighbors>,
+}
+
+impl ShapeFile {
+    /// Reads the mesh or point cloud `path`; a cloud is triangulated with `cloud`.
+    pub fn read(path: &std::path::Path, cloud: &CloudArgs) -> Result<Self, CliError> {
+        match bfm::io::read_shape(path)? {
+            Shape::Mesh(mesh) => Ok(Self { mesh, cloud: None }),
+            Shape::Cloud(points) => {
+                let neighbors = cloud.cloud_neighbors;
+                let mesh = point_cloud_mesh(points.points(), neighbors)
+                    .map_err(CliError::in_file(path, "point-cloud triangulation"))?;
+                Ok(Self {
+                    mesh,
+                    cloud: Some(neighbors),
+                })
+            }
+        }
+    }
+
+    /// The Laplace–Beltrami operator: `laplacian` of a mesh, the point-cloud Laplacian of
+    /// a cloud; errors name `path`.
+    pub fn operator(
+        &self,
+        laplacian: bfm::pipeline::LaplacianKind,
+        path: &std::path::Path,
+    ) -> Result<bfm::laplace::LaplaceOperator, CliError> {
+        match self.cloud {
+            Some(neighbors) => Robust::default()
+                .assemble_cloud(self.mesh.vertices(), neighbors)
+                .map_err(CliError::in_file(path, "Laplace–Beltrami operator")),
+            None => assemble(laplacian, &self.mesh, path),
+        }
+    }
+
+    /// `N vertices`, or `N points (a cloud)`.
+    pub fn counted(&self) -> String {
+        match self.cloud {
+            Some(_) => format!("{} points (a cloud)", self.mesh.n_vertices()),
+            None => format!("{} vertices", self.mesh.n_vertices()),
+        }
+    }
+}
+
 /// Checks `--k K` eigenpairs of the mesh read from `path`: at least 1, fewer than its
 /// vertices.
-fn check_k(k: usize, mesh: &bfm::mesh::TriMesh, path: &std::path::Path) -> Result<(), CliError> {
+fn check_k(k: usize, mesh: &TriMesh, path: &std::path::Path) -> Result<(), CliError> {
     let n = mesh.n_vertices();
     if k == 0 {
         return Err(CliError::Invalid(
@@ -77,7 +143,7 @@ fn check_k(k: usize, mesh: &bfm::mesh::TriMesh, path: &std::path::Path) -> Resul
 /// The Laplace–Beltrami operator of `mesh` (read from `path`), errors naming the file.
 fn assemble(
     laplacian: bfm::pipeline::LaplacianKind,
-    mesh: &bfm::mesh::TriMesh,
+    mesh: &TriMesh,
     path: &std::path::Path,
 ) -> Result<bfm::laplace::LaplaceOperator, CliError> {
     laplacian

@@ -5,7 +5,8 @@
 use std::path::Path;
 use std::time::Duration;
 
-use bfm::mesh::TriMesh;
+use bfm::laplace::CloudNeighbors;
+use bfm::mesh::ShapeRef;
 use bfm::pipeline::{
     check_options, parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind,
     LaplacianKind, MatchOptions, PipelineError, Progress, RecoveryKind, RefineKind, Stage,
@@ -33,9 +34,14 @@ pub struct PipelineArgs {
     /// Size of the initial functional map.
     #[arg(long, default_value_t = MatchOptions::default().k_fmap)]
     pub k_fmap: usize,
-    /// Laplace–Beltrami discretization: cws, ancws or intrinsic.
+    /// Laplace–Beltrami discretization of meshes: cws, ancws, intrinsic or robust (a
+    /// point cloud always has the point-cloud Laplacian).
     #[arg(long, default_value_t = MatchOptions::default().laplacian)]
     pub laplacian: LaplacianKind,
+    /// Neighbours of each point in a point cloud's local triangulations: K, or MIN..MAX
+    /// for the fewest in that range that settle each point's ring.
+    #[arg(long, default_value_t = MatchOptions::default().cloud_neighbors)]
+    pub cloud_neighbors: CloudNeighbors,
     /// Constraint families, comma-separated: hks, wks, keypoints, regions.
     #[arg(long, default_value_t = default_descriptors())]
     pub descriptors: String,
@@ -208,6 +214,7 @@ impl PipelineArgs {
             k_basis: self.k,
             k_fmap: self.k_fmap,
             laplacian: self.laplacian,
+            cloud_neighbors: self.cloud_neighbors,
             descriptors,
             recovery: self.recovery,
             refine: self.refine,
@@ -259,6 +266,7 @@ impl PipelineArgs {
 /// the command line, except `landmarks` (the `--landmarks` file).
 pub const FIELD_FLAGS: &[(&str, &str)] = &[
     ("k_basis", "--k"),
+    ("cloud_neighbors", "--cloud-neighbors"),
     ("k_fmap", "--k-fmap"),
     ("descriptors", "--descriptors"),
     ("landmarks", "--landmarks"),
@@ -340,9 +348,9 @@ pub fn pipeline_error(error: PipelineError, a: &Path, b: &Path) -> CliError {
 
 /// [`check_options`] of `options` on the meshes read from `a_path` and `b_path`, in the
 /// words of the command line.
-pub fn check_pipeline(
-    (a, a_path): (&TriMesh, &Path),
-    (b, b_path): (&TriMesh, &Path),
+pub fn check_pipeline<'a, 'b>(
+    (a, a_path): (impl Into<ShapeRef<'a>>, &Path),
+    (b, b_path): (impl Into<ShapeRef<'b>>, &Path),
     options: &MatchOptions,
 ) -> Result<(), CliError> {
     check_options(a, b, options).map_err(|e| pipeline_error(e, a_path, b_path))

@@ -1,4 +1,5 @@
-//! `bfm spectrum MESH --k K`: Laplace–Beltrami eigenpairs, residuals and timings.
+//! `bfm spectrum SHAPE --k K`: Laplace–Beltrami eigenpairs of a mesh or point cloud,
+//! residuals and timings.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -6,24 +7,31 @@ use std::time::Instant;
 use bfm::spectral::{orthonormality_error, relative_residual, Basis};
 
 use super::paths::{check_output_file, require_file};
-use super::{assemble, check_k, eigenpairs, write_array};
+use super::{check_k, eigenpairs, write_array, CloudArgs, ShapeFile};
 use crate::error::CliError;
 use bfm::pipeline::LaplacianKind;
 
 /// Arguments of `bfm spectrum`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Mesh file (.off, .ply or .obj).
+    /// Mesh file (.off, .ply or .obj) or point cloud (such a file without faces, .xyz,
+    /// .pts, or an n×3 .npy).
     mesh: PathBuf,
     /// Number of eigenpairs (smallest eigenvalues).
     #[arg(long)]
     k: usize,
-    /// Discretization of the Laplace–Beltrami operator.
+    /// Discretization of the Laplace–Beltrami operator of a mesh (a point cloud always has
+    /// the point-cloud Laplacian).
     #[arg(long, default_value_t = LaplacianKind::Ancws)]
     laplacian: LaplacianKind,
     /// Write the n×k eigenvectors (rows = vertices) as .npy (f64).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the k eigenvalues (ascending) as a k×1 .npy (f64).
+    #[arg(long)]
+    values: Option<PathBuf>,
+    #[command(flatten)]
+    cloud: CloudArgs,
 }
 
 /// Computes and reports the spectrum.
@@ -32,10 +40,16 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(out) = &args.out {
         check_output_file(out, "--out", &[&args.mesh])?;
     }
+    if let Some(values) = &args.values {
+        let mut inputs = vec![args.mesh.as_path()];
+        inputs.extend(args.out.as_deref());
+        check_output_file(values, "--values", &inputs)?;
+    }
     let t = Instant::now();
-    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let mesh = &shape.mesh;
     let read = t.elapsed().as_secs_f64();
-    check_k(args.k, &mesh, &args.mesh)?;
+    check_k(args.k, mesh, &args.mesh)?;
 
     // A mesh with unreferenced vertices, or beyond the edge-length range, is refused with
     // the reason (the eigenvectors must have one row per vertex of the file, so nothing is
@@ -43,7 +57,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let named =
         |e: &dyn std::fmt::Display| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
     let t = Instant::now();
-    let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
+    let operator = shape.operator(args.laplacian, &args.mesh)?;
     let assemble = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -57,12 +71,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         )));
     }
     let values = basis.eigenvalues();
+    let laplacian = match shape.cloud {
+        Some(neighbors) => format!("point-cloud Laplacian, {neighbors} neighbours"),
+        None => format!("{:?}", args.laplacian),
+    };
     println!(
-        "{}: {} vertices, {} eigenpairs ({:?})",
+        "{}: {}, {} eigenpairs ({laplacian})",
         args.mesh.display(),
-        mesh.n_vertices(),
+        shape.counted(),
         values.len(),
-        args.laplacian
     );
     let shown = values.len().min(5);
     println!("  first eigenvalues: {}", list(&values[..shown]));
@@ -79,6 +96,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(path) = &args.out {
         write_array(path, basis.eigenvectors())?;
         println!("  eigenvectors written to {}", path.display());
+    }
+    if let Some(path) = &args.values {
+        let column = bfm::descriptors::ndarray::ArrayView2::from_shape((values.len(), 1), values)
+            .expect("k values make a k × 1 column");
+        write_array(path, column)?;
+        println!("  eigenvalues written to {}", path.display());
     }
     Ok(())
 }
