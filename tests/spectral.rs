@@ -6,7 +6,7 @@ use bfm_laplace::{
     DEFAULT_NEIGHBORS,
 };
 use bfm_mesh::{Point3, TriMesh};
-use bfm_shapes::{grid, icosphere, jittered_grid};
+use bfm_shapes::{fibonacci_sphere, grid, icosphere, jittered_grid};
 use bfm_spectral::{
     orthonormality_error, relative_residual, subspace_sine, Basis, DenseSolver, Eigensolver,
     ShiftInvertLanczos,
@@ -113,19 +113,6 @@ fn two_spheres_give_two_zero_eigenvalues() {
         l[2..].iter().all(|&x| (x - 2.0).abs() < 0.02 * 2.0),
         "{l:?}"
     );
-}
-
-/// `n` quasi-uniform points on the unit sphere (the Fibonacci lattice).
-fn fibonacci_sphere(n: usize) -> Vec<Point3<f64>> {
-    let golden = PI * (3.0 - 5f64.sqrt());
-    (0..n)
-        .map(|i| {
-            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
-            let r = (1.0 - z * z).sqrt();
-            let t = golden * i as f64;
-            Point3::new(r * t.cos(), r * t.sin(), z)
-        })
-        .collect()
 }
 
 /// The point-cloud Laplacian of 5000 points on the unit sphere has the spectrum of the

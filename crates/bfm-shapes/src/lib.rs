@@ -3,7 +3,8 @@
 //! Built-in shapes with known geometry, for tests and the demo: no downloaded data needed.
 //!
 //! - [`icosphere`], [`grid`], [`jittered_grid`], [`torus`], [`cylinder`]: primitives with
-//!   analytic areas and known topology.
+//!   analytic areas and known topology; [`fibonacci_sphere`]: a point cloud on the unit
+//!   sphere.
 //! - [`Figure`]: a posable humanoid (torso, head, two-segment arms and legs) whose surface
 //!   is a smooth union of capsules, meshed independently per pose ([`Figure::mesh`]), with
 //!   a near-isometric ground-truth map between poses ([`ground_truth`], [`pose_pair`]).
@@ -52,5 +53,5 @@ pub use figure::{
     EXTREMITIES, MAX_TARGET_VERTICES, MIN_TARGET_VERTICES, N_BONES,
 };
 pub use grid::{grid, jittered_grid};
-pub use sphere::icosphere;
+pub use sphere::{fibonacci_sphere, icosphere};
 pub use torus::torus;

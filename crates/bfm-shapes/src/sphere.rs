@@ -1,6 +1,29 @@
-//! The icosphere: a subdivided icosahedron projected onto the unit sphere.
+//! The icosphere (a subdivided icosahedron projected onto the unit sphere) and the
+//! Fibonacci lattice of points on the unit sphere.
 
 use bfm_mesh::{Point3, TriMesh};
+
+/// `n` quasi-uniform points on the unit sphere, the Fibonacci lattice: point `i` at height
+/// `z = 1 − (2i + 1)/n` and longitude `i · π(3 − √5)` (the golden angle), so that every
+/// point stands for the same area `4π/n`. A point cloud with known geometry (great-circle
+/// distances, spherical harmonics); `n = 0` gives no points.
+///
+/// ```
+/// let points = bfm_shapes::fibonacci_sphere(100);
+/// assert_eq!(points.len(), 100);
+/// assert!(points.iter().all(|p| (p.coords.norm() - 1.0).abs() < 1e-12));
+/// ```
+pub fn fibonacci_sphere(n: usize) -> Vec<Point3<f64>> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let t = golden * i as f64;
+            Point3::new(r * t.cos(), r * t.sin(), z)
+        })
+        .collect()
+}
 
 /// Unit icosphere after `subdivisions` rounds of midpoint subdivision with projection.
 ///
