@@ -40,7 +40,8 @@
 //! and a back sheet, the sheets glued in pairs around each edge following the angular
 //! order of its faces: a closed, oriented, edge-manifold Δ-complex), flips it to intrinsic
 //! Delaunay across every edge ([`intrinsic_delaunay_glued`]), and halves the cover's
-//! cotangent stiffness and lumped mass (barycentric by default, as the package). The
+//! cotangent stiffness and lumped mass (barycentric by default, as the package);
+//! [`robust_cover`] stops before the last step and returns the flipped cover. The
 //! weights are non-negative everywhere, boundary edges included; on a closed manifold mesh
 //! the result is the [`IntrinsicDelaunay`] operator.
 //!
@@ -50,7 +51,10 @@
 //! the projected neighbourhood, the triangles at the point; their union, with 3D lengths,
 //! is a soup whose robust Laplacian, divided by 3 (a triangle is found from up to three of
 //! its corners), is the operator. See `docs/spectral.md` for the choices made where the
-//! paper is silent.
+//! paper is silent. [`Robust::point_cloud_cover`] gives the intrinsic triangulation behind
+//! it (a [`RobustCover`]: the flipped tufted cover and the weight ⅙ of its faces), for
+//! per-face computations on the cloud's surface such as the heat method's geodesics, and
+//! [`point_cloud_neighbors`] the neighbourhoods.
 //!
 //! ```
 //! use bfm_laplace::{AreaNormalizedCotangent, Discretization, Mass};
@@ -106,8 +110,10 @@ pub use delaunay::{
 pub use mass::lumped_mass;
 pub use mollify::{mollify, Mollified, DEFAULT_MOLLIFICATION};
 pub use operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
-pub use pointcloud::{point_cloud_laplacian, COLLINEAR_TOLERANCE, DEFAULT_NEIGHBORS};
-pub use robust::robust_laplacian;
+pub use pointcloud::{
+    point_cloud_laplacian, point_cloud_neighbors, COLLINEAR_TOLERANCE, DEFAULT_NEIGHBORS,
+};
+pub use robust::{robust_cover, robust_laplacian, RobustCover};
 pub use schemes::{AreaNormalizedCotangent, Cotangent, IntrinsicDelaunay, Robust};
 pub use stiffness::cotangent_stiffness;
 pub use tufted::{tufted_cover, FaceOrder, TuftedCover};

@@ -1,8 +1,11 @@
 //! The assembled operator (stiffness and mass) and the trait every discretization implements.
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{IntrinsicMesh, TriMesh, VertexAreaKind};
 use nalgebra_sparse::CsrMatrix;
 use thiserror::Error;
+
+use crate::mass::lumped_mass;
+use crate::stiffness::cotangent_stiffness;
 
 /// The mass matrix of a discretization.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,6 +81,17 @@ impl LaplaceOperator {
     /// Number of vertices (rows of W).
     pub fn n(&self) -> usize {
         self.stiffness.nrows()
+    }
+
+    /// Cotangent stiffness and lumped mass (`areas`) of an intrinsic triangulation.
+    pub(crate) fn lumped(
+        mesh: &IntrinsicMesh,
+        areas: VertexAreaKind,
+    ) -> Result<Self, LaplaceError> {
+        Ok(Self {
+            mass: Mass::Diagonal(lumped_mass(mesh, areas)?),
+            stiffness: cotangent_stiffness(mesh),
+        })
     }
 
     /// The operator with stiffness and mass both multiplied by `factor` (the spectrum is

@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, SymmetricEigen};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 use crate::operator::{LaplaceError, LaplaceOperator};
-use crate::robust::robust_laplacian;
+use crate::robust::{robust_cover, RobustCover};
 use crate::schemes::Robust;
 use crate::tufted::FaceOrder;
 
@@ -90,18 +90,69 @@ impl Robust {
         points: &[Point3<f64>],
         n_neighbors: usize,
     ) -> Result<LaplaceOperator, LaplaceError> {
-        check_cloud(points, n_neighbors)?;
-        let neighbors = nearest_neighbors(points, n_neighbors)?;
+        self.point_cloud_cover(points, n_neighbors)?
+            .operator(self.areas)
+    }
+
+    /// The intrinsic triangulation [`Robust::assemble_point_cloud`] is the operator of:
+    /// steps 1–4 there, then the mollified tufted cover of the soup flipped to intrinsic
+    /// Delaunay ([`crate::robust_cover`]), with weight `½ · ⅓`. So
+    /// `cover.operator(self.areas)` is exactly `self.assemble_point_cloud(points,
+    /// n_neighbors)`, and per-face computations on the cloud's surface (gradients,
+    /// divergences) run on `cover.mesh`, whose vertices are the points.
+    ///
+    /// ```
+    /// use bfm_laplace::{point_cloud_laplacian, Robust, DEFAULT_NEIGHBORS};
+    ///
+    /// let points = bfm_shapes::fibonacci_sphere(500);
+    /// let cover = Robust::default().point_cloud_cover(&points, DEFAULT_NEIGHBORS)?;
+    /// assert_eq!(cover.mesh.n_vertices(), 500);
+    /// assert!((cover.weight - 1.0 / 6.0).abs() < 1e-15);
+    /// let op = cover.operator(Robust::default().areas)?;
+    /// assert_eq!(op, point_cloud_laplacian(&points, DEFAULT_NEIGHBORS)?);
+    /// # Ok::<(), bfm_laplace::LaplaceError>(())
+    /// ```
+    ///
+    /// Errors: those of [`Robust::assemble_point_cloud`] but the lumped mass's.
+    pub fn point_cloud_cover(
+        &self,
+        points: &[Point3<f64>],
+        n_neighbors: usize,
+    ) -> Result<RobustCover, LaplaceError> {
+        let neighbors = point_cloud_neighbors(points, n_neighbors)?;
         check_not_collinear(points)?;
         let soup = local_triangulations(points, &neighbors)?;
-        let op = robust_laplacian(
-            &soup,
-            FaceOrder::Angular(points),
-            self.areas,
-            self.mollification,
-        )?;
-        Ok(op.scaled(1.0 / 3.0))
+        let cover = robust_cover(&soup, FaceOrder::Angular(points), self.mollification)?;
+        Ok(RobustCover {
+            weight: cover.weight / 3.0,
+            ..cover
+        })
     }
+}
+
+/// The `n_neighbors` nearest other points of every point, nearest first (k-d tree): the
+/// neighbourhoods of [`Robust::assemble_point_cloud`], after the same checks of the input
+/// ([`LaplaceError::TooFewPoints`], [`LaplaceError::NonFinitePoint`],
+/// [`LaplaceError::InvalidNeighborCount`], [`LaplaceError::DuplicatePoints`],
+/// [`LaplaceError::Mesh`] for an extent outside [`EDGE_LENGTH_RANGE`]; collinear clouds
+/// are accepted). Points at equal distances are ordered by the k-d tree.
+///
+/// ```
+/// use bfm_laplace::point_cloud_neighbors;
+/// use bfm_mesh::Point3;
+///
+/// let points: Vec<_> = (0..5).map(|i| Point3::new(i as f64, 0.0, 0.0)).collect();
+/// let neighbors = point_cloud_neighbors(&points, 2)?;
+/// assert_eq!(neighbors[0], [1, 2]);
+/// assert_eq!(neighbors[4], [3, 2]);
+/// # Ok::<(), bfm_laplace::LaplaceError>(())
+/// ```
+pub fn point_cloud_neighbors(
+    points: &[Point3<f64>],
+    n_neighbors: usize,
+) -> Result<Vec<Vec<u32>>, LaplaceError> {
+    check_cloud(points, n_neighbors)?;
+    nearest_neighbors(points, n_neighbors)
 }
 
 /// The checks on the input that need no neighbours.

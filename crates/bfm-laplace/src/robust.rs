@@ -4,11 +4,58 @@
 use bfm_mesh::{IntrinsicMesh, VertexAreaKind};
 
 use crate::delaunay::intrinsic_delaunay_glued;
-use crate::mass::lumped_mass;
 use crate::mollify::mollify;
-use crate::operator::{LaplaceError, LaplaceOperator, Mass};
-use crate::stiffness::cotangent_stiffness;
+use crate::operator::{LaplaceError, LaplaceOperator};
 use crate::tufted::{tufted_cover, FaceOrder};
+
+/// The intrinsic triangulation a robust Laplacian lives on: its cotangent stiffness and
+/// lumped mass, times [`RobustCover::weight`], are the operator ([`RobustCover::operator`]).
+///
+/// Built by [`robust_cover`] for a triangle soup and by [`crate::Robust::point_cloud_cover`]
+/// for a point cloud. Whatever needs the operator's triangles (gradients and divergences per
+/// face, as the heat method's) works on [`RobustCover::mesh`] with every face's area
+/// multiplied by the weight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobustCover {
+    /// The mollified tufted cover of the soup flipped to intrinsic Delaunay: a closed,
+    /// oriented Δ-complex over the soup's vertices (a face may use a vertex twice, two
+    /// edges may join the same vertices), every cotangent weight non-negative.
+    pub mesh: IntrinsicMesh,
+    /// The factor of every face of `mesh`: ½ for a soup (the cover has every face twice),
+    /// ⅙ for a point cloud (each triangle is also found from up to three of its corners).
+    pub weight: f64,
+}
+
+impl RobustCover {
+    /// The Laplacian: the cotangent stiffness and the lumped mass (`areas`) of
+    /// [`RobustCover::mesh`], both multiplied by [`RobustCover::weight`].
+    ///
+    /// Fails with [`LaplaceError::ZeroVertexArea`] or [`LaplaceError::UnreferencedVertex`]
+    /// when a vertex gets no area.
+    pub fn operator(&self, areas: VertexAreaKind) -> Result<LaplaceOperator, LaplaceError> {
+        Ok(LaplaceOperator::lumped(&self.mesh, areas)?.scaled(self.weight))
+    }
+}
+
+/// The intrinsic triangulation of the robust Laplacian of the triangle soup `soup`
+/// (steps 1–3 of [`robust_laplacian`]), with weight ½.
+///
+/// Fails with [`LaplaceError::Mesh`] when the longest length lies outside
+/// [`bfm_mesh::EDGE_LENGTH_RANGE`] or a face repeats a vertex, and with the errors of
+/// [`mollify`] and [`intrinsic_delaunay_glued`].
+pub fn robust_cover(
+    soup: &IntrinsicMesh,
+    order: FaceOrder<'_>,
+    mollification: f64,
+) -> Result<RobustCover, LaplaceError> {
+    soup.check_scale()?;
+    let mollified = mollify(soup, mollification)?.mesh;
+    let cover = tufted_cover(&mollified, order)?;
+    Ok(RobustCover {
+        mesh: intrinsic_delaunay_glued(&cover.mesh, &cover.twin)?.mesh,
+        weight: 0.5,
+    })
+}
 
 /// The robust Laplacian of the triangle soup `soup`.
 ///
@@ -17,6 +64,8 @@ use crate::tufted::{tufted_cover, FaceOrder};
 /// 3. flip the cover to intrinsic Delaunay ([`intrinsic_delaunay_glued`]);
 /// 4. take the cover's cotangent stiffness and lumped mass (`areas`), both divided by 2
 ///    since the cover counts every face twice.
+///
+/// Steps 1–3 are [`robust_cover`], step 4 [`RobustCover::operator`].
 ///
 /// The stiffness is symmetric, positive semi-definite, with zero row sums and non-positive
 /// off-diagonal entries (non-negative weights `cot α + cot β ≥ 0` of a Delaunay
@@ -31,20 +80,12 @@ use crate::tufted::{tufted_cover, FaceOrder};
 ///
 /// Fails with [`LaplaceError::Mesh`] when the longest length lies outside
 /// [`bfm_mesh::EDGE_LENGTH_RANGE`] or a face repeats a vertex, and with the errors of
-/// [`mollify`], [`lumped_mass`] and [`intrinsic_delaunay_glued`].
+/// [`mollify`], [`crate::lumped_mass`] and [`intrinsic_delaunay_glued`].
 pub fn robust_laplacian(
     soup: &IntrinsicMesh,
     order: FaceOrder<'_>,
     areas: VertexAreaKind,
     mollification: f64,
 ) -> Result<LaplaceOperator, LaplaceError> {
-    soup.check_scale()?;
-    let mollified = mollify(soup, mollification)?.mesh;
-    let cover = tufted_cover(&mollified, order)?;
-    let delaunay = intrinsic_delaunay_glued(&cover.mesh, &cover.twin)?.mesh;
-    let operator = LaplaceOperator {
-        mass: Mass::Diagonal(lumped_mass(&delaunay, areas)?),
-        stiffness: cotangent_stiffness(&delaunay),
-    };
-    Ok(operator.scaled(0.5))
+    robust_cover(soup, order, mollification)?.operator(areas)
 }

@@ -4,7 +4,6 @@
 use bfm_mesh::{IntrinsicMesh, TriMesh, VertexAreaKind};
 
 use crate::delaunay::intrinsic_delaunay;
-use crate::mass::lumped_mass;
 use crate::mollify::DEFAULT_MOLLIFICATION;
 use crate::operator::{Discretization, LaplaceError, LaplaceOperator, Mass};
 use crate::robust::robust_laplacian;
@@ -65,17 +64,6 @@ fn intrinsic(mesh: &TriMesh) -> Result<IntrinsicMesh, LaplaceError> {
     Ok(intrinsic)
 }
 
-/// Cotangent stiffness and lumped mass of an intrinsic triangulation.
-fn lumped_operator(
-    mesh: &IntrinsicMesh,
-    areas: VertexAreaKind,
-) -> Result<LaplaceOperator, LaplaceError> {
-    Ok(LaplaceOperator {
-        mass: Mass::Diagonal(lumped_mass(mesh, areas)?),
-        stiffness: cotangent_stiffness(mesh),
-    })
-}
-
 impl Discretization for Cotangent {
     fn name(&self) -> &'static str {
         "cws"
@@ -95,7 +83,7 @@ impl Discretization for AreaNormalizedCotangent {
     }
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
-        lumped_operator(&intrinsic(mesh)?, self.areas)
+        LaplaceOperator::lumped(&intrinsic(mesh)?, self.areas)
     }
 }
 
@@ -105,7 +93,7 @@ impl Discretization for IntrinsicDelaunay {
     }
 
     fn assemble(&self, mesh: &TriMesh) -> Result<LaplaceOperator, LaplaceError> {
-        lumped_operator(&intrinsic_delaunay(&intrinsic(mesh)?)?.mesh, self.areas)
+        LaplaceOperator::lumped(&intrinsic_delaunay(&intrinsic(mesh)?)?.mesh, self.areas)
     }
 }
 
