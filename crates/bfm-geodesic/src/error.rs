@@ -94,6 +94,10 @@ pub enum GeodesicError {
         /// The solver's message.
         reason: String,
     },
+    /// A point cloud from which no solver could be built (too few points, a non-finite
+    /// coordinate, duplicate points, a neighbour count out of range, …).
+    #[error("invalid point cloud: {0}")]
+    PointCloud(bfm_laplace::LaplaceError),
     /// The mesh cannot be used by this solver.
     #[error("invalid mesh for {solver}: {reason}")]
     InvalidMesh {

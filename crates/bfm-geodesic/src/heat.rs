@@ -1,8 +1,11 @@
 //! The heat method (Crane, Weischedel & Wardetzky 2013): heat flow for a short time, then the
 //! function whose gradient best matches the normalized heat gradient.
 
-use bfm_laplace::{cotangent_stiffness, intrinsic_delaunay, is_degenerate_triangle, lumped_mass};
-use bfm_mesh::{IntrinsicMesh, TriMesh, VertexAreaKind};
+use bfm_laplace::{
+    cotangent_stiffness, intrinsic_delaunay, is_degenerate_triangle, lumped_mass, Robust,
+    RobustCover,
+};
+use bfm_mesh::{IntrinsicMesh, Point3, TriMesh, VertexAreaKind};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
@@ -42,10 +45,11 @@ impl Default for HeatOptions {
     }
 }
 
-/// Heat-method distance solver on the intrinsic Delaunay triangulation of the mesh, with
-/// both systems prefactored (sparse Cholesky, one shared
-/// symbolic analysis), so each solve costs two triangular solve pairs plus one pass over the
-/// faces.
+/// Heat-method distance solver on the intrinsic Delaunay triangulation of the mesh (or on
+/// the intrinsic triangulation of a point cloud's Laplacian,
+/// [`HeatMethod::from_point_cloud`]), with both systems prefactored (sparse Cholesky, one
+/// shared symbolic analysis), so each solve costs two triangular solve pairs plus one pass
+/// over the faces.
 ///
 /// Initial distances other than zero are not supported (the heat method has no notion of
 /// them) and give [`GeodesicError::Unsupported`]. Results are smoothed distances: expect a
@@ -97,25 +101,89 @@ impl HeatMethod {
     pub fn with_options(mesh: &IntrinsicMesh, options: HeatOptions) -> Result<Self, GeodesicError> {
         check_index_range("heat method", mesh)?;
         check_scale("heat method", mesh)?;
-        if !(options.time_factor.is_finite() && options.time_factor > 0.0) {
-            return Err(GeodesicError::InvalidMesh {
-                solver: "heat method",
-                reason: format!("time factor {} must be positive", options.time_factor),
-            });
-        }
-        let invalid = |reason: String| GeodesicError::InvalidMesh {
-            solver: "heat method",
-            reason,
-        };
-        let n = mesh.n_vertices();
+        check_time_factor(options.time_factor)?;
         // the intrinsic Delaunay triangulation has the same vertices and non-negative
         // cotangent weights, which keeps the heat flow free of sign oscillations on meshes
         // with obtuse triangles (as potpourri3d's `use_robust`)
-        let delaunay = intrinsic_delaunay(mesh).map_err(|e| invalid(e.to_string()))?;
-        let operator_mesh = &delaunay.mesh;
-        let mass = lumped_mass(operator_mesh, options.areas).map_err(|e| invalid(e.to_string()))?;
-        let stiffness = cotangent_stiffness(operator_mesh);
-        let h = mean_edge_length(mesh);
+        let delaunay = intrinsic_delaunay(mesh).map_err(invalid)?;
+        Self::on_operator_mesh(mesh, &delaunay.mesh, 1.0, mean_edge_length(mesh), options)
+    }
+
+    /// A solver on the intrinsic triangulation of a robust Laplacian (the heat method with
+    /// [`RobustCover::operator`]): every operator — heat flow, gradients, divergence,
+    /// Poisson — lives on `cover.mesh` with every face weighted by `cover.weight`, and the
+    /// heat time is `time_factor · h²` with `h` the mean edge length of the cover. Sources
+    /// inside faces ([`Source::in_face`]) refer to the faces of `cover.mesh`.
+    pub fn from_cover(cover: &RobustCover, options: HeatOptions) -> Result<Self, GeodesicError> {
+        let mesh = &cover.mesh;
+        check_index_range("heat method", mesh)?;
+        check_scale("heat method", mesh)?;
+        check_time_factor(options.time_factor)?;
+        if !(cover.weight.is_finite() && cover.weight > 0.0) {
+            return Err(invalid(format!(
+                "face weight {} must be positive",
+                cover.weight
+            )));
+        }
+        Self::on_operator_mesh(mesh, mesh, cover.weight, mean_edge_length(mesh), options)
+    }
+
+    /// A solver for the point cloud `points`: the heat method on the intrinsic
+    /// triangulation of its Laplacian ([`Robust::point_cloud_cover`] with `n_neighbors`
+    /// neighbours, usually [`bfm_laplace::DEFAULT_NEIGHBORS`], mass `options.areas`;
+    /// [`HeatMethod::from_cover`]), one distance per point. With vertex sources the
+    /// distances are invariant under rigid motions and permutations of the points (up to
+    /// rounding, for clouds without ties between neighbour distances) and scale with the
+    /// cloud.
+    ///
+    /// Errors: [`GeodesicError::PointCloud`] for a cloud the Laplacian refuses (fewer than 3
+    /// points, a non-finite coordinate, duplicate points, `n_neighbors` not in
+    /// `2..points.len()`, collinear points; see [`Robust::assemble_point_cloud`]).
+    ///
+    /// ```
+    /// use bfm_geodesic::{DistanceSolver, HeatMethod, HeatOptions, Source};
+    ///
+    /// let points = bfm_shapes::fibonacci_sphere(2000);
+    /// let heat = HeatMethod::from_point_cloud(&points, 30, HeatOptions::default())?;
+    /// let d = heat.distances(&[Source::vertex(0)])?;
+    /// // The points farthest from point 0 (the north pole) are near the south pole, at π.
+    /// let far = d.iter().cloned().fold(0.0, f64::max);
+    /// assert!((far - std::f64::consts::PI).abs() < 0.05 * std::f64::consts::PI);
+    /// # Ok::<(), bfm_geodesic::GeodesicError>(())
+    /// ```
+    pub fn from_point_cloud(
+        points: &[Point3<f64>],
+        n_neighbors: usize,
+        options: HeatOptions,
+    ) -> Result<Self, GeodesicError> {
+        let robust = Robust {
+            areas: options.areas,
+            ..Robust::default()
+        };
+        let cover = robust
+            .point_cloud_cover(points, n_neighbors)
+            .map_err(GeodesicError::PointCloud)?;
+        Self::from_cover(&cover, options)
+    }
+
+    /// Factorizes both systems on `operator_mesh` (over the vertices of `mesh`, which the
+    /// sources refer to), every face's stiffness, mass and area multiplied by `weight`, heat
+    /// time `time_factor · h²`.
+    fn on_operator_mesh(
+        mesh: &IntrinsicMesh,
+        operator_mesh: &IntrinsicMesh,
+        weight: f64,
+        h: f64,
+        options: HeatOptions,
+    ) -> Result<Self, GeodesicError> {
+        let n = mesh.n_vertices();
+        let mass: Vec<f64> = lumped_mass(operator_mesh, options.areas)
+            .map_err(invalid)?
+            .into_iter()
+            .map(|m| weight * m)
+            .collect();
+        let mut stiffness = cotangent_stiffness(operator_mesh);
+        stiffness.values_mut().iter_mut().for_each(|w| *w *= weight);
         let time = options.time_factor * h * h;
         let trace_w: f64 = stiffness
             .triplet_iter()
@@ -174,7 +242,9 @@ impl HeatMethod {
                 if is_degenerate_triangle(l) {
                     return None;
                 }
-                layout_triangle(l).map(hat_gradients)
+                layout_triangle(l)
+                    .map(hat_gradients)
+                    .map(|(a, g)| (weight * a, g))
             })
             .collect();
         let solve_scratch = symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
@@ -219,6 +289,24 @@ fn hat_gradients(p: [P2; 3]) -> (f64, [P2; 3]) {
         [-e[1] / twice_area, e[0] / twice_area]
     });
     (0.5 * twice_area, g)
+}
+
+/// [`GeodesicError::InvalidMesh`] of the heat method for `reason`.
+fn invalid(reason: impl std::fmt::Display) -> GeodesicError {
+    GeodesicError::InvalidMesh {
+        solver: "heat method",
+        reason: reason.to_string(),
+    }
+}
+
+fn check_time_factor(time_factor: f64) -> Result<(), GeodesicError> {
+    if time_factor.is_finite() && time_factor > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(format!(
+            "time factor {time_factor} must be positive"
+        )))
+    }
 }
 
 fn mean_edge_length(mesh: &IntrinsicMesh) -> f64 {

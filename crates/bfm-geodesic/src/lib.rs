@@ -1,8 +1,8 @@
 //! # bfm-geodesic
 //!
-//! Geodesic distances on triangle meshes, behind one trait, [`DistanceSolver`]: distances
-//! from a set of [`Source`]s — vertices or points inside faces, each with an optional initial
-//! distance — to every vertex.
+//! Geodesic distances on triangle meshes and point clouds, behind one trait,
+//! [`DistanceSolver`]: distances from a set of [`Source`]s — vertices or points inside faces,
+//! each with an optional initial distance — to every vertex.
 //!
 //! - [`FastMarching`]: fast marching (Kimmel & Sethian 1998) from intrinsic edge lengths,
 //!   obtuse corners split by unfolding; optionally the point-source update of Novotni & Klein
@@ -10,6 +10,11 @@
 //! - [`Dijkstra`]: shortest paths along edges (a baseline and an upper bound).
 //! - [`HeatMethod`]: Crane, Weischedel & Wardetzky 2013, two prefactored sparse Cholesky
 //!   solves per source.
+//!
+//! Point clouds: [`HeatMethod::from_point_cloud`] runs the heat method on the intrinsic
+//! triangulation of the cloud's Laplacian (Sharp & Crane 2020,
+//! [`bfm_laplace::Robust::point_cloud_cover`]), [`Dijkstra::from_point_cloud`] shortest paths
+//! in its symmetrized k-nearest-neighbour graph; sources are points (`Source::vertex`).
 //!
 //! Helpers: [`distance_rows`] / [`distance_matrix`] compute many fields in parallel (rayon,
 //! one workspace per task) into an `f32` [`DistanceMatrix`] under a memory limit, and
