@@ -4,6 +4,8 @@
 //! errors. `cargo test -p bfm-geodesic --test point_cloud -- --nocapture` prints the
 //! measured errors.
 
+use std::time::Instant;
+
 use bfm_geodesic::{Dijkstra, DistanceSolver, GeodesicError, HeatMethod, HeatOptions, Source};
 use bfm_laplace::{LaplaceError, DEFAULT_NEIGHBORS};
 use bfm_mesh::{Point3, Vector3};
@@ -55,14 +57,20 @@ fn sphere_heat_error(solver: &impl DistanceSolver, points: &[Point3<f64>]) -> (f
 fn heat_on_sphere_clouds_matches_great_circles() {
     for n in [2000, 5000] {
         let points = fibonacci_sphere(n);
+        let start = Instant::now();
         let heat = HeatMethod::from_point_cloud(&points, DEFAULT_NEIGHBORS, HeatOptions::default())
             .unwrap();
+        let built = start.elapsed().as_secs_f64();
+        let start = Instant::now();
         let (mean, max) = sphere_heat_error(&heat, &points);
+        let per_source = start.elapsed().as_secs_f64() / 3.0;
         println!(
             "heat, Fibonacci sphere of {n} points, {DEFAULT_NEIGHBORS} neighbours: mean relative \
-             error {:.2} %, max {:.1} % (3 sources, points > 0.1 from the source)",
+             error {:.2} %, max {:.1} % (3 sources, points > 0.1 from the source); solver built \
+             in {built:.2} s, {:.1} ms per source with the error computation",
             100.0 * mean,
-            100.0 * max
+            100.0 * max,
+            1e3 * per_source
         );
         assert!(mean < 0.02, "mean relative error {mean}");
     }
