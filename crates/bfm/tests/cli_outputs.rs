@@ -77,3 +77,44 @@ fn descriptors_and_match_write_their_files() {
     assert_eq!(map.len(), n_a);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn spectrum_of_a_point_cloud_writes_its_eigenvalues() {
+    let dir = scratch("cloud-spectrum");
+    let cloud = dir.join("sphere.xyz");
+    let text: String = bfm::shapes::fibonacci_sphere(1000)
+        .iter()
+        .map(|p| format!("{} {} {}\n", p.x, p.y, p.z))
+        .collect();
+    std::fs::write(&cloud, text).unwrap();
+    let values = dir.join("values.npy");
+    let (c, v) = (cloud.to_str().unwrap(), values.to_str().unwrap());
+    let printed = bfm(&[
+        "spectrum",
+        c,
+        "--k",
+        "4",
+        "--laplacian",
+        "robust",
+        "--values",
+        v,
+    ]);
+    assert!(printed.contains("1000 points"), "{printed}");
+    // The unit sphere: 0, then the l = 1 harmonics at 2.
+    let values = bfm::io::read_npy(&values).unwrap();
+    assert_eq!((values.rows(), values.cols()), (4, 1));
+    let values = values.data();
+    assert!(values[0].abs() < 1e-8, "{values:?}");
+    assert!(
+        values[1..].iter().all(|l| (l - 2.0).abs() < 0.02),
+        "{values:?}"
+    );
+
+    let out = Command::new(env!("CARGO_BIN_EXE_bfm"))
+        .args(["spectrum", c, "--k", "4", "--laplacian", "ancws"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert!(message.contains("--laplacian robust"), "{message}");
+}

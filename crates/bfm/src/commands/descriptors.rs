@@ -39,7 +39,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     require_file(&args.mesh, "mesh")?;
     check_output_file(&args.out, "--out", &[&args.mesh])?;
     let mesh = bfm::io::read_mesh(&args.mesh)?;
-    check_k(args.k, &mesh, &args.mesh)?;
+    check_k(args.k, mesh.n_vertices(), &args.mesh)?;
     let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
     let basis = eigenpairs(&operator, args.k, &args.mesh)?;
     let fmm = FastMarching::from_mesh(&mesh)

@@ -56,10 +56,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-/// Checks `--k K` eigenpairs of the mesh read from `path`: at least 1, fewer than its
-/// vertices.
-fn check_k(k: usize, mesh: &bfm::mesh::TriMesh, path: &std::path::Path) -> Result<(), CliError> {
-    let n = mesh.n_vertices();
+/// Checks `--k K` eigenpairs of the shape read from `path`, with `n` vertices (points): at
+/// least 1, fewer than `n`.
+fn check_k(k: usize, n: usize, path: &std::path::Path) -> Result<(), CliError> {
     if k == 0 {
         return Err(CliError::Invalid(
             "--k 0 is too small: ask for at least 1 eigenpair".into(),

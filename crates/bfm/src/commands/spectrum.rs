@@ -1,4 +1,5 @@
-//! `bfm spectrum MESH --k K`: Laplace–Beltrami eigenpairs, residuals and timings.
+//! `bfm spectrum SHAPE --k K`: Laplace–Beltrami eigenpairs, residuals and timings, of a mesh
+//! or (with `--laplacian robust`) a point cloud.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -8,12 +9,14 @@ use bfm::spectral::{orthonormality_error, relative_residual, Basis};
 use super::paths::{check_output_file, require_file};
 use super::{assemble, check_k, eigenpairs, write_array};
 use crate::error::CliError;
+use bfm::io::Shape;
 use bfm::pipeline::LaplacianKind;
 
 /// Arguments of `bfm spectrum`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Mesh file (.off, .ply or .obj).
+    /// Mesh or point-cloud file (.off, .ply, .obj; a cloud also as .xyz, .pts or an n×3
+    /// .npy; clouds need `--laplacian robust`).
     mesh: PathBuf,
     /// Number of eigenpairs (smallest eigenvalues).
     #[arg(long)]
@@ -24,18 +27,23 @@ pub struct Args {
     /// Write the n×k eigenvectors (rows = vertices) as .npy (f64).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the k eigenvalues as a .npy vector (f64).
+    #[arg(long)]
+    values: Option<PathBuf>,
 }
 
 /// Computes and reports the spectrum.
 pub fn run(args: &Args) -> Result<(), CliError> {
     require_file(&args.mesh, "mesh")?;
-    if let Some(out) = &args.out {
-        check_output_file(out, "--out", &[&args.mesh])?;
+    for (out, flag) in [(&args.out, "--out"), (&args.values, "--values")] {
+        if let Some(out) = out {
+            check_output_file(out, flag, &[&args.mesh])?;
+        }
     }
     let t = Instant::now();
-    let mesh = bfm::io::read_mesh(&args.mesh)?;
+    let shape = bfm::io::read_shape(&args.mesh)?;
     let read = t.elapsed().as_secs_f64();
-    check_k(args.k, &mesh, &args.mesh)?;
+    check_k(args.k, shape.n_vertices(), &args.mesh)?;
 
     // A mesh with unreferenced vertices, or beyond the edge-length range, is refused with
     // the reason (the eigenvectors must have one row per vertex of the file, so nothing is
@@ -43,7 +51,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let named =
         |e: &dyn std::fmt::Display| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
     let t = Instant::now();
-    let operator = assemble(args.laplacian, &mesh, &args.mesh)?;
+    let operator = match &shape {
+        Shape::Mesh(mesh) => assemble(args.laplacian, mesh, &args.mesh)?,
+        Shape::Cloud(cloud) => {
+            if args.laplacian != LaplacianKind::Robust {
+                return Err(named(&format!(
+                    "a point cloud has no faces for --laplacian {}: use --laplacian robust",
+                    args.laplacian
+                )));
+            }
+            bfm::laplace::point_cloud_laplacian(cloud.points(), bfm::laplace::DEFAULT_NEIGHBORS)
+                .map_err(CliError::in_file(&args.mesh, "point-cloud Laplacian"))?
+        }
+    };
     let assemble = t.elapsed().as_secs_f64();
 
     let t = Instant::now();
@@ -58,9 +78,14 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let values = basis.eigenvalues();
     println!(
-        "{}: {} vertices, {} eigenpairs ({:?})",
+        "{}: {} {}, {} eigenpairs ({:?})",
         args.mesh.display(),
-        mesh.n_vertices(),
+        shape.n_vertices(),
+        if shape.is_cloud() {
+            "points"
+        } else {
+            "vertices"
+        },
         values.len(),
         args.laplacian
     );
@@ -79,6 +104,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(path) = &args.out {
         write_array(path, basis.eigenvectors())?;
         println!("  eigenvectors written to {}", path.display());
+    }
+    if let Some(path) = &args.values {
+        let column = bfm::descriptors::ndarray::ArrayView2::from_shape((values.len(), 1), values)
+            .expect("k values make a k × 1 column");
+        write_array(path, column)?;
+        println!("  eigenvalues written to {}", path.display());
     }
     Ok(())
 }
