@@ -5,8 +5,11 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm::geodesic::{distance_matrix, Dijkstra, DistanceSolver, FastMarching, HeatMethod, Source};
+use bfm::geodesic::{
+    distance_matrix, Dijkstra, DistanceSolver, FastMarching, HeatMethod, HeatOptions, Source,
+};
 use bfm::io::{write_npy, DenseMatrix, NpyDtype};
+use bfm::laplace::Robust;
 use bfm::mesh::TriMesh;
 
 use super::paths::{check_output_file, require_file};
@@ -29,7 +32,8 @@ pub enum Method {
 #[command(group(clap::ArgGroup::new("sources").required(true).args(["source", "all"])))]
 pub struct Args {
     /// Mesh file (.off, .ply or .obj) or point cloud (such a file without faces, .xyz,
-    /// .pts, or an n×3 .npy; distances are measured on its local triangulations).
+    /// .pts, or an n×3 .npy; fmm and dijkstra measure on its local triangulations, heat
+    /// uses its point-cloud Laplacian).
     mesh: PathBuf,
     /// Source vertex (point) (0-based): writes one distance per line, each in the shortest text
     /// that reads back as the same number (`1e-160`, `0.25`, `inf` where unreachable).
@@ -62,7 +66,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         )));
     }
     let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
-    let mesh = shape.mesh;
+    let mesh = &shape.mesh;
     if let Some(v) = args.source.filter(|&v| v >= mesh.n_vertices()) {
         return Err(CliError::Invalid(format!(
             "--source {v} is not a vertex of {} ({} vertices, numbered from 0)",
@@ -77,7 +81,19 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &mesh,
             args,
         ),
-        Method::Heat => compute(&HeatMethod::from_mesh(&mesh).map_err(&failed)?, &mesh, args),
+        Method::Heat => {
+            let heat = match shape.cloud {
+                // On a cloud, the heat method of its point-cloud Laplacian.
+                Some(neighbors) => Robust::default()
+                    .cloud_cover(mesh.vertices(), neighbors)
+                    .map_err(CliError::in_file(&args.mesh, "point-cloud triangulation"))
+                    .and_then(|cover| {
+                        HeatMethod::from_cover(&cover, HeatOptions::default()).map_err(&failed)
+                    })?,
+                None => HeatMethod::from_mesh(&mesh).map_err(&failed)?,
+            };
+            compute(&heat, &mesh, args)
+        }
         Method::Dijkstra => compute(&Dijkstra::from_mesh(&mesh).map_err(&failed)?, &mesh, args),
     }
 }
