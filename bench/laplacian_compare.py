@@ -107,8 +107,9 @@ SECONDS = re.compile(r"seconds: read ([0-9.]+), assemble ([0-9.]+), eigensolve (
 def bfm(binary, path, k, values_path, repeat):
     """bfm's assembly seconds (fastest of `repeat` runs) and first k eigenvalues
     (`bfm spectrum --values`)."""
+    # A cloud with the package's fixed 30 neighbours (bfm's default is adaptive).
     command = [str(binary), "spectrum", str(path), "--k", str(k), "--laplacian", "robust",
-               "--values", str(values_path)]
+               "--cloud-neighbors", "30", "--values", str(values_path)]
     seconds = float("inf")
     for _ in range(repeat):
         output = subprocess.run(command, check=True, capture_output=True, text=True).stdout
