@@ -1,6 +1,7 @@
 //! # bfm-pipeline
 //!
-//! The end-to-end matcher of bfm, fully automatic: for two meshes A and B,
+//! The end-to-end matcher of bfm, fully automatic: for two shapes A and B, each a mesh or a
+//! point cloud,
 //!
 //! 0. **input conditioning** ([`ConditionedMesh`]) — each mesh is repaired
 //!    ([`bfm_mesh::repair`]: degenerate and duplicate faces, unreferenced vertices and all
@@ -8,8 +9,11 @@
 //!    centroid and scaled to unit area; every later stage works on these meshes, so the
 //!    map does not depend on the units, position or pose of the inputs, and comes back
 //!    on the input vertices (a dropped vertex of A takes the image of its nearest kept
-//!    vertex);
-//! 1. **spectra** — the chosen Laplace–Beltrami discretization and its first `k_basis`
+//!    vertex); a point cloud has its duplicate points merged and is given the oriented
+//!    mesh of its local triangulations ([`bfm_laplace::point_cloud_mesh`]), on which every
+//!    later stage works beside the cloud's own Laplacian;
+//! 1. **spectra** — the chosen Laplace–Beltrami discretization (for a cloud, the
+//!    point-cloud Laplacian with [`MatchOptions::cloud_neighbors`]) and its first `k_basis`
 //!    eigenpairs on both shapes (in parallel), plus a fast-marching solver;
 //! 2. **descriptors** — the constraint functions ([`build_constraints`]): WKS (every
 //!    `wks_stride`-th energy), HKS, geodesic distance functions of automatically matched

@@ -378,7 +378,7 @@ pub struct CandidateScore {
 /// descriptor solve nowhere is far more often such a rotation than a repair, hence the
 /// overlap. The detail residual varies by a few percent between nearly equal maps, and a
 /// partial flip can carry the detail as well as the correct map (one leg onto the other);
-/// it folds, though, and covers less of B, which [`CandidateRank::DetailPerCoverage`]
+/// it folds, though, and covers less of B, which [`crate::CandidateRank::DetailPerCoverage`]
 /// counts.
 pub fn choose(scores: &[CandidateScore], search: &StartSearch) -> Option<usize> {
     let rank = search.rank;
