@@ -76,11 +76,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let failed = CliError::in_file(&args.mesh, "geodesic distances");
     match args.method {
-        Method::Fmm => compute(
-            &FastMarching::from_mesh(&mesh).map_err(&failed)?,
-            &mesh,
-            args,
-        ),
+        Method::Fmm => compute(&FastMarching::from_mesh(mesh).map_err(&failed)?, mesh, args),
         Method::Heat => {
             let heat = match shape.cloud {
                 // On a cloud, the heat method of its point-cloud Laplacian.
@@ -90,11 +86,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
                     .and_then(|cover| {
                         HeatMethod::from_cover(&cover, HeatOptions::default()).map_err(&failed)
                     })?,
-                None => HeatMethod::from_mesh(&mesh).map_err(&failed)?,
+                None => HeatMethod::from_mesh(mesh).map_err(&failed)?,
             };
-            compute(&heat, &mesh, args)
+            compute(&heat, mesh, args)
         }
-        Method::Dijkstra => compute(&Dijkstra::from_mesh(&mesh).map_err(&failed)?, &mesh, args),
+        Method::Dijkstra => compute(&Dijkstra::from_mesh(mesh).map_err(&failed)?, mesh, args),
     }
 }
 
