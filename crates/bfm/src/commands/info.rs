@@ -22,7 +22,7 @@ pub struct Args {
 
 /// Reads the shape and prints its statistics and problems.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    require_file(&args.mesh, "shape")?;
+    require_file(&args.mesh, "mesh")?;
     let shape = bfm::io::read_shape(&args.mesh)?;
     println!("{}", args.mesh.display());
     match &shape {

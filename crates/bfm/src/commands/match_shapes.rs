@@ -41,8 +41,8 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     let mut options = args.pipeline.options()?;
-    require_file(&args.a, "shape A")?;
-    require_file(&args.b, "shape B")?;
+    require_file(&args.a, "mesh A")?;
+    require_file(&args.b, "mesh B")?;
     let mut inputs = vec![args.a.as_path(), args.b.as_path()];
     if let Some(path) = &args.landmarks {
         require_file(path, "--landmarks")?;
