@@ -176,6 +176,15 @@ impl CloudNeighbors {
         max: DEFAULT_NEIGHBORS,
     };
 
+    /// Whether the neighbourhoods make sense: an adaptive range needs `2 ≤ min ≤ max`
+    /// (a fixed count is checked against the cloud when it is used).
+    pub fn is_valid_range(&self) -> bool {
+        match *self {
+            CloudNeighbors::Fixed(_) => true,
+            CloudNeighbors::Adaptive { min, max } => (2..=max).contains(&min),
+        }
+    }
+
     /// The most neighbours a point takes.
     pub fn max(&self) -> usize {
         match *self {
@@ -212,11 +221,12 @@ impl std::str::FromStr for CloudNeighbors {
             },
             None => CloudNeighbors::Fixed(count(s)?),
         };
-        match parsed {
-            CloudNeighbors::Adaptive { min, max } if min < 2 || min > max => Err(format!(
+        if parsed.is_valid_range() {
+            Ok(parsed)
+        } else {
+            Err(format!(
                 "`{s}`: the neighbours must run from at least 2 up (MIN ≤ MAX)"
-            )),
-            _ => Ok(parsed),
+            ))
         }
     }
 }
@@ -230,8 +240,8 @@ fn cloud_neighbors(
     points: &[Point3<f64>],
     neighborhood: CloudNeighbors,
 ) -> Result<Vec<Vec<u32>>, LaplaceError> {
-    if let CloudNeighbors::Adaptive { min, max } = neighborhood {
-        if min < 2 || min > max {
+    if let CloudNeighbors::Adaptive { min, .. } = neighborhood {
+        if !neighborhood.is_valid_range() {
             return Err(LaplaceError::InvalidNeighborCount {
                 n_neighbors: min,
                 n_points: points.len(),

@@ -7,7 +7,6 @@
 //! field a message can name).
 
 use bfm_descriptors::DescriptorKind;
-use bfm_laplace::CloudNeighbors;
 use bfm_mesh::ShapeRef;
 
 use crate::error::PipelineError;
@@ -71,12 +70,10 @@ pub fn check_options<'a, 'b>(
                  points, each triangulated with up to that many of the others"
             ));
         }
-        if let CloudNeighbors::Adaptive { min, max } = k {
-            if min < 2 || min > max {
-                return invalid(format!(
-                    "`cloud_neighbors` = {k}: an adaptive range needs 2 ≤ MIN ≤ MAX"
-                ));
-            }
+        if !k.is_valid_range() {
+            return invalid(format!(
+                "`cloud_neighbors` = {k}: an adaptive range needs 2 ≤ MIN ≤ MAX"
+            ));
         }
     }
     check_sizes(a.n_vertices(), b.n_vertices(), options)?;

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use bfm::laplace::{point_cloud_mesh, CloudNeighbors, Robust};
-use bfm::mesh::{MeshReport, PointCloud, Shape, TriMesh};
+use bfm::mesh::{BoundingBox, MeshReport, PointCloud, Shape, TriMesh};
 
 use super::paths::require_file;
 use super::CloudArgs;
@@ -36,17 +36,11 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 /// components of the mesh of its local triangulations with `n_neighbors` neighbours (or
 /// why the cloud cannot be triangulated).
 fn describe_cloud(cloud: &PointCloud, n_neighbors: CloudNeighbors) -> String {
-    let bbox = cloud.bounding_box();
     let mut out = format!(
         "  kind:                point cloud (no faces)\n  points:              {}\n  \
-         bounding box:        [{}, {}, {}] – [{}, {}, {}]\n",
+         bounding box:        {}\n",
         cloud.n_points(),
-        readable(bbox.min.x, 4),
-        readable(bbox.min.y, 4),
-        readable(bbox.min.z, 4),
-        readable(bbox.max.x, 4),
-        readable(bbox.max.y, 4),
-        readable(bbox.max.z, 4),
+        corners(&cloud.bounding_box()),
     );
     let surface = Robust::default()
         .assemble_cloud(cloud.points(), n_neighbors)
@@ -81,27 +75,34 @@ fn readable(value: f64, digits: usize) -> String {
     }
 }
 
+/// `[x, y, z] – [x, y, z]`: the two corners of `bbox`, each coordinate [`readable`].
+fn corners(bbox: &BoundingBox) -> String {
+    let point = |p: &bfm::mesh::Point3<f64>| {
+        format!(
+            "[{}, {}, {}]",
+            readable(p.x, 4),
+            readable(p.y, 4),
+            readable(p.z, 4)
+        )
+    };
+    format!("{} – {}", point(&bbox.min), point(&bbox.max))
+}
+
 /// The statistics block printed by `bfm info` (and by `bfm demo` for its shapes).
 pub fn describe(mesh: &TriMesh, report: &MeshReport) -> String {
-    let bbox = mesh.bounding_box();
     let genus = report
         .genus
         .map_or_else(|| "undefined".to_string(), |g| g.to_string());
     let mut out = format!(
         "  vertices:            {}\n  faces:               {}\n  edges:               {}\n  \
-         area:                {}\n  bounding box:        [{}, {}, {}] – [{}, {}, {}]\n  \
+         area:                {}\n  bounding box:        {}\n  \
          components:          {}\n  boundary loops:      {}\n  \
          euler characteristic: {}\n  genus:               {}\n",
         report.n_vertices,
         report.n_faces,
         report.n_edges,
         readable(mesh.total_area(), 6),
-        readable(bbox.min.x, 4),
-        readable(bbox.min.y, 4),
-        readable(bbox.min.z, 4),
-        readable(bbox.max.x, 4),
-        readable(bbox.max.y, 4),
-        readable(bbox.max.z, 4),
+        corners(&mesh.bounding_box()),
         report.n_components,
         report.boundary_loops.len(),
         report.euler_characteristic,
