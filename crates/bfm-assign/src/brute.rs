@@ -75,98 +75,159 @@ impl<'a> Rows<'a> {
 /// Queries per block (a block of scores is `n_targets × BLOCK` single-precision values).
 const BLOCK: usize = 256;
 
+/// The single-precision scores `s_ij = ‖x_j‖² + o_j − 2 q_i·x_j` of every query `q_i`
+/// against every target `x_j` (offsets `o_j`, zero unless given), evaluated a block of
+/// queries at a time by one matrix product each, in parallel over the blocks.
+///
+/// Scores are in the scaled units of [`Scores::unit`] (both point sets are scaled by one
+/// power of two, see the module doc); [`Scores::error_bound`] bounds the difference between
+/// a single-precision score and the exact scaled one.
+pub(crate) struct Scores {
+    /// Targets as a row-major `f32` matrix of `rows × (d + 1)`: padded to whole lanes
+    /// (zero rows of infinite last entry, which never come near a minimum), with
+    /// `‖x_j‖² + o_j` as last column.
+    x: Vec<f32>,
+    /// Queries as columns (`(d + 1) × n_q`), scaled by −2, with a last entry 1.
+    qt: Vec<f32>,
+    q_norms: Vec<f64>,
+    /// The largest target norm.
+    x_max: f64,
+    /// The largest offset magnitude.
+    offset_max: f64,
+    /// Target rows including the padding.
+    rows: usize,
+    d: usize,
+    scale: f64,
+}
+
+impl Scores {
+    /// Prepares the scores of `queries` against `targets` (same column count), with the
+    /// per-target `offsets` (in the units of the inputs' squared distances) when given.
+    pub(crate) fn new(targets: Rows<'_>, queries: Rows<'_>, offsets: Option<&[f64]>) -> Self {
+        let (n, d) = (targets.nrows(), targets.ncols());
+        let scale = unit_scale(targets, queries);
+        let unit = scale * scale;
+        let rows = n.next_multiple_of(LANES);
+        let mut x = vec![0.0f32; rows * (d + 1)];
+        let x_max = x
+            .par_chunks_mut(d + 1)
+            .with_min_len(64)
+            .enumerate()
+            .map(|(i, row)| {
+                if i >= n {
+                    row[d] = f32::INFINITY;
+                    return 0.0;
+                }
+                let mut exact = 0.0f64;
+                for (slot, v) in row.iter_mut().zip(targets.row(i).map(|v| v * scale)) {
+                    *slot = v as f32;
+                    exact += v * v;
+                }
+                row[d] = match offsets {
+                    None => row[..d].iter().map(|v| v * v).sum(),
+                    Some(o) => (exact + o[i] * unit) as f32,
+                };
+                exact
+            })
+            .reduce(|| 0.0f64, f64::max)
+            .sqrt();
+        let offset_max =
+            offsets.map_or(0.0, |o| o.iter().fold(0.0f64, |m, v| m.max(v.abs())) * unit);
+        let mut qt = vec![0.0f32; queries.nrows() * (d + 1)];
+        let mut q_norms = vec![0.0f64; queries.nrows()];
+        qt.par_chunks_mut(d + 1)
+            .zip(q_norms.par_iter_mut())
+            .with_min_len(64)
+            .enumerate()
+            .for_each(|(i, (column, norm))| {
+                let mut squared = 0.0f64;
+                for (slot, v) in column.iter_mut().zip(queries.row(i).map(|v| v * scale)) {
+                    *slot = -2.0 * v as f32;
+                    squared += v * v;
+                }
+                column[d] = 1.0;
+                *norm = squared.sqrt();
+            });
+        Self {
+            x,
+            qt,
+            q_norms,
+            x_max,
+            offset_max,
+            rows,
+            d,
+            scale,
+        }
+    }
+
+    /// The factor from the inputs' squared distances to the scores' units.
+    pub(crate) fn unit(&self) -> f64 {
+        self.scale * self.scale
+    }
+
+    /// A bound on `|s̃_ij − s_ij|` for query `i`, over all targets: rounding moves a score by
+    /// at most `2 (d + 3) u (2 ‖q‖ X + X² + O)` (`u = 2⁻²⁴`, `X` the largest target norm,
+    /// `O` the largest offset).
+    pub(crate) fn error_bound(&self, query: usize) -> f64 {
+        let unit = f64::from(f32::EPSILON) / 2.0;
+        let slack = 2.0 * (self.d as f64 + 3.0) * unit;
+        let x = self.x_max;
+        slack * (2.0 * self.q_norms[query] * x + x * x + self.offset_max)
+    }
+
+    /// `f(query, scores)` for every query, in query order: `scores` holds one entry per
+    /// target followed by padding entries (infinite, or NaN), `scores.len()` a multiple of
+    /// [`LANES`].
+    pub(crate) fn map<R: Send>(&self, f: impl Fn(usize, &[f32]) -> R + Sync) -> Vec<R> {
+        let d = self.d;
+        let x = MatRef::from_column_major_slice(&self.x, d + 1, self.rows).transpose();
+        let n_q = self.q_norms.len();
+        let qt = MatRef::from_column_major_slice(&self.qt, d + 1, n_q);
+        let rows = self.rows;
+        let blocks: Vec<Vec<R>> = (0..n_q.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let start = b * BLOCK;
+                let len = BLOCK.min(n_q - start);
+                PRODUCTS.with_borrow_mut(|buffer| {
+                    // Every score is overwritten: the buffer only grows, and is never cleared.
+                    if buffer.len() < rows * len {
+                        buffer.resize(rows * BLOCK, 0.0);
+                    }
+                    let products = &mut buffer[..rows * len];
+                    matmul(
+                        MatMut::from_column_major_slice_mut(products, rows, len),
+                        Accum::Replace,
+                        x,
+                        qt.subcols(start, len),
+                        1.0,
+                        Par::Seq,
+                    );
+                    products
+                        .chunks_exact(rows)
+                        .enumerate()
+                        .map(|(c, scores)| f(start + c, scores))
+                        .collect()
+                })
+            })
+            .collect();
+        blocks.into_iter().flatten().collect()
+    }
+}
+
 /// For each row of `queries`, the index of the nearest row of `targets`.
 pub(crate) fn nearest_rows_brute_force(targets: Rows<'_>, queries: Rows<'_>) -> Vec<usize> {
-    let (n, d) = (targets.nrows(), targets.ncols());
-    let scale = unit_scale(targets, queries);
-    // Targets as a row-major f32 matrix padded to whole lanes (zero rows of infinite norm,
-    // which never come near the minimum), queries as columns (d × n_q) so that a block of
-    // queries is a block of columns and its scores are contiguous per query. Both are
-    // filled one contiguous row (query) at a time, in parallel.
-    let rows = n.next_multiple_of(LANES);
-    // The product computes the scores whole: targets get their squared norm as a last
-    // column (infinite on the padding rows), queries are scaled by −2 and get a 1.
-    let mut x = vec![0.0f32; rows * (d + 1)];
-    let x_max = x
-        .par_chunks_mut(d + 1)
-        .with_min_len(64)
-        .enumerate()
-        .map(|(i, row)| {
-            if i >= n {
-                row[d] = f32::INFINITY;
-                return 0.0;
-            }
-            let mut exact = 0.0f64;
-            for (slot, v) in row.iter_mut().zip(targets.row(i).map(|v| v * scale)) {
-                *slot = v as f32;
-                exact += v * v;
-            }
-            row[d] = row[..d].iter().map(|v| v * v).sum();
-            exact
-        })
-        .reduce(|| 0.0f64, f64::max)
-        .sqrt();
-    let x = MatRef::from_column_major_slice(&x, d + 1, rows).transpose();
-    let mut qt = vec![0.0f32; queries.nrows() * (d + 1)];
-    let mut q_norms = vec![0.0f64; queries.nrows()];
-    qt.par_chunks_mut(d + 1)
-        .zip(q_norms.par_iter_mut())
-        .with_min_len(64)
-        .enumerate()
-        .for_each(|(i, (column, norm))| {
-            let mut squared = 0.0f64;
-            for (slot, v) in column.iter_mut().zip(queries.row(i).map(|v| v * scale)) {
-                *slot = -2.0 * v as f32;
-                squared += v * v;
-            }
-            column[d] = 1.0;
-            *norm = squared.sqrt();
-        });
-    let qt = MatRef::from_column_major_slice(&qt, d + 1, queries.nrows());
-    let unit = f64::from(f32::EPSILON) / 2.0;
-    let slack = 2.0 * (d as f64 + 3.0) * unit;
-    let n_blocks = queries.nrows().div_ceil(BLOCK);
-    let blocks: Vec<Vec<usize>> = (0..n_blocks)
-        .into_par_iter()
-        .map(|b| {
-            let start = b * BLOCK;
-            let len = BLOCK.min(queries.nrows() - start);
-            PRODUCTS.with_borrow_mut(|buffer| {
-                // Every score is overwritten: the buffer only grows, and is never cleared.
-                if buffer.len() < rows * len {
-                    buffer.resize(rows * BLOCK, 0.0);
-                }
-                let products = &mut buffer[..rows * len];
-                matmul(
-                    MatMut::from_column_major_slice_mut(products, rows, len),
-                    Accum::Replace,
-                    x,
-                    qt.subcols(start, len),
-                    1.0,
-                    Par::Seq,
-                );
-                let mut candidates = Vec::new();
-                products
-                    .chunks_exact(rows)
-                    .enumerate()
-                    .map(|(c, scores)| {
-                        let query = start + c;
-                        let lowest = min_score(scores);
-                        let bound = slack * (2.0 * q_norms[query] * x_max + x_max * x_max);
-                        let cut = f64::from(lowest) + 2.0 * bound;
-                        candidates.clear();
-                        // The padding rows (index n and above) are no candidates, even
-                        // when every score is infinite.
-                        collect_below(scores, cut, &mut candidates);
-                        candidates.retain(|&j| j < n);
-                        nearest_candidate(targets, queries, query, candidates.iter().copied())
-                            .unwrap_or(0)
-                    })
-                    .collect()
-            })
-        })
-        .collect();
-    blocks.concat()
+    let scores = Scores::new(targets, queries, None);
+    let n = targets.nrows();
+    scores.map(|query, s| {
+        let cut = f64::from(min_score(s)) + 2.0 * scores.error_bound(query);
+        let mut candidates = Vec::new();
+        // The padding rows (index n and above) are no candidates, even when every score is
+        // infinite.
+        collect_below(s, cut, &mut candidates);
+        candidates.retain(|&j| j < n);
+        nearest_candidate(targets, queries, query, candidates.iter().copied()).unwrap_or(0)
+    })
 }
 
 /// The power of two that brings the largest magnitude among the entries of `targets` and
@@ -193,7 +254,7 @@ thread_local! {
 }
 
 /// Lane width of the vectorized loops.
-const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
 
 /// The smallest score (infinity when all are NaN); `scores` has a whole number of lanes.
 fn min_score(scores: &[f32]) -> f32 {
@@ -209,7 +270,7 @@ fn min_score(scores: &[f32]) -> f32 {
 }
 
 /// Appends the indices of the scores at or below `cut`, in increasing order.
-fn collect_below(scores: &[f32], cut: f64, out: &mut Vec<usize>) {
+pub(crate) fn collect_below(scores: &[f32], cut: f64, out: &mut Vec<usize>) {
     // The largest f32 at or below `cut`: an f32 score is at most `cut` exactly when it is
     // at most this, so the scan compares in single precision (twice the lanes).
     let rounded = cut as f32;

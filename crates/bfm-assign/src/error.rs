@@ -14,14 +14,14 @@ pub enum AssignError {
     /// A shape has no vertex or the embedding has no dimension.
     #[error("empty input: {0}")]
     Empty(&'static str),
-    /// The dense cost matrix of the exact assignment would exceed the configured limit.
-    #[error("exact assignment needs a dense {rows}×{cols} cost matrix ({entries} entries), above the limit of {limit}; use NearestNeighbor or Balanced, or raise ExactAssignment::max_entries")]
+    /// The candidate graph of the exact assignment would exceed the configured limit.
+    #[error("exact assignment of {rows} to {cols} points needs {entries} candidate pairs, above the limit of {limit}; use NearestNeighbor or Balanced, or raise ExactAssignment::max_edges")]
     TooLarge {
-        /// Rows of the cost matrix.
+        /// Rows of the problem (the smaller side).
         rows: usize,
-        /// Columns of the cost matrix.
+        /// Columns of the problem.
         cols: usize,
-        /// `rows · cols`.
+        /// Candidate pairs needed.
         entries: usize,
         /// The configured limit.
         limit: usize,

@@ -1,38 +1,91 @@
-//! Exact linear assignment on the embedding distances.
+//! Exact linear assignment on the embedding distances: shortest augmenting paths on a
+//! sparse candidate graph, certified against every pair and widened where the certificate
+//! fails, so that the result is the optimum of the dense problem.
+//!
+//! 1. Candidates: each row's `candidates` nearest columns, each column's `candidates`
+//!    nearest rows (single-precision scores) and two random columns per row (module
+//!    constant `RANDOM_EDGES`). A heuristic: the certificate makes the result exact.
+//! 2. Rectangular problems (`rows < cols`) are squared by `cols − rows` dummy rows of cost
+//!    0 to every column; each starts with a window of the columns the real rows want least.
+//! 3. The sparse problem is solved by shortest augmenting paths (module `sap`); a row that
+//!    reaches no free column (a Hall violation of the graph) doubles the candidates of
+//!    every row its search visited.
+//! 4. Certificate: with the duals `u`, `v` of the sparse optimum, every pair of the dense
+//!    problem must have a reduced cost `c_ij − u_i − v_j ≥ 0` (up to a relative `1e-12`).
+//!    The real rows are checked by the blocked products of the nearest-neighbour search
+//!    (offsets `−v_j`), the dummy rows directly. Violating pairs (at most `candidates` per
+//!    row and round, the most negative) join the graph, their rows are matched again from
+//!    the current duals, and the check repeats until no pair violates it.
+//!
+//! Dual feasibility on all pairs plus complementary slackness on the matching is the
+//! linear-programming optimality condition of the assignment problem, so the returned
+//! assignment is optimal for the dense cost, not only for the candidate graph.
 
-use ndarray::{s, Array1, ArrayView2, Axis};
-use rayon::prelude::*;
+use std::collections::BinaryHeap;
 
+use ndarray::{ArrayView2, Axis};
+
+use crate::brute::{collect_below, Rows, Scores};
 use crate::error::AssignError;
-use crate::lsap::assign_rows;
 use crate::recovery::{target_embedding, PointMapRecovery};
+use crate::sap::SparseAssignment;
 use crate::search::{nearest_rows, Search};
 
-/// Default bound on the dense cost matrix: 64·10⁶ entries (512 MB of `f64`, e.g. 8000 × 8000;
-/// the benchmark shapes have 5000–5002 vertices).
-pub const DEFAULT_MAX_ENTRIES: usize = 64_000_000;
+/// Default number of nearest columns per row, and of nearest rows per column, in the
+/// initial candidate graph (measured against 8 and 32: docs/experiments.md, 2026-12-22).
+pub const DEFAULT_CANDIDATES: usize = 16;
 
-/// The injective point map minimizing `Σ_i ‖Φ_M[T(i)] − (Φ_N C)[i]‖²` over a dense cost
-/// matrix (linear assignment by shortest augmenting paths).
+/// Default bound on the candidate graph: 32·10⁶ pairs (512 MB).
+pub const DEFAULT_MAX_EDGES: usize = 32_000_000;
+
+/// Random columns per row in the initial graph. A bipartite graph in which every vertex
+/// has two random neighbours has a perfect matching with high probability (Walkup 1980),
+/// so these edges (costly, hence rarely in the optimum) keep searches from getting stuck
+/// in clusters of rows that share their nearest columns.
+const RANDOM_EDGES: usize = 2;
+
+/// Relative tolerance of the certificate: a pair violates it when its reduced cost is
+/// below `−TOLERANCE · (c_ij + |u_i| + |v_j|)`, far above the rounding of the potentials.
+const TOLERANCE: f64 = 1e-12;
+
+/// The injective point map minimizing `Σ_i ‖Φ_M[T(i)] − (Φ_N C)[i]‖²`, exactly: shortest
+/// augmenting paths on a sparse candidate graph with a certificate of optimality for the
+/// dense problem (module doc).
 ///
 /// Equal vertex counts give a bijection. With `n_N < n_M` every vertex of N gets a
 /// distinct vertex of M. With `n_N > n_M` the assignment matches every vertex of M to a
 /// distinct vertex of N ([`ExactAssignment::assign`] returns that partial map); the
 /// [`PointMapRecovery`] impl completes it by sending the unmatched vertices of N to their
-/// nearest neighbour. Above [`ExactAssignment::max_entries`] cost entries it fails with
-/// [`AssignError::TooLarge`].
+/// nearest neighbour. A candidate graph above [`ExactAssignment::max_edges`] pairs fails
+/// with [`AssignError::TooLarge`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ExactAssignment {
-    /// Largest dense cost matrix allowed (entries).
-    pub max_entries: usize,
+    /// Candidate columns per row at the start (at least 1).
+    pub candidates: usize,
+    /// Largest candidate graph allowed (pairs).
+    pub max_edges: usize,
 }
 
 impl Default for ExactAssignment {
     fn default() -> Self {
         Self {
-            max_entries: DEFAULT_MAX_ENTRIES,
+            candidates: DEFAULT_CANDIDATES,
+            max_edges: DEFAULT_MAX_EDGES,
         }
     }
+}
+
+/// An optimal assignment of rows to columns and how it was certified.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    /// The column of each row.
+    pub col_of_row: Vec<usize>,
+    /// The total squared distance.
+    pub cost: f64,
+    /// Certificate checks run (the last one passed).
+    pub rounds: usize,
+    /// Pairs in the final candidate graph, dummy rows included.
+    pub edges: usize,
 }
 
 impl ExactAssignment {
@@ -45,33 +98,401 @@ impl ExactAssignment {
     ) -> Result<Vec<Option<usize>>, AssignError> {
         let targets = target_embedding(phi_m, phi_n, c)?;
         let (n_n, n_m) = (phi_n.nrows(), targets.nrows());
-        let entries = n_n.saturating_mul(n_m);
-        if entries > self.max_entries {
-            return Err(AssignError::TooLarge {
-                rows: n_n,
-                cols: n_m,
-                entries,
-                limit: self.max_entries,
-            });
-        }
-        // Rows are the smaller side.
-        let (rows, cols) = if n_n <= n_m {
-            (phi_n, targets.view())
-        } else {
-            (targets.view(), phi_n)
-        };
-        let cost = squared_distances(rows, cols);
-        let matched = assign_rows(&cost, rows.nrows(), cols.nrows());
         if n_n <= n_m {
-            Ok(matched.into_iter().map(Some).collect())
+            let a = self.solve(phi_n, targets.view())?;
+            Ok(a.col_of_row.into_iter().map(Some).collect())
         } else {
+            let a = self.solve(targets.view(), phi_n)?;
             let mut t = vec![None; n_n];
-            for (v, &i) in matched.iter().enumerate() {
+            for (v, &i) in a.col_of_row.iter().enumerate() {
                 t[i] = Some(v);
             }
             Ok(t)
         }
     }
+
+    /// The assignment of every row of `rows` (`n_r × d`) to a distinct row of `cols`
+    /// (`n_c × d`, `n_r ≤ n_c`) minimizing the total squared Euclidean distance, with its
+    /// certificate. Inputs must be finite.
+    pub fn solve(
+        &self,
+        rows: ArrayView2<'_, f64>,
+        cols: ArrayView2<'_, f64>,
+    ) -> Result<Assignment, AssignError> {
+        let (n_r, n_c) = (rows.nrows(), cols.nrows());
+        if rows.ncols() != cols.ncols() {
+            return Err(AssignError::DimensionMismatch(format!(
+                "rows have {} columns, columns {}",
+                rows.ncols(),
+                cols.ncols()
+            )));
+        }
+        if n_r > n_c {
+            return Err(AssignError::DimensionMismatch(format!(
+                "{n_r} rows cannot go to distinct columns among {n_c}"
+            )));
+        }
+        if self.candidates == 0 {
+            return Err(AssignError::InvalidParameter(
+                "exact assignment needs at least 1 candidate per row".into(),
+            ));
+        }
+        if n_r == 0 {
+            return Ok(Assignment {
+                col_of_row: Vec::new(),
+                cost: 0.0,
+                rounds: 0,
+                edges: 0,
+            });
+        }
+        let mut problem = Problem::new(self, rows, cols)?;
+        let mut rounds = 0;
+        loop {
+            rounds += 1;
+            problem.match_free_rows()?;
+            let violations = problem.violations();
+            if violations.is_empty() || problem.add_pairs(&violations)? == 0 {
+                break;
+            }
+        }
+        let col_of_row: Vec<usize> = (0..n_r)
+            .map(|i| problem.lap.col_of_row(i).expect("every row is matched"))
+            .collect();
+        let cost = col_of_row
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| problem.cost(i, j))
+            .sum();
+        Ok(Assignment {
+            col_of_row,
+            cost,
+            rounds,
+            edges: problem.lap.edge_count(),
+        })
+    }
+}
+
+/// The state of one certified solve: the square sparse problem (real rows, then dummy
+/// rows) and each row's candidate count.
+struct Problem<'a> {
+    rows: ArrayView2<'a, f64>,
+    cols: ArrayView2<'a, f64>,
+    lap: SparseAssignment,
+    /// Candidates of each row so far (real rows: its nearest columns; dummy rows: the width
+    /// of its window).
+    width: Vec<usize>,
+    /// The columns from least to most wanted by the real rows: the dummy rows' windows.
+    unwanted: Vec<usize>,
+    /// Each real row's potential when it last passed the certificate (NaN: not yet).
+    passed: Vec<f64>,
+    /// Candidates added per row and round by the certificate.
+    per_round: usize,
+    max_edges: usize,
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        options: &ExactAssignment,
+        rows: ArrayView2<'a, f64>,
+        cols: ArrayView2<'a, f64>,
+    ) -> Result<Self, AssignError> {
+        let (n_r, n_c) = (rows.nrows(), cols.nrows());
+        let k = options.candidates.min(n_c);
+        let needed = n_c.saturating_mul(2 * k + RANDOM_EDGES);
+        if needed > options.max_edges {
+            return Err(too_large(n_r, n_c, needed, options.max_edges));
+        }
+        let nearest_cols =
+            Scores::new(Rows::new(cols), Rows::new(rows), None).map(|_, s| smallest(&s[..n_c], k));
+        let nearest_rows = Scores::new(Rows::new(rows), Rows::new(cols), None)
+            .map(|_, s| smallest(&s[..n_r], k.min(n_r)));
+        let mut wanted = vec![0usize; n_c];
+        nearest_cols
+            .iter()
+            .flatten()
+            .for_each(|&j| wanted[j as usize] += 1);
+        let mut unwanted: Vec<usize> = (0..n_c).collect();
+        unwanted.sort_by_key(|&j| wanted[j]);
+        let mut problem = Self {
+            rows,
+            cols,
+            lap: SparseAssignment::new(n_c),
+            width: vec![k; n_c],
+            unwanted,
+            passed: vec![f64::NAN; n_r],
+            per_round: k,
+            max_edges: options.max_edges,
+        };
+        let mut random = Lcg(0x9E37_79B9_7F4A_7C15);
+        for (i, near) in nearest_cols.iter().enumerate() {
+            let random = (0..RANDOM_EDGES).map(|_| random.below(n_c));
+            for j in near.iter().map(|&j| j as usize).chain(random) {
+                problem.add_real(i, j);
+            }
+        }
+        for (j, near) in nearest_rows.iter().enumerate() {
+            for &i in near {
+                problem.add_real(i as usize, j);
+            }
+        }
+        for t in n_r..n_c {
+            problem.add_window(t, 0, k);
+        }
+        problem.lap.match_cheapest();
+        Ok(problem)
+    }
+
+    /// Adds the pair of real row `i` and column `j` to the graph.
+    fn add_real(&mut self, i: usize, j: usize) {
+        let c = self.cost(i, j);
+        self.lap.add_edge(i, j, c);
+    }
+
+    fn n_real(&self) -> usize {
+        self.rows.nrows()
+    }
+
+    /// The squared distance of real row `i` to column `j`.
+    fn cost(&self, i: usize, j: usize) -> f64 {
+        self.rows
+            .row(i)
+            .iter()
+            .zip(self.cols.row(j))
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum()
+    }
+
+    /// Gives dummy row `t` the columns `from..to` of its window (cost 0).
+    fn add_window(&mut self, t: usize, from: usize, to: usize) {
+        let n_c = self.unwanted.len();
+        let offset = t - self.n_real();
+        for m in from..to.min(n_c) {
+            let j = self.unwanted[(offset + m) % n_c];
+            self.lap.add_edge(t, j, 0.0);
+        }
+    }
+
+    /// Augments every free row, widening the candidates of stuck searches.
+    fn match_free_rows(&mut self) -> Result<(), AssignError> {
+        let mut queue = self.lap.free_rows();
+        while let Some(i) = queue.pop() {
+            if self.lap.col_of_row(i).is_some() {
+                continue;
+            }
+            if let Err(stuck) = self.lap.augment(i) {
+                self.widen(&stuck.rows)?;
+                // Widening may have freed matched rows (new edges below their potential).
+                queue = self.lap.free_rows();
+            }
+        }
+        Ok(())
+    }
+
+    /// Doubles the candidates of the given rows: a dummy row's window, a real row's columns
+    /// of lowest reduced cost `c_ij − v_j` under the current column potentials (where a
+    /// search can go beyond the columns its rows share).
+    fn widen(&mut self, stuck: &[usize]) -> Result<(), AssignError> {
+        let n_c = self.cols.nrows();
+        let mut real = Vec::new();
+        for &r in stuck {
+            let old = self.width[r];
+            let new = (2 * old).min(n_c);
+            if new == old {
+                continue;
+            }
+            let needed = self.lap.edge_count() + (new - old);
+            if needed > self.max_edges {
+                return Err(too_large(self.n_real(), n_c, needed, self.max_edges));
+            }
+            self.width[r] = new;
+            if r >= self.n_real() {
+                self.add_window(r, old, new);
+            } else {
+                real.push(r);
+            }
+        }
+        if real.is_empty() {
+            return Ok(());
+        }
+        let queries = self.rows.select(Axis(0), &real);
+        let offsets: Vec<f64> = self.lap.v.iter().map(|x| -x).collect();
+        let scores = Scores::new(
+            Rows::new(self.cols),
+            Rows::new(queries.view()),
+            Some(&offsets),
+        );
+        let best = scores.map(|q, s| smallest(&s[..n_c], self.width[real[q]]));
+        for (&r, columns) in real.iter().zip(best) {
+            for j in columns {
+                self.add_real(r, j as usize);
+            }
+        }
+        Ok(())
+    }
+
+    /// The pairs whose reduced cost violates the certificate (at most `per_round` per row,
+    /// the most negative): `(row, column, cost)`.
+    ///
+    /// Column potentials only decrease (module `sap`), which only raises reduced costs: a
+    /// real row that passed its last check with the same potential passes again, and only
+    /// the other rows are checked.
+    fn violations(&mut self) -> Vec<(usize, usize, f64)> {
+        let (n_r, n_c) = (self.n_real(), self.cols.nrows());
+        let (u, v) = (&self.lap.u, &self.lap.v);
+        let below = |c: f64, i: usize, j: usize| {
+            c - u[i] - v[j] < -TOLERANCE * (c + u[i].abs() + v[j].abs())
+        };
+        let check: Vec<usize> = (0..n_r).filter(|&i| self.passed[i] != u[i]).collect();
+        let queries = self.rows.select(Axis(0), &check);
+        let offsets: Vec<f64> = v.iter().map(|x| -x).collect();
+        let scores = Scores::new(
+            Rows::new(self.cols),
+            Rows::new(queries.view()),
+            Some(&offsets),
+        );
+        let unit = scores.unit();
+        let real = scores.map(|q, s| {
+            let i = check[q];
+            let norm: f64 = self.rows.row(i).iter().map(|x| x * x).sum();
+            let cut = (u[i] - norm) * unit + 2.0 * scores.error_bound(q);
+            let mut candidates = Vec::new();
+            collect_below(s, cut, &mut candidates);
+            candidates.retain(|&j| j < n_c);
+            let verify = |columns: &[usize]| -> Vec<(usize, f64)> {
+                columns
+                    .iter()
+                    .map(|&j| (j, self.cost(i, j)))
+                    .filter(|&(j, c)| below(c, i, j))
+                    .collect()
+            };
+            // The lowest scores first: those are the most negative reduced costs up to
+            // rounding, and verifying every candidate of a row far from feasible would
+            // cost more than the products.
+            let first = 2 * self.per_round;
+            let mut found = Vec::new();
+            if candidates.len() > first {
+                candidates.select_nth_unstable_by(first, |&a, &b| s[a].total_cmp(&s[b]));
+                found = verify(&candidates[..first]);
+            }
+            if found.is_empty() {
+                found = verify(&candidates);
+            }
+            self.most_negative(i, found.into_iter())
+        });
+        for (&i, found) in check.iter().zip(&real) {
+            self.passed[i] = if found.is_empty() { u[i] } else { f64::NAN };
+        }
+        // The dummy rows are interchangeable (cost 0 everywhere): the columns that violate
+        // for the row of largest potential (a superset of every other's), most violated
+        // first, are dealt out in turn, so that together the rows receive distinct columns.
+        let dummies = n_r..n_c;
+        let highest = dummies
+            .clone()
+            .map(|t| u[t])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let mut open: Vec<usize> = (0..n_c).filter(|&j| -highest - v[j] < 0.0).collect();
+        open.sort_by(|&a, &b| v[b].total_cmp(&v[a]));
+        let d = dummies.len();
+        let dummy = dummies.map(|t| {
+            let violating: Vec<usize> =
+                open.iter().copied().filter(|&j| below(0.0, t, j)).collect();
+            let edges = self.lap.edges(t);
+            let fresh = |j: &usize| !edges.iter().any(|&(k, _)| k as usize == *j);
+            let mut dealt: Vec<usize> = violating
+                .iter()
+                .copied()
+                .skip(t - n_r)
+                .step_by(d)
+                .filter(fresh)
+                .collect();
+            if dealt.is_empty() {
+                dealt = violating.into_iter().filter(fresh).collect();
+            }
+            self.most_negative(t, dealt.into_iter().map(|j| (j, 0.0)))
+        });
+        real.into_iter().chain(dummy).flatten().collect()
+    }
+
+    /// The `per_round` pairs of row `i` with the most negative reduced cost among `found`
+    /// (column, cost), leaving out the pairs the graph has.
+    fn most_negative(
+        &self,
+        i: usize,
+        found: impl Iterator<Item = (usize, f64)>,
+    ) -> Vec<(usize, usize, f64)> {
+        let edges = self.lap.edges(i);
+        let mut found: Vec<(usize, f64)> = found
+            .filter(|&(j, _)| !edges.iter().any(|&(k, _)| k as usize == j))
+            .collect();
+        let reduced = |&(j, c): &(usize, f64)| c - self.lap.u[i] - self.lap.v[j];
+        found.sort_by(|a, b| reduced(a).total_cmp(&reduced(b)));
+        found.truncate(self.per_round);
+        found.into_iter().map(|(j, c)| (i, j, c)).collect()
+    }
+
+    /// Adds the pairs to the graph; returns how many were new.
+    fn add_pairs(&mut self, pairs: &[(usize, usize, f64)]) -> Result<usize, AssignError> {
+        let needed = self.lap.edge_count() + pairs.len();
+        if needed > self.max_edges {
+            return Err(too_large(
+                self.n_real(),
+                self.cols.nrows(),
+                needed,
+                self.max_edges,
+            ));
+        }
+        Ok(pairs
+            .iter()
+            .filter(|&&(i, j, c)| self.lap.add_edge(i, j, c))
+            .count())
+    }
+}
+
+fn too_large(rows: usize, cols: usize, entries: usize, limit: usize) -> AssignError {
+    AssignError::TooLarge {
+        rows,
+        cols,
+        entries,
+        limit,
+    }
+}
+
+/// A 64-bit linear congruential generator (Knuth's MMIX constants): the random edges are
+/// the same on every run.
+struct Lcg(u64);
+
+impl Lcg {
+    /// A number in `0..n` (`n ≥ 1`).
+    fn below(&mut self, n: usize) -> usize {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((self.0 >> 33) % n as u64) as usize
+    }
+}
+
+/// The indices of the `k` smallest scores (`k ≤ scores.len()`), in no particular order.
+fn smallest(scores: &[f32], k: usize) -> Vec<u32> {
+    // Scores and indices packed in one integer whose order is the scores' total order.
+    let key = |j: usize| {
+        let bits = scores[j].to_bits();
+        let ordered = if bits >> 31 == 1 {
+            !bits
+        } else {
+            bits | 0x8000_0000
+        };
+        (u64::from(ordered) << 32) | j as u64
+    };
+    let mut heap: BinaryHeap<u64> = (0..k).map(key).collect();
+    for j in k..scores.len() {
+        let candidate = key(j);
+        let mut top = heap.peek_mut().expect("k ≥ 1");
+        if candidate < *top {
+            *top = candidate;
+        }
+    }
+    heap.into_iter().map(|key| key as u32).collect()
 }
 
 impl PointMapRecovery for ExactAssignment {
@@ -97,30 +518,4 @@ impl PointMapRecovery for ExactAssignment {
             .map(|(p, nn)| p.unwrap_or(nn))
             .collect())
     }
-}
-
-/// Row-major `‖a_i − b_j‖²` (`a.nrows() × b.nrows()`), clamped at 0, by blocked products.
-fn squared_distances(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>) -> Vec<f64> {
-    let norms_b: Array1<f64> = b.outer_iter().map(|r| r.dot(&r)).collect();
-    let cols = b.nrows();
-    let mut cost = vec![0.0; a.nrows() * cols];
-    const BLOCK: usize = 128;
-    cost.par_chunks_mut(BLOCK * cols)
-        .enumerate()
-        .for_each(|(k, chunk)| {
-            let start = k * BLOCK;
-            let block = a.slice(s![start..start + chunk.len() / cols, ..]);
-            let products = block.dot(&b.t());
-            for ((row, p), dst) in block
-                .outer_iter()
-                .zip(products.axis_iter(Axis(0)))
-                .zip(chunk.chunks_mut(cols))
-            {
-                let na = row.dot(&row);
-                for ((d, &pq), &nb) in dst.iter_mut().zip(p.iter()).zip(&norms_b) {
-                    *d = (na + nb - 2.0 * pq).max(0.0);
-                }
-            }
-        });
-    cost
 }

@@ -10,8 +10,9 @@
 //!   up to [`kd_tree_max_dim`] dimensions, a blocked parallel brute force above).
 //! - [`AugmentedNearestNeighbor`]: the same with per-vertex feature columns appended to
 //!   both embeddings.
-//! - [`ExactAssignment`]: linear assignment (shortest augmenting paths, Jonker–Volgenant
-//!   family) on the dense squared-distance matrix: a bijection when `n_M = n_N`.
+//! - [`ExactAssignment`]: the optimal linear assignment of the squared distances (a
+//!   bijection when `n_M = n_N`), by shortest augmenting paths on a sparse candidate graph
+//!   with a certificate of optimality for the dense problem.
 //! - [`Balanced`]: the balanced functional-map recovery (BFM): a pair of maps `N → M`,
 //!   `M → N` fit to `C` and `C⁺` and pushed towards being mutual inverses, by exact
 //!   alternating nearest-neighbour steps.
@@ -39,16 +40,18 @@ mod brute;
 mod error;
 mod exact;
 mod kdtree;
+#[cfg(test)]
 mod lsap;
 mod nn;
 mod recovery;
+mod sap;
 mod search;
 #[cfg(test)]
 mod tests;
 
 pub use balanced::{Balanced, BalancedMaps, ReverseMap};
 pub use error::AssignError;
-pub use exact::{ExactAssignment, DEFAULT_MAX_ENTRIES};
+pub use exact::{Assignment, ExactAssignment, DEFAULT_CANDIDATES, DEFAULT_MAX_EDGES};
 pub use kdtree::KdTree;
 pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
 pub use recovery::{coverage, many_to_one, PointMapRecovery};

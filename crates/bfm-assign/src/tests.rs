@@ -139,7 +139,10 @@ fn exact_handles_rectangular_and_large_inputs() {
     used.sort_unstable();
     used.dedup();
     assert_eq!(used.len(), 30);
-    let small = ExactAssignment { max_entries: 100 };
+    let small = ExactAssignment {
+        max_edges: 100,
+        ..ExactAssignment::default()
+    };
     assert!(matches!(
         small.recover(phi_m.view(), phi_n.view(), c.view()),
         Err(AssignError::TooLarge {
@@ -147,6 +150,98 @@ fn exact_handles_rectangular_and_large_inputs() {
             cols: 50,
             ..
         })
+    ));
+}
+
+/// The dense optimum (reference solver) of the squared distances between the rows.
+fn dense_optimum(rows: ArrayView2<'_, f64>, cols: ArrayView2<'_, f64>) -> f64 {
+    let (n_r, n_c) = (rows.nrows(), cols.nrows());
+    let cost: Vec<f64> = (0..n_r)
+        .flat_map(|i| {
+            (0..n_c).map(move |j| {
+                rows.row(i)
+                    .iter()
+                    .zip(cols.row(j))
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+            })
+        })
+        .collect();
+    let a = crate::lsap::assign_rows(&cost, n_r, n_c);
+    a.iter().enumerate().map(|(i, &j)| cost[i * n_c + j]).sum()
+}
+
+/// The certified sparse solve equals the dense optimum on problems built to defeat a
+/// candidate graph: embeddings collapsed onto few clusters (every row's nearest columns
+/// are the same few, so the optimum uses far ones), rectangular problems, duplicated
+/// points, many dummy rows, and a single candidate per row.
+#[test]
+fn certified_sparse_assignment_equals_the_dense_optimum() {
+    let mut cases = Vec::new();
+    for (seed, n_r, n_c, d) in [
+        (1, 200, 200, 3),
+        (2, 150, 180, 5),
+        (3, 1, 7, 2),
+        (4, 64, 64, 1),
+    ] {
+        cases.push((noise(seed, (n_r, d)), noise(seed + 100, (n_c, d))));
+    }
+    // Rows collapsed onto 3 points, columns spread: many-to-one in the extreme.
+    let spread = noise(11, (120, 4));
+    let collapsed = Array2::from_shape_fn((120, 4), |(i, l)| spread[[i % 3, l]] * 0.1);
+    cases.push((collapsed.clone(), spread.clone()));
+    // Duplicated columns (exact ties) and a rectangular collapsed problem.
+    let dup = Array2::from_shape_fn((90, 2), |(i, l)| spread[[i / 3, l]]);
+    cases.push((noise(12, (60, 2)), dup));
+    cases.push((
+        collapsed.slice(ndarray::s![..40, ..]).to_owned(),
+        spread.clone(),
+    ));
+    // Many dummy rows whose potentials differ: 30 and 350 spare columns, random and with
+    // the rows collapsed onto 5 points.
+    cases.push((noise(13, (300, 3)), noise(14, (330, 3))));
+    cases.push((noise(15, (50, 2)), noise(16, (400, 2))));
+    let few = Array2::from_shape_fn((100, 4), |(i, l)| spread[[i % 5, l]] * 0.5);
+    cases.push((few, noise(17, (200, 4))));
+    for candidates in [1, 4, 16] {
+        let solver = ExactAssignment {
+            candidates,
+            ..ExactAssignment::default()
+        };
+        for (rows, cols) in &cases {
+            let a = solver.solve(rows.view(), cols.view()).unwrap();
+            let mut used = a.col_of_row.clone();
+            used.sort_unstable();
+            used.dedup();
+            assert_eq!(used.len(), rows.nrows(), "injective");
+            let want = dense_optimum(rows.view(), cols.view());
+            assert!(
+                (a.cost - want).abs() <= 1e-9 * want.max(1e-300),
+                "{} × {} with {candidates} candidates: {} against the dense {want}",
+                rows.nrows(),
+                cols.nrows(),
+                a.cost
+            );
+        }
+    }
+}
+
+#[test]
+fn certified_sparse_assignment_rejects_bad_shapes() {
+    let s = ExactAssignment::default();
+    let (a, b) = (noise(1, (5, 2)), noise(2, (4, 2)));
+    assert!(matches!(
+        s.solve(a.view(), b.view()),
+        Err(AssignError::DimensionMismatch(_))
+    ));
+    assert!(matches!(
+        s.solve(b.view(), noise(3, (6, 3)).view()),
+        Err(AssignError::DimensionMismatch(_))
+    ));
+    let none = ExactAssignment { candidates: 0, ..s };
+    assert!(matches!(
+        none.solve(b.view(), a.view()),
+        Err(AssignError::InvalidParameter(_))
     ));
 }
 
