@@ -306,6 +306,14 @@ fn next_down(x: f32) -> f32 {
 
 /// Among `candidates` (increasing indices), the row of `targets` nearest to row `query` of
 /// `queries` by `f64` squared distance, the first on ties; `None` when there is no
+/// `Σ (a_l − b_l)²` over two equally long sequences of coordinates.
+pub(crate) fn squared_distance(
+    a: impl IntoIterator<Item = f64>,
+    b: impl IntoIterator<Item = f64>,
+) -> f64 {
+    a.into_iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
 /// candidate.
 pub(crate) fn nearest_candidate(
     targets: Rows<'_>,
@@ -313,13 +321,7 @@ pub(crate) fn nearest_candidate(
     query: usize,
     candidates: impl IntoIterator<Item = usize>,
 ) -> Option<usize> {
-    let distance = |j: usize| {
-        targets
-            .row(j)
-            .zip(queries.row(query))
-            .map(|(x, q)| (x - q) * (x - q))
-            .sum::<f64>()
-    };
+    let distance = |j: usize| squared_distance(targets.row(j), queries.row(query));
     let mut best: Option<(usize, f64)> = None;
     for j in candidates {
         let dj = distance(j);

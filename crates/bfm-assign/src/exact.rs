@@ -25,9 +25,10 @@ use std::collections::BinaryHeap;
 
 use ndarray::{ArrayView2, Axis};
 
-use crate::brute::{collect_below, Rows, Scores};
+use crate::brute::{collect_below, squared_distance, Rows, Scores};
 use crate::error::AssignError;
 use crate::recovery::{target_embedding, PointMapRecovery};
+use crate::rng::Lcg;
 use crate::sap::SparseAssignment;
 use crate::search::{nearest_rows, Search};
 
@@ -96,13 +97,21 @@ impl ExactAssignment {
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
     ) -> Result<Vec<Option<usize>>, AssignError> {
-        let targets = target_embedding(phi_m, phi_n, c)?;
+        self.assign_to(target_embedding(phi_m, phi_n, c)?.view(), phi_n)
+    }
+
+    /// [`ExactAssignment::assign`] given the targets `Φ_M Cᵀ`.
+    fn assign_to(
+        &self,
+        targets: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+    ) -> Result<Vec<Option<usize>>, AssignError> {
         let (n_n, n_m) = (phi_n.nrows(), targets.nrows());
         if n_n <= n_m {
-            let a = self.solve(phi_n, targets.view())?;
+            let a = self.solve(phi_n, targets)?;
             Ok(a.col_of_row.into_iter().map(Some).collect())
         } else {
-            let a = self.solve(targets.view(), phi_n)?;
+            let a = self.solve(targets, phi_n)?;
             let mut t = vec![None; n_n];
             for (v, &i) in a.col_of_row.iter().enumerate() {
                 t[i] = Some(v);
@@ -198,10 +207,12 @@ impl<'a> Problem<'a> {
     ) -> Result<Self, AssignError> {
         let (n_r, n_c) = (rows.nrows(), cols.nrows());
         let k = options.candidates.min(n_c);
-        let needed = n_c.saturating_mul(2 * k + RANDOM_EDGES);
-        if needed > options.max_edges {
-            return Err(too_large(n_r, n_c, needed, options.max_edges));
-        }
+        check_edges(
+            n_r,
+            n_c,
+            n_c.saturating_mul(2 * k + RANDOM_EDGES),
+            options.max_edges,
+        )?;
         let nearest_cols =
             Scores::new(Rows::new(cols), Rows::new(rows), None).map(|_, s| smallest(&s[..n_c], k));
         let nearest_rows = Scores::new(Rows::new(rows), Rows::new(cols), None)
@@ -254,12 +265,32 @@ impl<'a> Problem<'a> {
 
     /// The squared distance of real row `i` to column `j`.
     fn cost(&self, i: usize, j: usize) -> f64 {
-        self.rows
-            .row(i)
-            .iter()
-            .zip(self.cols.row(j))
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum()
+        squared_distance(
+            self.rows.row(i).iter().copied(),
+            self.cols.row(j).iter().copied(),
+        )
+    }
+
+    /// Fails when `extra` more pairs would take the graph above `max_edges`.
+    fn check_room(&self, extra: usize) -> Result<(), AssignError> {
+        check_edges(
+            self.n_real(),
+            self.cols.nrows(),
+            self.lap.edge_count() + extra,
+            self.max_edges,
+        )
+    }
+
+    /// The scores of the real rows `rows` against every column with the offsets `−v_j`:
+    /// `c_ij − v_j − ‖a_i‖²` in the scores' units.
+    fn reduced_scores(&self, rows: &[usize]) -> Scores {
+        let queries = self.rows.select(Axis(0), rows);
+        let offsets: Vec<f64> = self.lap.v.iter().map(|x| -x).collect();
+        Scores::new(
+            Rows::new(self.cols),
+            Rows::new(queries.view()),
+            Some(&offsets),
+        )
     }
 
     /// Gives dummy row `t` the columns `from..to` of its window (cost 0).
@@ -300,10 +331,7 @@ impl<'a> Problem<'a> {
             if new == old {
                 continue;
             }
-            let needed = self.lap.edge_count() + (new - old);
-            if needed > self.max_edges {
-                return Err(too_large(self.n_real(), n_c, needed, self.max_edges));
-            }
+            self.check_room(new - old)?;
             self.width[r] = new;
             if r >= self.n_real() {
                 self.add_window(r, old, new);
@@ -314,13 +342,7 @@ impl<'a> Problem<'a> {
         if real.is_empty() {
             return Ok(());
         }
-        let queries = self.rows.select(Axis(0), &real);
-        let offsets: Vec<f64> = self.lap.v.iter().map(|x| -x).collect();
-        let scores = Scores::new(
-            Rows::new(self.cols),
-            Rows::new(queries.view()),
-            Some(&offsets),
-        );
+        let scores = self.reduced_scores(&real);
         let best = scores.map(|q, s| smallest(&s[..n_c], self.width[real[q]]));
         for (&r, columns) in real.iter().zip(best) {
             for j in columns {
@@ -343,13 +365,7 @@ impl<'a> Problem<'a> {
             c - u[i] - v[j] < -TOLERANCE * (c + u[i].abs() + v[j].abs())
         };
         let check: Vec<usize> = (0..n_r).filter(|&i| self.passed[i] != u[i]).collect();
-        let queries = self.rows.select(Axis(0), &check);
-        let offsets: Vec<f64> = v.iter().map(|x| -x).collect();
-        let scores = Scores::new(
-            Rows::new(self.cols),
-            Rows::new(queries.view()),
-            Some(&offsets),
-        );
+        let scores = self.reduced_scores(&check);
         let unit = scores.unit();
         let real = scores.map(|q, s| {
             let i = check[q];
@@ -396,8 +412,7 @@ impl<'a> Problem<'a> {
         let dummy = dummies.map(|t| {
             let violating: Vec<usize> =
                 open.iter().copied().filter(|&j| below(0.0, t, j)).collect();
-            let edges = self.lap.edges(t);
-            let fresh = |j: &usize| !edges.iter().any(|&(k, _)| k as usize == *j);
+            let fresh = |j: &usize| !self.lap.has_edge(t, *j);
             let mut dealt: Vec<usize> = violating
                 .iter()
                 .copied()
@@ -420,10 +435,8 @@ impl<'a> Problem<'a> {
         i: usize,
         found: impl Iterator<Item = (usize, f64)>,
     ) -> Vec<(usize, usize, f64)> {
-        let edges = self.lap.edges(i);
-        let mut found: Vec<(usize, f64)> = found
-            .filter(|&(j, _)| !edges.iter().any(|&(k, _)| k as usize == j))
-            .collect();
+        let mut found: Vec<(usize, f64)> =
+            found.filter(|&(j, _)| !self.lap.has_edge(i, j)).collect();
         let reduced = |&(j, c): &(usize, f64)| c - self.lap.u[i] - self.lap.v[j];
         found.sort_by(|a, b| reduced(a).total_cmp(&reduced(b)));
         found.truncate(self.per_round);
@@ -432,15 +445,7 @@ impl<'a> Problem<'a> {
 
     /// Adds the pairs to the graph; returns how many were new.
     fn add_pairs(&mut self, pairs: &[(usize, usize, f64)]) -> Result<usize, AssignError> {
-        let needed = self.lap.edge_count() + pairs.len();
-        if needed > self.max_edges {
-            return Err(too_large(
-                self.n_real(),
-                self.cols.nrows(),
-                needed,
-                self.max_edges,
-            ));
-        }
+        self.check_room(pairs.len())?;
         Ok(pairs
             .iter()
             .filter(|&&(i, j, c)| self.lap.add_edge(i, j, c))
@@ -448,28 +453,17 @@ impl<'a> Problem<'a> {
     }
 }
 
-fn too_large(rows: usize, cols: usize, entries: usize, limit: usize) -> AssignError {
-    AssignError::TooLarge {
-        rows,
-        cols,
-        entries,
-        limit,
+/// Fails with [`AssignError::TooLarge`] when `needed` candidate pairs exceed `limit`.
+fn check_edges(rows: usize, cols: usize, needed: usize, limit: usize) -> Result<(), AssignError> {
+    if needed > limit {
+        return Err(AssignError::TooLarge {
+            rows,
+            cols,
+            entries: needed,
+            limit,
+        });
     }
-}
-
-/// A 64-bit linear congruential generator (Knuth's MMIX constants): the random edges are
-/// the same on every run.
-struct Lcg(u64);
-
-impl Lcg {
-    /// A number in `0..n` (`n ≥ 1`).
-    fn below(&mut self, n: usize) -> usize {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((self.0 >> 33) % n as u64) as usize
-    }
+    Ok(())
 }
 
 /// The indices of the `k` smallest scores (`k ≤ scores.len()`), in no particular order.
@@ -506,11 +500,11 @@ impl PointMapRecovery for ExactAssignment {
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
     ) -> Result<Vec<usize>, AssignError> {
-        let partial = self.assign(phi_m, phi_n, c)?;
+        let targets = target_embedding(phi_m, phi_n, c)?;
+        let partial = self.assign_to(targets.view(), phi_n)?;
         if partial.iter().all(Option::is_some) {
             return Ok(partial.into_iter().flatten().collect());
         }
-        let targets = target_embedding(phi_m, phi_n, c)?;
         let nearest = nearest_rows(targets.view(), phi_n, Search::Auto);
         Ok(partial
             .into_iter()

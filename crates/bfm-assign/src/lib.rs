@@ -44,6 +44,7 @@ mod kdtree;
 mod lsap;
 mod nn;
 mod recovery;
+mod rng;
 mod sap;
 mod search;
 #[cfg(test)]

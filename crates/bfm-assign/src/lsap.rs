@@ -101,7 +101,7 @@ mod tests {
 
     #[test]
     fn optimal_on_small_problems() {
-        let mut state = 7u64;
+        let mut rng = crate::rng::Lcg(7);
         for (rows, cols) in [
             (1, 1),
             (3, 3),
@@ -114,12 +114,7 @@ mod tests {
         ] {
             for _ in 0..20 {
                 let cost: Vec<f64> = (0..rows * cols)
-                    .map(|_| {
-                        state = state
-                            .wrapping_mul(6364136223846793005)
-                            .wrapping_add(1442695040888963407);
-                        ((state >> 40) % 10) as f64
-                    })
+                    .map(|_| ((rng.next_u64() >> 40) % 10) as f64)
                     .collect();
                 let a = assign_rows(&cost, rows, cols);
                 let mut seen = a.clone();

@@ -29,6 +29,8 @@ pub(crate) struct Stuck {
 pub(crate) struct SparseAssignment {
     /// Each row's edges: column and cost.
     edges: Vec<Vec<(u32, f64)>>,
+    /// The total number of edges.
+    edge_count: usize,
     /// Row potentials.
     pub(crate) u: Vec<f64>,
     /// Column potentials.
@@ -83,6 +85,7 @@ impl SparseAssignment {
     pub(crate) fn new(n: usize) -> Self {
         Self {
             edges: vec![Vec::new(); n],
+            edge_count: 0,
             u: vec![0.0; n],
             v: vec![0.0; n],
             col_of_row: vec![NONE; n],
@@ -104,12 +107,12 @@ impl SparseAssignment {
 
     /// The total number of edges.
     pub(crate) fn edge_count(&self) -> usize {
-        self.edges.iter().map(Vec::len).sum()
+        self.edge_count
     }
 
-    /// The edges of row `i`.
-    pub(crate) fn edges(&self, i: usize) -> &[(u32, f64)] {
-        &self.edges[i]
+    /// Whether row `i` has an edge to column `j`.
+    pub(crate) fn has_edge(&self, i: usize, j: usize) -> bool {
+        self.edges[i].iter().any(|&(k, _)| k as usize == j)
     }
 
     /// The column matched to row `i`, if any.
@@ -122,10 +125,11 @@ impl SparseAssignment {
     /// was added. A matched row whose new edge has a negative reduced cost is freed (its
     /// potential no longer bounds the new edge), to be augmented again.
     pub(crate) fn add_edge(&mut self, i: usize, j: usize, c: f64) -> bool {
-        if self.edges[i].iter().any(|&(k, _)| k as usize == j) {
+        if self.has_edge(i, j) {
             return false;
         }
         self.edges[i].push((j as u32, c));
+        self.edge_count += 1;
         if self.col_of_row[i] != NONE && c - self.u[i] - self.v[j] < 0.0 {
             let k = self.col_of_row[i] as usize;
             self.row_of_col[k] = NONE;

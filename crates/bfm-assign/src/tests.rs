@@ -2,6 +2,7 @@
 
 use ndarray::{Array2, ArrayView2};
 
+use crate::rng::Lcg;
 use crate::*;
 
 fn noise(seed: u64, shape: (usize, usize)) -> Array2<f64> {
@@ -17,23 +18,15 @@ fn noise(seed: u64, shape: (usize, usize)) -> Array2<f64> {
 /// A deterministic source of uniform numbers in `[0, 1)` (64-bit LCG), for the unit tests
 /// of the search structures.
 pub(crate) fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut state = seed;
-    move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    }
+    let mut rng = Lcg(seed);
+    move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn permutation(n: usize, seed: u64) -> Vec<usize> {
     let mut p: Vec<usize> = (0..n).collect();
-    let mut state = seed | 1;
+    let mut rng = Lcg(seed | 1);
     for i in (1..n).rev() {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        p.swap(i, (state >> 33) as usize % (i + 1));
+        p.swap(i, rng.below(i + 1));
     }
     p
 }
