@@ -16,13 +16,9 @@ sizes=${1:-1000,5000,20000}
 noise=${2:-0,0.3}
 max_rows=${3:-}
 out=bench/out/assignment
-venv=bench/.venv
 
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
-"$venv/bin/python" -c "import scipy, numpy" 2>/dev/null \
-    || "$venv/bin/pip" install --quiet scipy numpy
+. bench/venv.sh
+bench_venv "import scipy, numpy" scipy numpy
 
 mkdir -p "$out"
 echo "load before: $(uptime)"

@@ -17,13 +17,9 @@ levels=${2:-1}
 sources=${3:-100}
 matrix=${4:-1}
 out=bench/out/geodesic
-venv=bench/.venv
 
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
-"$venv/bin/python" -c "import potpourri3d, gdist, numpy" 2>/dev/null \
-    || "$venv/bin/pip" install --quiet potpourri3d tvb-gdist numpy
+. bench/venv.sh
+bench_venv "import potpourri3d, gdist, numpy" potpourri3d tvb-gdist numpy
 
 mkdir -p "$out"
 if [[ "$mesh" =~ ^icosphere([0-9]+)$ ]]; then

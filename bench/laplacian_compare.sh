@@ -13,12 +13,9 @@ dense="${4:-80000}"
 out="$here/out/laplacian"
 mkdir -p "$out"
 
-if [ ! -x "$here/.venv/bin/python" ]; then
-  python3 -m venv "$here/.venv"
-fi
-py="$here/.venv/bin/python"
-"$py" -c 'import robust_laplacian, scipy' 2>/dev/null ||
-  "$here/.venv/bin/pip" install --quiet numpy scipy robust_laplacian
+. "$here/venv.sh"
+bench_venv "import robust_laplacian, scipy" numpy scipy robust_laplacian
+py="$venv/bin/python"
 
 cd "$root"
 cargo build --release --quiet -p bfm

@@ -1,14 +1,11 @@
 # Shared set-up of the pyFM benchmarks (sourced by pyfm_compare.sh and zoomout_compare.sh):
 # the venv with pyfmaps, the `py` runner with PYFM_THREADS BLAS/OpenMP threads (default 1),
 # and the geodesic cache folder of "$dataset". Expects $here and $dataset.
-venv="$here/.venv"
 cache="${BFM_GEODESIC_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/bfm/geodesics/$(basename "$dataset")}"
 threads="${PYFM_THREADS:-1}"
 
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-fi
-"$venv/bin/python" -c "import pyFM" 2>/dev/null || "$venv/bin/pip" install --quiet pyfmaps
+. "$here/venv.sh"
+bench_venv "import pyFM" pyfmaps
 py() {
   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS="$threads" \
     OMP_NUM_THREADS="$threads" "$venv/bin/python" "$@"

@@ -11,11 +11,9 @@ mesh="${BFM_CAT0:-$root/../shared/data/TOSCA_Isometric/vtx_5k/cat0.off}"
 out="$here/out/spectral"
 mkdir -p "$out"
 
-if [ ! -x "$here/.venv/bin/python" ]; then
-  python3 -m venv "$here/.venv"
-  "$here/.venv/bin/pip" install --quiet numpy scipy threadpoolctl
-fi
-py="$here/.venv/bin/python"
+. "$here/venv.sh"
+bench_venv "import numpy, scipy, threadpoolctl" numpy scipy threadpoolctl
+py="$venv/bin/python"
 
 cd "$root"
 # BFM_PROFILE=test (opt-level 2) reuses the test build when a release build is too costly.
