@@ -27,7 +27,7 @@ use ndarray::{ArrayView2, Axis};
 
 use crate::brute::{collect_below, squared_distance, Rows, Scores};
 use crate::error::AssignError;
-use crate::recovery::{target_embedding, PointMapRecovery};
+use crate::recovery::{all_finite, target_embedding, PointMapRecovery};
 use crate::rng::Lcg;
 use crate::sap::SparseAssignment;
 use crate::search::{nearest_rows, Search};
@@ -122,7 +122,10 @@ impl ExactAssignment {
 
     /// The assignment of every row of `rows` (`n_r × d`) to a distinct row of `cols`
     /// (`n_c × d`, `n_r ≤ n_c`) minimizing the total squared Euclidean distance, with its
-    /// certificate. Inputs must be finite.
+    /// certificate. Errors: [`AssignError::DimensionMismatch`] for other column counts or
+    /// `n_r > n_c`, [`AssignError::NonFinite`] for NaN or infinite entries,
+    /// [`AssignError::InvalidParameter`] for squared distances beyond `f64` or no candidate,
+    /// [`AssignError::TooLarge`] above [`ExactAssignment::max_edges`].
     pub fn solve(
         &self,
         rows: ArrayView2<'_, f64>,
@@ -139,6 +142,25 @@ impl ExactAssignment {
         if n_r > n_c {
             return Err(AssignError::DimensionMismatch(format!(
                 "{n_r} rows cannot go to distinct columns among {n_c}"
+            )));
+        }
+        for (a, what) in [(rows, "rows"), (cols, "columns")] {
+            if !all_finite(a) {
+                return Err(AssignError::NonFinite(what));
+            }
+        }
+        // Every pair's squared distance must be finite: an infinite cost is no edge to the
+        // searches, and the certificate could not be met.
+        let largest = |a: ArrayView2<'_, f64>| {
+            a.rows()
+                .into_iter()
+                .map(|r| r.dot(&r).sqrt())
+                .fold(0.0, f64::max)
+        };
+        let reach = largest(rows) + largest(cols);
+        if !(reach * reach).is_finite() {
+            return Err(AssignError::InvalidParameter(format!(
+                "points up to {reach:e} apart: their squared distances overflow"
             )));
         }
         if self.candidates == 0 {

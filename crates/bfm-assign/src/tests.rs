@@ -220,7 +220,7 @@ fn certified_sparse_assignment_equals_the_dense_optimum() {
 }
 
 #[test]
-fn certified_sparse_assignment_rejects_bad_shapes() {
+fn certified_sparse_assignment_rejects_bad_input() {
     let s = ExactAssignment::default();
     let (a, b) = (noise(1, (5, 2)), noise(2, (4, 2)));
     assert!(matches!(
@@ -230,6 +230,17 @@ fn certified_sparse_assignment_rejects_bad_shapes() {
     assert!(matches!(
         s.solve(b.view(), noise(3, (6, 3)).view()),
         Err(AssignError::DimensionMismatch(_))
+    ));
+    let mut nan = b.clone();
+    nan[[2, 1]] = f64::NAN;
+    assert_eq!(
+        s.solve(nan.view(), a.view()),
+        Err(AssignError::NonFinite("rows"))
+    );
+    let huge = a.mapv(|x| x * 1e160);
+    assert!(matches!(
+        s.solve(b.view(), huge.view()),
+        Err(AssignError::InvalidParameter(_))
     ));
     let none = ExactAssignment { candidates: 0, ..s };
     assert!(matches!(
