@@ -35,6 +35,9 @@
 //! # Ok::<(), bfm_assign::AssignError>(())
 //! ```
 
+// Links the system OpenBLAS behind ndarray-linalg's LAPACK calls.
+use bfm_openblas as _;
+
 mod balanced;
 mod brute;
 mod error;

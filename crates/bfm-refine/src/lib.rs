@@ -47,6 +47,9 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+// Links the system OpenBLAS behind ndarray-linalg's LAPACK calls.
+use bfm_openblas as _;
+
 mod align;
 mod bijective;
 mod domain;

@@ -38,6 +38,9 @@
 //! # Ok::<(), bfm_spectral::SpectralError>(())
 //! ```
 
+// Links the system OpenBLAS behind ndarray-linalg's LAPACK calls.
+use bfm_openblas as _;
+
 mod basis;
 mod dense;
 mod error;
