@@ -178,3 +178,26 @@ fn the_pose_pair_given_as_shuffled_clouds_matches_as_well_as_the_meshes() {
         "{e}"
     );
 }
+
+#[test]
+fn four_pairs_matched_from_four_threads_at_once_give_the_sequential_maps() {
+    // What the Python package allows (threads releasing the GIL): the whole pipeline,
+    // OpenBLAS calls included, entered from several threads at the same time.
+    bfm_openblas::set_num_threads(1);
+    let pairs: Vec<_> = (1..=4).map(|seed| pose_pair(1000, seed).unwrap()).collect();
+    let options = MatchOptions {
+        k_basis: 40,
+        ..small()
+    };
+    let run = |pair: &bfm_shapes::PosePair| {
+        match_shapes(pair.a.mesh(), pair.b.mesh(), &options, &mut Silent)
+            .unwrap()
+            .map
+    };
+    let sequential: Vec<_> = pairs.iter().map(run).collect();
+    let threaded: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = pairs.iter().map(|p| s.spawn(move || run(p))).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, threaded);
+}

@@ -128,10 +128,7 @@ impl<'a> ShapeContext<'a> {
     /// Total mass `1ᵀ M 1` of the basis' inner product (the surface area for a lumped-area
     /// mass, `n` for the identity mass): the unit of the scale normalization of HKS/WKS.
     pub fn mass_total(&self) -> f64 {
-        match self.basis.mass() {
-            Mass::Diagonal(d) => d.iter().sum(),
-            Mass::Sparse(m) => m.values().iter().sum(),
-        }
+        self.basis.mass().total()
     }
 
     /// Per-vertex weights of area-weighted averages: the row sums of the mass.

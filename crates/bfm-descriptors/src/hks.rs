@@ -1,5 +1,6 @@
 //! The heat kernel signature (Sun, Ovsjanikov & Guibas 2009).
 
+use bfm_spectral::Basis;
 use ndarray::Array2;
 
 use crate::context::ShapeContext;
@@ -35,6 +36,12 @@ impl Default for Hks {
 }
 
 impl Hks {
+    /// The `n × n_times` descriptor of a basis (its eigenpairs and mass; no mesh needed).
+    pub fn of_basis(&self, basis: &dyn Basis) -> Result<Array2<f64>, DescriptorError> {
+        let times = self.times(basis.eigenvalues())?;
+        heat_kernel_signature(basis, &times, self.normalize)
+    }
+
     /// The diffusion times for a spectrum.
     pub fn times(&self, eigenvalues: &[f64]) -> Result<Vec<f64>, DescriptorError> {
         at_least_one("n_times", self.n_times)?;
@@ -44,9 +51,10 @@ impl Hks {
 }
 
 /// The heat kernel signature at explicit diffusion times: an `n × times.len()` matrix,
-/// normalized as described at [`Hks`] when `normalize` is set.
+/// normalized as described at [`Hks`] when `normalize` is set. It needs only the basis (its
+/// eigenpairs and mass), not the mesh.
 pub fn heat_kernel_signature(
-    context: &ShapeContext<'_>,
+    basis: &dyn Basis,
     times: &[f64],
     normalize: bool,
 ) -> Result<Array2<f64>, DescriptorError> {
@@ -54,7 +62,6 @@ pub fn heat_kernel_signature(
     for &t in times {
         positive("diffusion time", t)?;
     }
-    let basis = context.basis();
     // clamp the (numerically ±ε) zero eigenvalues at 0
     let lambda: Vec<f64> = basis.eigenvalues().iter().map(|l| l.max(0.0)).collect();
     let weights = Array2::from_shape_fn((lambda.len(), times.len()), |(k, j)| {
@@ -62,7 +69,7 @@ pub fn heat_kernel_signature(
     });
     let mut h = weighted_squares(basis.eigenvectors(), &weights);
     if normalize {
-        let area = context.mass_total();
+        let area = basis.mass().total();
         for (j, mut column) in h.columns_mut().into_iter().enumerate() {
             let trace: f64 = weights.column(j).sum();
             column.mapv_inplace(|v| v * area / trace);
@@ -77,7 +84,6 @@ impl Descriptor for Hks {
     }
 
     fn compute(&self, context: &ShapeContext<'_>) -> Result<Array2<f64>, DescriptorError> {
-        let times = self.times(context.basis().eigenvalues())?;
-        heat_kernel_signature(context, &times, self.normalize)
+        self.of_basis(context.basis())
     }
 }

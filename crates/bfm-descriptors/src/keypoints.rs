@@ -32,7 +32,7 @@ impl KeypointField {
         match self {
             KeypointField::Hks { position } => {
                 let t = hks_time(context, *position)?;
-                Ok(heat_kernel_signature(context, &[t], true)?
+                Ok(heat_kernel_signature(context.basis(), &[t], true)?
                     .column(0)
                     .to_vec())
             }

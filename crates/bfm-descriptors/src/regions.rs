@@ -233,7 +233,7 @@ pub fn detect_regions(
             hks_time(context, s)
         })
         .collect::<Result<Vec<f64>, _>>()?;
-    let hks = heat_kernel_signature(context, &times, true)?;
+    let hks = heat_kernel_signature(context.basis(), &times, true)?;
     let graph = context.graph();
     let weights = context.vertex_weights();
     let total: f64 = weights.iter().sum();

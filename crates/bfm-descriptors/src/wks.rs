@@ -1,5 +1,6 @@
 //! The wave kernel signature (Aubry, Schlickewei & Cremers 2011).
 
+use bfm_spectral::Basis;
 use ndarray::Array2;
 
 use crate::context::ShapeContext;
@@ -79,7 +80,13 @@ impl Descriptor for Wks {
     }
 
     fn compute(&self, context: &ShapeContext<'_>) -> Result<Array2<f64>, DescriptorError> {
-        let basis = context.basis();
+        self.of_basis(context.basis())
+    }
+}
+
+impl Wks {
+    /// The `n × n_energies` descriptor of a basis (its eigenpairs and mass; no mesh needed).
+    pub fn of_basis(&self, basis: &dyn Basis) -> Result<Array2<f64>, DescriptorError> {
         let lambda = basis.eigenvalues();
         let (energies, sigma) = self.energies(lambda)?;
         let max = lambda.last().copied().unwrap_or(0.0);
@@ -93,7 +100,7 @@ impl Descriptor for Wks {
         });
         let mut w = weighted_squares(basis.eigenvectors(), &weights);
         let scale = if self.normalize {
-            context.mass_total()
+            basis.mass().total()
         } else {
             1.0
         };

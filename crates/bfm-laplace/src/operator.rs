@@ -43,6 +43,15 @@ impl Mass {
         weights
     }
 
+    /// The total mass `1ᵀ M 1` (the surface area for a lumped-area mass, `n` for the
+    /// identity mass).
+    pub fn total(&self) -> f64 {
+        match self {
+            Mass::Diagonal(d) => d.iter().sum(),
+            Mass::Sparse(m) => m.values().iter().sum(),
+        }
+    }
+
     /// `y = M x`.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         match self {

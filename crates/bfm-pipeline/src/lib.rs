@@ -81,6 +81,7 @@ mod progress;
 mod shape;
 mod solve;
 mod starts;
+mod surface;
 mod symmetry;
 mod validate;
 
@@ -97,7 +98,7 @@ pub use input::{ConditionedMesh, Repairs};
 pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
-    MatchOptions, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
+    MatchOptions, Preset, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, recovery, refine, refine_chosen};
@@ -108,6 +109,7 @@ pub use starts::{
     candidate_score, choose, eligible, map_overlap, overlap_waived, screen, sign_starts,
     CandidateScore, Screened, Start, StartOrigin, DUPLICATE_START_DISTANCE,
 };
+pub use surface::{laplace_operator, Surface};
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,
 };

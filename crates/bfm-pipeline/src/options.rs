@@ -556,6 +556,69 @@ pub fn parse_descriptor_list(list: &str) -> Result<Vec<DescriptorKind>, UnknownC
     Ok(kinds)
 }
 
+/// A named variant of a pipeline's options: what `bfm eval --methods` compares (as
+/// `bfm-NAME`, `bfm` for the default) and what the Python package's `preset=` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Preset {
+    /// The options as they are.
+    #[default]
+    Default,
+    /// The descriptor solve's map alone: no start search, no refinement.
+    Init,
+    /// No start search.
+    NoStarts,
+    /// Every sign start, ranked by the extrinsic residual ([`StartSearch::extrinsic`]): for
+    /// animals of different species.
+    Extrinsic,
+    /// No orientation term.
+    NoOrient,
+    /// The balanced point-map recovery.
+    Balanced,
+    /// The exact (linear assignment) point-map recovery.
+    Exact,
+    /// The paper's BFM alone: the intrinsic descriptor families, the balanced recovery, no
+    /// orientation term, no start search, no refinement.
+    Paper,
+}
+
+named_choice!(Preset, "preset", {
+    Default => "default",
+    Init => "init",
+    NoStarts => "nostarts",
+    Extrinsic => "extrinsic",
+    NoOrient => "noorient",
+    Balanced => "balanced",
+    Exact => "exact",
+    Paper => "paper",
+});
+
+impl Preset {
+    /// `base` changed as the preset says.
+    pub fn apply(self, base: &MatchOptions) -> MatchOptions {
+        let mut o = base.clone();
+        match self {
+            Preset::Default => {}
+            Preset::Init => {
+                o.refine = RefineKind::None;
+                o.start_search.sign_functions = 0;
+            }
+            Preset::NoStarts => o.start_search.sign_functions = 0,
+            Preset::Extrinsic => o.start_search = o.start_search.extrinsic(),
+            Preset::NoOrient => o.orientation = false,
+            Preset::Balanced => o.recovery = RecoveryKind::Balanced,
+            Preset::Exact => o.recovery = RecoveryKind::Exact,
+            Preset::Paper => {
+                o.descriptors = DescriptorKind::INTRINSIC.to_vec();
+                o.recovery = RecoveryKind::Balanced;
+                o.orientation = false;
+                o.refine = RefineKind::None;
+                o.start_search.sign_functions = 0;
+            }
+        }
+        o
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -574,6 +637,12 @@ mod tests {
         for &k in CandidateRank::ALL {
             assert_eq!(k.to_string().parse::<CandidateRank>(), Ok(k));
         }
+        for &p in Preset::ALL {
+            assert_eq!(p.to_string().parse::<Preset>(), Ok(p));
+        }
+        let base = MatchOptions::default();
+        assert_eq!(Preset::Default.apply(&base), base);
+        assert_eq!(Preset::Exact.apply(&base).recovery, RecoveryKind::Exact);
         assert_eq!(CandidateRank::default().name(), "detail-coverage");
         assert!(
             CandidateRank::DetailPerCoverage.uses_detail() && CandidateRank::Detail.uses_detail()

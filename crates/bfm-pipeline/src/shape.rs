@@ -2,7 +2,6 @@
 
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_geodesic::FastMarching;
-use bfm_laplace::Robust;
 use bfm_mesh::{ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
@@ -10,6 +9,7 @@ use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 use crate::error::PipelineError;
 use crate::input::ConditionedMesh;
 use crate::options::{MatchOptions, RefineKind};
+use crate::surface::laplace_operator;
 
 /// A mesh conditioned for matching ([`ConditionedMesh`]: repaired, centred, unit area)
 /// with its spectral basis (`k_basis` eigenpairs), fast-marching solver and farthest-point
@@ -45,14 +45,13 @@ impl PreparedShape {
     ) -> Result<Self, PipelineError> {
         let input = ConditionedMesh::of_shape(shape, options.cloud_neighbors, label)?;
         let mesh = &input.mesh;
-        let operator = match input.cloud_neighbors {
-            Some(neighbors) => Robust::default().assemble_cloud(mesh.vertices(), neighbors),
-            None => options.laplacian.discretization().assemble(mesh),
-        }
-        .map_err(|source| PipelineError::Laplace {
-            shape: label,
-            source,
-        })?;
+        let operator =
+            laplace_operator(mesh, input.cloud_neighbors, options.laplacian).map_err(|source| {
+                PipelineError::Laplace {
+                    shape: label,
+                    source,
+                }
+            })?;
         let solver = ShiftInvertLanczos {
             seed: options.seed,
             ..Default::default()

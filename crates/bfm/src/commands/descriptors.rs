@@ -10,7 +10,7 @@ use bfm::geodesic::FastMarching;
 use bfm::pipeline::LaplacianKind;
 
 use super::paths::{check_output_file, require_file};
-use super::{check_k, eigenpairs, write_array, CloudArgs, ShapeFile};
+use super::{check_k, eigenpairs, read_surface, surface_operator, write_array, CloudArgs};
 use crate::error::CliError;
 
 /// Arguments of `bfm descriptors`.
@@ -43,10 +43,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     require_file(&args.mesh, "mesh")?;
     check_output_file(&args.out, "--out", &[&args.mesh])?;
-    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let shape = read_surface(&args.mesh, &args.cloud)?;
     let mesh = &shape.mesh;
     check_k(args.k, mesh, &args.mesh)?;
-    let operator = shape.operator(args.laplacian, &args.mesh)?;
+    let operator = surface_operator(&shape, args.laplacian, &args.mesh)?;
     let basis = eigenpairs(&operator, args.k, &args.mesh)?;
     let fmm = FastMarching::from_mesh(mesh)
         .map_err(CliError::in_file(&args.mesh, "geodesic distances"))?;

@@ -11,7 +11,7 @@ use bfm::eval::{
 };
 use bfm::io::write_map;
 use bfm::mesh::ShapeRef;
-use bfm::pipeline::{match_shapes, MatchOptions, RecoveryKind, RefineKind, Silent};
+use bfm::pipeline::{match_shapes, MatchOptions, Preset, Silent};
 use bfm::shapes::VertexCloud;
 
 use super::paths::create_output_dir;
@@ -280,34 +280,27 @@ fn run_methods(
     Ok(records)
 }
 
-/// The options of a named method, derived from the configured pipeline.
+/// The options of a named method (`bfm`, or `bfm-` and a [`Preset`]'s name), derived from
+/// the configured pipeline.
 fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
-    let mut o = base.clone();
-    match name {
-        "bfm" => {}
-        "bfm-init" => {
-            o.refine = RefineKind::None;
-            o.start_search.sign_functions = 0;
-        }
-        "bfm-nostarts" => o.start_search.sign_functions = 0,
-        "bfm-extrinsic" => o.start_search = o.start_search.extrinsic(),
-        "bfm-noorient" => o.orientation = false,
-        "bfm-balanced" => o.recovery = RecoveryKind::Balanced,
-        "bfm-exact" => o.recovery = RecoveryKind::Exact,
-        "bfm-paper" => {
-            o.descriptors = bfm::descriptors::DescriptorKind::INTRINSIC.to_vec();
-            o.recovery = RecoveryKind::Balanced;
-            o.orientation = false;
-            o.refine = RefineKind::None;
-            o.start_search.sign_functions = 0;
-        }
-        other => {
-            return Err(CliError::Invalid(format!(
-                "unknown method {other:?}: expected bfm, bfm-init, bfm-nostarts, bfm-extrinsic, bfm-noorient, bfm-balanced, bfm-exact or bfm-paper"
-            )))
-        }
-    }
-    Ok(o)
+    let preset = match name {
+        "bfm" => Ok(Preset::Default),
+        other => other
+            .strip_prefix("bfm-")
+            .filter(|p| *p != "default")
+            .and_then(|p| p.parse::<Preset>().ok())
+            .ok_or_else(|| {
+                let names: Vec<String> = Preset::ALL[1..]
+                    .iter()
+                    .map(|p| format!("bfm-{p}"))
+                    .collect();
+                CliError::Invalid(format!(
+                    "unknown method {other:?}: expected bfm, {}",
+                    names.join(", ")
+                ))
+            }),
+    }?;
+    Ok(preset.apply(base))
 }
 
 /// One progress line per scored pair on stderr.

@@ -5,15 +5,12 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm::geodesic::{
-    distance_matrix, Dijkstra, DistanceSolver, FastMarching, HeatMethod, HeatOptions, Source,
-};
+use bfm::geodesic::{distance_matrix, Dijkstra, DistanceSolver, FastMarching, Source};
 use bfm::io::{write_npy, DenseMatrix, NpyDtype};
-use bfm::laplace::Robust;
 use bfm::mesh::TriMesh;
 
 use super::paths::{check_output_file, require_file};
-use super::{CloudArgs, ShapeFile};
+use super::{read_surface, CloudArgs};
 use crate::error::CliError;
 
 /// Distance solver (`--method`).
@@ -65,7 +62,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             args.max_memory_gib
         )));
     }
-    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let shape = read_surface(&args.mesh, &args.cloud)?;
     let mesh = &shape.mesh;
     if let Some(v) = args.source.filter(|&v| v >= mesh.n_vertices()) {
         return Err(CliError::Invalid(format!(
@@ -77,19 +74,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let failed = CliError::in_file(&args.mesh, "geodesic distances");
     match args.method {
         Method::Fmm => compute(&FastMarching::from_mesh(mesh).map_err(&failed)?, mesh, args),
-        Method::Heat => {
-            let heat = match shape.cloud {
-                // On a cloud, the heat method of its point-cloud Laplacian.
-                Some(neighbors) => Robust::default()
-                    .cloud_cover(mesh.vertices(), neighbors)
-                    .map_err(CliError::in_file(&args.mesh, "point-cloud triangulation"))
-                    .and_then(|cover| {
-                        HeatMethod::from_cover(&cover, HeatOptions::default()).map_err(&failed)
-                    })?,
-                None => HeatMethod::from_mesh(mesh).map_err(&failed)?,
-            };
-            compute(&heat, mesh, args)
-        }
+        Method::Heat => compute(&shape.heat_method().map_err(&failed)?, mesh, args),
         Method::Dijkstra => compute(&Dijkstra::from_mesh(mesh).map_err(&failed)?, mesh, args),
     }
 }

@@ -10,8 +10,9 @@ mod paths;
 mod pipeline_args;
 mod spectrum;
 
-use bfm::laplace::{point_cloud_mesh, CloudNeighbors, Robust};
-use bfm::mesh::{Shape, TriMesh};
+use bfm::laplace::CloudNeighbors;
+use bfm::mesh::TriMesh;
+use bfm::pipeline::Surface;
 use clap::{Parser, Subcommand};
 
 use crate::error::CliError;
@@ -70,56 +71,22 @@ pub struct CloudArgs {
     pub cloud_neighbors: CloudNeighbors,
 }
 
-/// A shape file as the single-shape commands work on it: a mesh as it is, or a point
-/// cloud as the mesh of its local triangulations ([`point_cloud_mesh`]), which has the
-/// cloud's points as vertices, in their order.
-pub struct ShapeFile {
-    /// The mesh, or the cloud's mesh.
-    pub mesh: TriMesh,
-    /// For a cloud, the neighbourhoods it was triangulated with (its Laplacian is the
-    /// point-cloud Laplacian with the same).
-    pub cloud: Option<CloudNeighbors>,
+/// Reads the mesh or point cloud `path` as a [`Surface`]; a cloud is triangulated with
+/// `cloud`.
+pub fn read_surface(path: &std::path::Path, cloud: &CloudArgs) -> Result<Surface, CliError> {
+    Surface::new(bfm::io::read_shape(path)?, cloud.cloud_neighbors)
+        .map_err(CliError::in_file(path, "point-cloud triangulation"))
 }
 
-impl ShapeFile {
-    /// Reads the mesh or point cloud `path`; a cloud is triangulated with `cloud`.
-    pub fn read(path: &std::path::Path, cloud: &CloudArgs) -> Result<Self, CliError> {
-        match bfm::io::read_shape(path)? {
-            Shape::Mesh(mesh) => Ok(Self { mesh, cloud: None }),
-            Shape::Cloud(points) => {
-                let neighbors = cloud.cloud_neighbors;
-                let mesh = point_cloud_mesh(points.points(), neighbors)
-                    .map_err(CliError::in_file(path, "point-cloud triangulation"))?;
-                Ok(Self {
-                    mesh,
-                    cloud: Some(neighbors),
-                })
-            }
-        }
-    }
-
-    /// The Laplace–Beltrami operator: `laplacian` of a mesh, the point-cloud Laplacian of
-    /// a cloud; errors name `path`.
-    pub fn operator(
-        &self,
-        laplacian: bfm::pipeline::LaplacianKind,
-        path: &std::path::Path,
-    ) -> Result<bfm::laplace::LaplaceOperator, CliError> {
-        match self.cloud {
-            Some(neighbors) => Robust::default()
-                .assemble_cloud(self.mesh.vertices(), neighbors)
-                .map_err(CliError::in_file(path, "Laplace–Beltrami operator")),
-            None => assemble(laplacian, &self.mesh, path),
-        }
-    }
-
-    /// `N vertices`, or `N points (a cloud)`.
-    pub fn counted(&self) -> String {
-        match self.cloud {
-            Some(_) => format!("{} points (a cloud)", self.mesh.n_vertices()),
-            None => format!("{} vertices", self.mesh.n_vertices()),
-        }
-    }
+/// The Laplace–Beltrami operator of `surface` (read from `path`), errors naming the file.
+pub fn surface_operator(
+    surface: &Surface,
+    laplacian: bfm::pipeline::LaplacianKind,
+    path: &std::path::Path,
+) -> Result<bfm::laplace::LaplaceOperator, CliError> {
+    surface
+        .operator(laplacian)
+        .map_err(CliError::in_file(path, "Laplace–Beltrami operator"))
 }
 
 /// Checks `--k K` eigenpairs of the mesh read from `path`: at least 1, fewer than its
@@ -138,18 +105,6 @@ fn check_k(k: usize, mesh: &TriMesh, path: &std::path::Path) -> Result<(), CliEr
         )));
     }
     Ok(())
-}
-
-/// The Laplace–Beltrami operator of `mesh` (read from `path`), errors naming the file.
-fn assemble(
-    laplacian: bfm::pipeline::LaplacianKind,
-    mesh: &TriMesh,
-    path: &std::path::Path,
-) -> Result<bfm::laplace::LaplaceOperator, CliError> {
-    laplacian
-        .discretization()
-        .assemble(mesh)
-        .map_err(CliError::in_file(path, "Laplace–Beltrami operator"))
 }
 
 /// The first `k` eigenpairs of `operator` (of the mesh read from `path`), errors naming

@@ -7,7 +7,7 @@ use std::time::Instant;
 use bfm::spectral::{orthonormality_error, relative_residual, Basis};
 
 use super::paths::{check_output_file, require_file};
-use super::{check_k, eigenpairs, write_array, CloudArgs, ShapeFile};
+use super::{check_k, eigenpairs, read_surface, surface_operator, write_array, CloudArgs};
 use crate::error::CliError;
 use bfm::pipeline::LaplacianKind;
 
@@ -46,7 +46,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         check_output_file(values, "--values", &inputs)?;
     }
     let t = Instant::now();
-    let shape = ShapeFile::read(&args.mesh, &args.cloud)?;
+    let shape = read_surface(&args.mesh, &args.cloud)?;
     let mesh = &shape.mesh;
     let read = t.elapsed().as_secs_f64();
     check_k(args.k, mesh, &args.mesh)?;
@@ -57,7 +57,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let named =
         |e: &dyn std::fmt::Display| CliError::Invalid(format!("{}: {e}", args.mesh.display()));
     let t = Instant::now();
-    let operator = shape.operator(args.laplacian, &args.mesh)?;
+    let operator = surface_operator(&shape, args.laplacian, &args.mesh)?;
     let assemble = t.elapsed().as_secs_f64();
 
     let t = Instant::now();

@@ -1,0 +1,56 @@
+//! Built-in shapes with known geometry and ground truth (bfm-shapes), to try the package
+//! and to test against without data files.
+
+use bfm_mesh::TriMesh;
+use ndarray::Array2;
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+
+use crate::arrays::{map_array, value_error};
+use crate::stages::MeshArrays;
+
+/// `(vertices, faces)` of a mesh as numpy arrays.
+pub fn mesh_arrays<'py>(py: Python<'py>, mesh: &TriMesh) -> MeshArrays<'py> {
+    let (v, f) = (mesh.vertices(), mesh.faces());
+    let vertices = Array2::from_shape_fn((v.len(), 3), |(i, j)| v[i][j]);
+    let faces = Array2::from_shape_fn((f.len(), 3), |(i, j)| i64::from(f[i][j]));
+    (vertices.into_pyarray(py), faces.into_pyarray(py))
+}
+
+/// Two poses of the built-in articulated figure (about `vertices` each, differently
+/// meshed) and the ground truth: `(va, fa, vb, fb, a_to_b)`.
+#[pyfunction]
+#[pyo3(signature = (vertices=5000, seed=1))]
+pub fn pose_pair(py: Python<'_>, vertices: usize, seed: u64) -> PyResult<Bound<'_, PyAny>> {
+    let pair = py
+        .detach(|| bfm_shapes::pose_pair(vertices, seed))
+        .map_err(value_error)?;
+    let (va, fa) = mesh_arrays(py, pair.a.mesh());
+    let (vb, fb) = mesh_arrays(py, pair.b.mesh());
+    let truth: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
+    (va, fa, vb, fb, map_array(py, truth))
+        .into_pyobject(py)
+        .map(|t| t.into_any())
+}
+
+/// The unit sphere as a subdivided icosahedron (`10·4^s + 2` vertices).
+#[pyfunction]
+#[pyo3(signature = (subdivisions=3))]
+pub fn icosphere(py: Python<'_>, subdivisions: u32) -> PyResult<MeshArrays<'_>> {
+    if subdivisions > 8 {
+        return Err(value_error(format!(
+            "subdivisions = {subdivisions}: at most 8 (655,362 vertices)"
+        )));
+    }
+    Ok(mesh_arrays(py, &bfm_shapes::icosphere(subdivisions)))
+}
+
+/// The unit square in the plane z = 0 as an `n × n` grid of cells, vertex `i + j(n+1)` at
+/// `(i/n, j/n, 0)`.
+#[pyfunction]
+pub fn grid(py: Python<'_>, n: usize) -> PyResult<MeshArrays<'_>> {
+    if n == 0 {
+        return Err(value_error("n = 0: a grid needs at least one cell"));
+    }
+    Ok(mesh_arrays(py, &bfm_shapes::grid(n)))
+}

@@ -1,0 +1,87 @@
+"""The end-to-end matcher: accuracy, the CLI's map, prepared shapes, threads, errors."""
+
+import os
+import pathlib
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import bfm
+from conftest import mean_geodesic_error
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+
+
+def test_match_finds_the_ground_truth_of_the_pose_pair(pose_pair):
+    va, fa, vb, fb, truth = pose_pair
+    t = bfm.match(va, fa, vb, fb)
+    assert t.dtype == np.int64 and t.shape == (len(va),)
+    assert t.min() >= 0 and t.max() < len(vb)
+    assert mean_geodesic_error(vb, fb, truth, t) < 0.05
+
+
+def test_full_results_and_presets(pose_pair):
+    va, fa, vb, fb, _ = pose_pair
+    r = bfm.match(va, fa, vb, fb, preset="init", full=True, k=40)
+    assert set(r) >= {"map", "fmap", "initial_map", "orientation_agreement", "timings"}
+    assert r["fmap"].shape[0] == r["fmap"].shape[1]
+    assert "spectra" in r["timings"]
+    with pytest.raises(ValueError, match="preset"):
+        bfm.match(va, fa, vb, fb, preset="fastest")
+    with pytest.raises(ValueError, match="unknown option"):
+        bfm.match(va, fa, vb, fb, kk=3)
+    with pytest.raises(ValueError, match="recovery"):
+        bfm.match(va, fa, vb, fb, recovery="hungarian")
+
+
+def cli():
+    path = os.environ.get("BFM_CLI") or REPO / "target" / "debug" / "bfm"
+    path = pathlib.Path(path)
+    if not path.exists():
+        pytest.skip(f"the bfm command-line tool is not built ({path})")
+    return path
+
+
+def test_the_cli_and_python_give_the_same_map(tmp_path, pose_pair):
+    va, fa, vb, fb, _ = pose_pair
+    a, b, out = tmp_path / "a.off", tmp_path / "b.off", tmp_path / "a_b.map"
+    bfm.write_mesh(a, va, fa)
+    bfm.write_mesh(b, vb, fb)
+    subprocess.run([str(cli()), "match", str(a), str(b), "--out", str(out), "--quiet"], check=True)
+    from_cli = np.loadtxt(out, dtype=np.int64)
+    (va2, fa2), (vb2, fb2) = bfm.read_mesh(a), bfm.read_mesh(b)
+    np.testing.assert_array_equal(bfm.match(va2, fa2, vb2, fb2), from_cli)
+
+
+def test_prepared_shapes_give_the_maps_of_match(pose_pair):
+    va, fa, vb, fb, _ = pose_pair
+    m = bfm.Matcher(k=60)
+    a, b = m.prepare(va, fa), m.prepare(vb, fb)
+    assert a.n_vertices == len(va) and len(a.eigenvalues) == 60
+    np.testing.assert_array_equal(m.match(a, b), bfm.match(va, fa, vb, fb, k=60))
+    other = bfm.Matcher(k=50)
+    with pytest.raises(ValueError, match="other options"):
+        other.match(a, b)
+
+
+def test_four_pairs_from_four_threads_give_the_sequential_maps():
+    pairs = [bfm.pose_pair(vertices=1000, seed=s) for s in range(1, 5)]
+
+    def run(p):
+        va, fa, vb, fb, _ = p
+        return bfm.match(va, fa, vb, fb, k=40)
+
+    sequential = [run(p) for p in pairs]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        threaded = list(pool.map(run, pairs))
+    for s, t in zip(sequential, threaded):
+        np.testing.assert_array_equal(s, t)
+
+
+def test_point_clouds_match_too(pose_pair):
+    va, _, vb, fb, truth = pose_pair
+    t = bfm.match(va, None, vb, fb)
+    assert t.shape == (len(va),)
+    assert mean_geodesic_error(vb, fb, truth, t) < 0.1
