@@ -152,6 +152,14 @@ pub enum EvalError {
         /// The drawing library's message.
         message: String,
     },
+    /// A report or shard file that bfm did not write, or that does not fit the others.
+    #[error("{}: {problem}", path.display())]
+    BadReport {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
     /// Nothing to report (no records, or no records of the kind asked for).
     #[error("nothing to report: {0}")]
     Empty(String),

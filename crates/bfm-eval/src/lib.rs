@@ -82,6 +82,7 @@ mod report;
 mod rows;
 mod score;
 mod selection;
+mod shard;
 mod summary;
 
 pub use bfm_io::IndexBase;
@@ -92,11 +93,12 @@ pub use evaluate::{check_map_files, load_pair_shapes, score_map_folders};
 pub use maps::{discover_map_folders, MapFolder};
 pub use plot::{plot_mr_curves, Curve, LegendCorner, LinePlot, PLOT_SIZE};
 pub use record::{method_names, stage_names, PairRecord};
-pub use report::{csv_string, json_string, write_csv, write_json};
+pub use report::{csv_string, json_string, read_json, records_from_json, write_csv, write_json};
 pub use rows::{mesh_key, GeodesicRows};
 pub use score::{
     curve_radii, matching_rate, point_errors, score_map, validate_map, ErrorSummary, PairScore,
     PointErrors, CURVE_MAX, CURVE_POINTS, MR_RADII,
 };
 pub use selection::{PairSelection, Split, SplitPart};
+pub use shard::{merge_records, Shard, ShardInfo, SHARD_FILE};
 pub use summary::{mean, median, summarize, summary_table, MethodSummary};

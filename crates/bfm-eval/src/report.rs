@@ -1,11 +1,12 @@
-//! Per-pair CSV and JSON reports of pair records.
+//! Per-pair CSV and JSON reports of pair records, and the JSON report read back.
 
 use std::fmt::Write;
 use std::path::Path;
 
-use crate::json::Json;
+use crate::dataset::Pair;
+use crate::json::{parse, Json};
 use crate::record::{stage_names, PairRecord};
-use crate::score::{curve_radii, ErrorSummary, MR_RADII};
+use crate::score::{curve_radii, ErrorSummary, PairScore, MR_RADII};
 use crate::summary::{summarize, MethodSummary};
 
 /// The CSV text: one line per record, columns `method,pair_a,pair_b,direct,symmetric,
@@ -142,4 +143,146 @@ pub fn write_json(path: impl AsRef<Path>, records: &[PairRecord]) -> Result<(), 
 
 fn write_text(path: &Path, text: &str) -> Result<(), crate::EvalError> {
     std::fs::write(path, text).map_err(|e| crate::EvalError::file(path, e))
+}
+
+/// Reads the records of a `pairs.json` that [`write_json`] wrote.
+pub fn read_json(path: impl AsRef<Path>) -> Result<Vec<PairRecord>, crate::EvalError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| crate::EvalError::file(path, e))?;
+    records_from_json(&text).map_err(|problem| crate::EvalError::BadReport {
+        path: path.to_path_buf(),
+        problem,
+    })
+}
+
+/// The records of a [`json_string`] text (its summaries are recomputed, not read).
+pub fn records_from_json(text: &str) -> Result<Vec<PairRecord>, String> {
+    let root = parse(text)?;
+    let radii = root.get("curve_radii").map(|r| numbers(r, "curve_radii"));
+    if radii.transpose()?.as_deref() != Some(&curve_radii()[..]) {
+        return Err("its curve radii are not this version's".into());
+    }
+    let Some(Json::Array(records)) = root.get("records") else {
+        return Err("no \"records\" array".into());
+    };
+    records
+        .iter()
+        .enumerate()
+        .map(|(i, r)| record_from_json(r).map_err(|e| format!("record {i}: {e}")))
+        .collect()
+}
+
+fn record_from_json(r: &Json) -> Result<PairRecord, String> {
+    let text = |key: &str| match r.get(key) {
+        Some(Json::String(s)) => Ok(s.clone()),
+        _ => Err(format!("no string \"{key}\"")),
+    };
+    let points = match r.get("points") {
+        Some(Json::Number(n)) if *n >= 0.0 && n.fract() == 0.0 => *n as usize,
+        _ => return Err("no point count \"points\"".into()),
+    };
+    let direct = summary_from_json(r.get("direct"), "direct")?;
+    let symmetric = match r.get("symmetric") {
+        None | Some(Json::Null) => None,
+        some => Some(summary_from_json(some, "symmetric")?),
+    };
+    let seconds = match r.get("seconds") {
+        Some(Json::Object(fields)) => fields
+            .iter()
+            .map(|(k, v)| Ok((k.clone(), number(v, k)?)))
+            .collect::<Result<_, String>>()?,
+        _ => return Err("no object \"seconds\"".into()),
+    };
+    Ok(PairRecord {
+        method: text("method")?,
+        pair: Pair {
+            a: text("pair_a")?,
+            b: text("pair_b")?,
+        },
+        score: PairScore {
+            n_points: points,
+            direct,
+            symmetric,
+        },
+        seconds,
+    })
+}
+
+fn summary_from_json(v: Option<&Json>, what: &str) -> Result<ErrorSummary, String> {
+    let v = v.ok_or_else(|| format!("no \"{what}\""))?;
+    let field = |key: &str| v.get(key).ok_or_else(|| format!("no \"{what}.{key}\""));
+    let mr: [f64; 5] = numbers(field("mr")?, "mr")?
+        .try_into()
+        .map_err(|_| format!("\"{what}.mr\" does not hold 5 rates"))?;
+    Ok(ErrorSummary {
+        mean: number(field("mean")?, "mean")?,
+        mr,
+        curve: numbers(field("curve")?, "curve")?,
+    })
+}
+
+/// A number; `null` (what a non-finite number is written as) reads as NaN.
+fn number(v: &Json, what: &str) -> Result<f64, String> {
+    match v {
+        Json::Number(x) => Ok(*x),
+        Json::Null => Ok(f64::NAN),
+        _ => Err(format!("\"{what}\" is not a number")),
+    }
+}
+
+fn numbers(v: &Json, what: &str) -> Result<Vec<f64>, String> {
+    match v {
+        Json::Array(items) => items.iter().map(|x| number(x, what)).collect(),
+        _ => Err(format!("\"{what}\" is not an array of numbers")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_json_report_reads_back_as_its_records() {
+        let summary = |errors: &[f64]| ErrorSummary::from_errors(errors);
+        let records = vec![
+            PairRecord {
+                method: "bfm".into(),
+                pair: Pair {
+                    a: "cat0".into(),
+                    b: "cat \"1\"".into(),
+                },
+                score: PairScore {
+                    n_points: 3,
+                    direct: summary(&[0.01, 0.2, 0.03]),
+                    symmetric: Some(summary(&[0.5, 0.1, 0.0])),
+                },
+                seconds: vec![("spectra".into(), 0.25), ("refine".into(), 1.0 / 3.0)],
+            },
+            PairRecord {
+                method: "external".into(),
+                pair: Pair {
+                    a: "a".into(),
+                    b: "b".into(),
+                },
+                score: PairScore {
+                    n_points: 1,
+                    direct: summary(&[0.7]),
+                    symmetric: None,
+                },
+                seconds: vec![],
+            },
+        ];
+        let text = json_string(&records);
+        let back = records_from_json(&text).unwrap();
+        assert_eq!(back, records);
+        assert_eq!(json_string(&back), text);
+        for bad in [
+            "{}",
+            "[]",
+            "{\"records\": 1}",
+            &text.replace("\"points\"", "\"p\""),
+        ] {
+            assert!(records_from_json(bad).is_err(), "{bad}");
+        }
+    }
 }

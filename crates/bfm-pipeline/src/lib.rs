@@ -104,7 +104,7 @@ pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, recovery, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use shape::PreparedShape;
-pub use solve::{fmap_problem, minimize, solve_fmap};
+pub use solve::{fmap_energy, fmap_problem, minimize, solve_fmap};
 pub use starts::{
     candidate_score, choose, eligible, map_overlap, overlap_waived, screen, sign_starts,
     CandidateScore, Screened, Start, StartOrigin, DUPLICATE_START_DISTANCE,

@@ -5,11 +5,13 @@ use bfm_fmap::{
     multiplication_operator, orientation_operator, DescriptorPreservation, EigenvalueScaling,
     FmapProblem, LaplacianCommutativity, OperatorCommutativity,
 };
-use ndarray::{Array2, Axis};
+use bfm_mesh::TriMesh;
+use bfm_spectral::Basis;
+use ndarray::{Array2, ArrayView2, Axis};
 use rayon::prelude::*;
 
 use crate::error::PipelineError;
-use crate::options::{FmapSolverKind, MatchOptions};
+use crate::options::{EnergyWeights, FmapSolverKind, MatchOptions};
 use crate::shape::PreparedShape;
 
 /// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
@@ -45,27 +47,41 @@ pub fn fmap_problem(
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<FmapProblem, PipelineError> {
-    let k = options.k_fmap;
-    let w = options.weights;
+    let meshes = options.orientation.then(|| (a.mesh(), b.mesh()));
+    let problem = fmap_energy(
+        (&a.basis, &b.basis),
+        (constraints.a.view(), constraints.b.view()),
+        meshes,
+        options.k_fmap,
+        options.weights,
+    )?;
+    Ok(problem)
+}
+
+/// The functional-map energy on `k × k` maps from coefficients on B to coefficients on A,
+/// for any two bases: descriptor preservation of the corresponding columns of
+/// `descriptors` (`n_A × d`, `n_B × d`), Laplacian commutativity (eigenvalues scaled by
+/// the largest), the descriptor commutativity of every column and, when the `meshes` are
+/// given, its orientation-preserving term, each with its weight of `weights` (0: off).
+pub fn fmap_energy(
+    (basis_a, basis_b): (&(dyn Basis + Sync), &(dyn Basis + Sync)),
+    (descr_a, descr_b): (ArrayView2<'_, f64>, ArrayView2<'_, f64>),
+    meshes: Option<(&TriMesh, &TriMesh)>,
+    k: usize,
+    w: EnergyWeights,
+) -> Result<FmapProblem, bfm_fmap::FmapError> {
     // N = A (the shape whose vertices are mapped), M = B.
     let mut problem = FmapProblem::new(k, k);
     problem.add(
         w.descriptors,
-        DescriptorPreservation::from_descriptors(
-            &b.basis,
-            &a.basis,
-            constraints.b.view(),
-            constraints.a.view(),
-            k,
-            k,
-        )?,
+        DescriptorPreservation::from_descriptors(basis_b, basis_a, descr_b, descr_a, k, k)?,
     )?;
     if w.laplacian > 0.0 {
         problem.add(
             w.laplacian,
             LaplacianCommutativity::from_bases(
-                &b.basis,
-                &a.basis,
+                basis_b,
+                basis_a,
                 k,
                 k,
                 EigenvalueScaling::MaxEigenvalue,
@@ -73,26 +89,25 @@ pub fn fmap_problem(
         )?;
     }
     // The operators of each constraint column, built in parallel and added in order.
-    let orientation = options.orientation && w.orientation > 0.0;
-    let columns: Vec<_> = constraints
-        .a
+    let meshes = meshes.filter(|_| w.orientation > 0.0);
+    let columns: Vec<_> = descr_a
         .axis_iter(Axis(1))
-        .zip(constraints.b.axis_iter(Axis(1)))
+        .zip(descr_b.axis_iter(Axis(1)))
         .collect();
     let operators = columns
         .into_par_iter()
         .map(|(fa, fb)| {
             let commutativity = (w.commutativity > 0.0)
                 .then(|| {
-                    let x = multiplication_operator(&b.basis, fb, k)?;
-                    let y = multiplication_operator(&a.basis, fa, k)?;
+                    let x = multiplication_operator(basis_b, fb, k)?;
+                    let y = multiplication_operator(basis_a, fa, k)?;
                     OperatorCommutativity::new(x, y)
                 })
                 .transpose()?;
-            let oriented = orientation
-                .then(|| {
-                    let x = orientation_operator(b.mesh(), &b.basis, fb, k)?;
-                    let y = orientation_operator(a.mesh(), &a.basis, fa, k)?;
+            let oriented = meshes
+                .map(|(mesh_a, mesh_b)| {
+                    let x = orientation_operator(mesh_b, basis_b, fb, k)?;
+                    let y = orientation_operator(mesh_a, basis_a, fa, k)?;
                     OperatorCommutativity::new(x, y)
                 })
                 .transpose()?;

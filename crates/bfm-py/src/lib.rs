@@ -34,6 +34,7 @@ fn _bfm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stages::geodesic, m)?)?;
     m.add_function(wrap_pyfunction!(stages::hks, m)?)?;
     m.add_function(wrap_pyfunction!(stages::wks, m)?)?;
+    m.add_function(wrap_pyfunction!(stages::fmap, m)?)?;
     m.add_function(wrap_pyfunction!(stages::point_map, m)?)?;
     m.add_function(wrap_pyfunction!(stages::zoomout, m)?)?;
     m.add_function(wrap_pyfunction!(matching::match_pair, m)?)?;

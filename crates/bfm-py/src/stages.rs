@@ -7,8 +7,11 @@ use std::path::PathBuf;
 use bfm_descriptors::{Hks, Wks};
 use bfm_geodesic::{Dijkstra, DistanceSolver, FastMarching, GeodesicError, Source};
 use bfm_laplace::{CloudNeighbors, Mass};
-use bfm_mesh::Shape;
-use bfm_pipeline::{recovery, LaplacianKind, RecoveryKind, Surface};
+use bfm_mesh::{Shape, TriMesh};
+use bfm_pipeline::{
+    fmap_energy, minimize, recovery, EnergyWeights, LaplacianKind, MatchOptions, RecoveryKind,
+    Surface,
+};
 use bfm_refine::ZoomOut;
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 use ndarray::Array2;
@@ -249,6 +252,82 @@ pub fn wks<'py>(
         .detach(|| descriptor.of_basis(&basis))
         .map_err(value_error)?;
     Ok(w.into_pyarray(py))
+}
+
+/// Python's `(vertices, faces)` of a mesh.
+type PyMesh<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
+
+/// A mesh from `(vertices, faces)` (the orientation term needs faces).
+fn mesh(arrays: &PyMesh<'_>, name: &str) -> PyResult<TriMesh> {
+    match shape(&arrays.0, Some(&arrays.1))? {
+        Shape::Mesh(mesh) => Ok(mesh),
+        Shape::Cloud(_) => Err(value_error(format!(
+            "{name}: the orientation term needs a mesh (faces), not a point cloud"
+        ))),
+    }
+}
+
+/// The functional map `fmap_ba` (`k × k`, coefficients on B to coefficients on A)
+/// minimizing the pipeline's energy: descriptor preservation of the corresponding columns
+/// of `descr_a`/`descr_b`, Laplacian commutativity, descriptor commutativity and, with
+/// `meshes`, the orientation-preserving term.
+#[pyfunction]
+#[pyo3(signature = (basis_a, basis_b, descr_a, descr_b, k=30, w_descr=1.0, w_lap=0.1, w_dcomm=1.0, w_orient=0.1, meshes=None))]
+pub fn fmap<'py>(
+    py: Python<'py>,
+    basis_a: (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>),
+    basis_b: (Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>),
+    descr_a: &Bound<'py, PyAny>,
+    descr_b: &Bound<'py, PyAny>,
+    k: usize,
+    w_descr: f64,
+    w_lap: f64,
+    w_dcomm: f64,
+    w_orient: f64,
+    meshes: Option<(PyMesh<'py>, PyMesh<'py>)>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    for (name, w) in [
+        ("w_descr", w_descr),
+        ("w_lap", w_lap),
+        ("w_dcomm", w_dcomm),
+        ("w_orient", w_orient),
+    ] {
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(value_error(format!(
+                "{name} = {w}: a weight is finite and ≥ 0"
+            )));
+        }
+    }
+    let a = basis(&basis_a.0, &basis_a.1, &basis_a.2, "A's")?;
+    let b = basis(&basis_b.0, &basis_b.1, &basis_b.2, "B's")?;
+    let (fa, fb) = (
+        Matrix::extract(descr_a, "descr_a")?,
+        Matrix::extract(descr_b, "descr_b")?,
+    );
+    let meshes = match &meshes {
+        Some((ma, mb)) => Some((mesh(ma, "mesh A")?, mesh(mb, "mesh B")?)),
+        None => None,
+    };
+    let weights = EnergyWeights {
+        descriptors: w_descr,
+        laplacian: w_lap,
+        commutativity: w_dcomm,
+        orientation: w_orient,
+    };
+    let (fa, fb) = (fa.view(), fb.view());
+    let c = py
+        .detach(|| {
+            let problem = fmap_energy(
+                (&a, &b),
+                (fa, fb),
+                meshes.as_ref().map(|(ma, mb)| (ma, mb)),
+                k,
+                weights,
+            )?;
+            minimize(&problem, &MatchOptions::default())
+        })
+        .map_err(value_error)?;
+    Ok(c.into_pyarray(py))
 }
 
 fn recovery_kind(method: &str) -> PyResult<RecoveryKind> {

@@ -66,6 +66,20 @@ def test_hks_and_wks_do_not_change_under_scaling(sphere):
     np.testing.assert_allclose(w1, w2, rtol=1e-6, atol=1e-9)
 
 
+def test_the_functional_map_of_a_shape_to_itself_is_the_identity(sphere):
+    v, f = sphere
+    basis = bfm.spectrum(v, f, k=20)
+    evals, evecs, m = basis
+    d = bfm.wks(*basis)[:, ::10]
+    c = bfm.fmap(basis, basis, d, d, k=10, meshes=((v, f), (v, f)))
+    assert c.shape == (10, 10)
+    # Eigenspaces of the sphere are degenerate: C is block-diagonal and orthogonal.
+    np.testing.assert_allclose(c.T @ c, np.eye(10), atol=0.05)
+    assert abs(c[0, 0]) > 0.99 and np.abs(c[1:4, 4:]).max() < 0.05
+    with pytest.raises(ValueError, match="w_lap"):
+        bfm.fmap(basis, basis, d, d, k=10, w_lap=-1.0)
+
+
 @pytest.mark.parametrize("method", ["nn", "balanced", "exact"])
 def test_the_identity_map_between_a_shape_and_itself(sphere, method):
     v, f = sphere

@@ -305,3 +305,114 @@ fn eval_checks_first_and_recomputes_a_damaged_cache_with_a_warning() {
     assert!(!cache.join("b.geodesic.bin").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn sharded_evaluations_merge_into_the_unsharded_reports() {
+    let dir = scratch("shards");
+    let (data, maps) = write_dataset(&dir);
+    // Three pairs, each with a map in the folder.
+    std::fs::write(data.join("test_pairs.txt"), "a\tb\nb\ta\na\ta\n").unwrap();
+    let (mesh_a, mesh_b) = (
+        bfm::io::read_mesh(data.join("vtx_5k").join("a.off")).unwrap(),
+        bfm::io::read_mesh(data.join("vtx_5k").join("b.off")).unwrap(),
+    );
+    let (n_a, n_b) = (mesh_a.n_vertices() as u32, mesh_b.n_vertices() as u32);
+    let folder = maps.join("shifted");
+    bfm::io::write_map(
+        folder.join("b_a.map"),
+        &(0..n_b).map(|v| (v * 7) % n_a).collect::<Vec<_>>(),
+    )
+    .unwrap();
+    bfm::io::write_map(folder.join("a_a.map"), &(0..n_a).collect::<Vec<_>>()).unwrap();
+    let (d, m, c) = (
+        data.to_str().unwrap(),
+        maps.to_str().unwrap(),
+        dir.join("cache"),
+    );
+    let c = c.to_str().unwrap();
+    let eval = |out: &Path, extra: &[&str]| {
+        let o = out.to_str().unwrap();
+        let mut args = vec![
+            "eval",
+            "--dataset",
+            d,
+            "--maps",
+            m,
+            "--cache",
+            c,
+            "--out",
+            o,
+        ];
+        args.extend_from_slice(extra);
+        let result = run(&args);
+        assert!(
+            result.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&result.stderr)
+        );
+        result.stdout
+    };
+    let full = dir.join("full");
+    let full_summary = eval(&full, &[]);
+    let slices: Vec<PathBuf> = (0..2).map(|i| dir.join(format!("slice{i}"))).collect();
+    for (i, slice) in slices.iter().enumerate() {
+        eval(slice, &["--shard", &format!("{i}/2")]);
+        assert!(slice.join("shard.json").exists());
+    }
+    let merged = dir.join("merged");
+    let (s0, s1, o) = (
+        slices[0].to_str().unwrap(),
+        slices[1].to_str().unwrap(),
+        merged.to_str().unwrap(),
+    );
+    // Any order of the slices.
+    let out = run(&["eval", "--merge", s1, s0, "--out", o]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for file in ["pairs.csv", "pairs.json"] {
+        assert_eq!(
+            std::fs::read_to_string(merged.join(file)).unwrap(),
+            std::fs::read_to_string(full.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    let summary = |stdout: &[u8]| {
+        let text = String::from_utf8_lossy(stdout).into_owned();
+        let kept: Vec<&str> = text.lines().filter(|l| !l.starts_with("wrote ")).collect();
+        kept.join("\n")
+    };
+    assert_eq!(summary(&out.stdout), summary(&full_summary));
+    // A missing slice, a slice given twice, more slices than pairs: refused.
+    fails_at_once(&["eval", "--merge", s0, "--out", o], "slice 1/2 is missing");
+    fails_at_once(&["eval", "--merge", s0, s0, "--out", o], "given twice");
+    let too_many = dir.join("many");
+    let args = [
+        "eval",
+        "--dataset",
+        d,
+        "--maps",
+        m,
+        "--out",
+        too_many.to_str().unwrap(),
+        "--shard",
+        "0/4",
+    ];
+    fails_at_once(&args, "cannot fill 4 slices");
+    let bad = run(&[
+        "eval",
+        "--dataset",
+        d,
+        "--maps",
+        m,
+        "--out",
+        o,
+        "--shard",
+        "2/2",
+    ]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("is not I/N"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -40,6 +40,7 @@ __all__ = [
     "OPTIONS",
     "PRESETS",
     "PreparedShape",
+    "fmap",
     "geodesic",
     "grid",
     "hks",
@@ -88,6 +89,12 @@ def _mass_vector(mass) -> np.ndarray:
     if sp.issparse(mass):
         return np.asarray(mass.sum(axis=1), dtype=np.float64).ravel()
     return np.ascontiguousarray(_array(mass), dtype=np.float64).ravel()
+
+
+def _basis(b: Basis):
+    """``(eigenvalues, eigenvectors, mass)`` as the compiled module takes them."""
+    values, vectors, mass = b
+    return np.ascontiguousarray(values, dtype=np.float64), _array(vectors), _mass_vector(mass)
 
 
 def laplacian(
@@ -186,6 +193,46 @@ def wks(
     )
 
 
+def fmap(
+    basis_a: Basis,
+    basis_b: Basis,
+    descr_a: np.ndarray,
+    descr_b: np.ndarray,
+    k: int = 30,
+    w_descr: float = 1.0,
+    w_lap: float = 0.1,
+    w_dcomm: float = 1.0,
+    w_orient: float = 0.1,
+    meshes=None,
+) -> np.ndarray:
+    """The functional map ``fmap_ba`` (``k × k``, coefficients on B to coefficients on A)
+    minimizing the pipeline's energy.
+
+    Terms: descriptor preservation of the corresponding columns of ``descr_a`` ``(n_a, d)``
+    and ``descr_b`` ``(n_b, d)`` (taken as given; the pipeline scales each column to unit
+    norm), Laplacian commutativity, descriptor commutativity and, when ``meshes`` is
+    ``((Va, Fa), (Vb, Fb))``, the orientation-preserving term; each weight 0 turns its term
+    off. ``basis_a``, ``basis_b``: ``spectrum``'s triples with at least ``k`` eigenpairs.
+    """
+
+    def mesh(m):
+        v, f = m
+        return _array(v), _array(f)
+
+    return _bfm.fmap(
+        _basis(basis_a),
+        _basis(basis_b),
+        _array(descr_a),
+        _array(descr_b),
+        k,
+        w_descr,
+        w_lap,
+        w_dcomm,
+        w_orient,
+        None if meshes is None else (mesh(meshes[0]), mesh(meshes[1])),
+    )
+
+
 def point_map(
     evecs_a: np.ndarray, evecs_b: np.ndarray, fmap_ba: np.ndarray, method: str = "nn"
 ) -> np.ndarray:
@@ -214,17 +261,8 @@ def zoomout(
     ``basis_a``, ``basis_b``: ``(eigenvalues, eigenvectors, mass)`` as ``spectrum``
     returns them, with at least ``k_final`` eigenpairs. Returns ``(fmap_ba, map A → B)``.
     """
-
-    def basis(b: Basis):
-        values, vectors, mass = b
-        return (
-            np.ascontiguousarray(values, dtype=np.float64),
-            _array(vectors),
-            _mass_vector(mass),
-        )
-
     return _bfm.zoomout(
-        basis(basis_a), basis(basis_b), _array(fmap_ba), k_final, step, method
+        _basis(basis_a), _basis(basis_b), _array(fmap_ba), k_final, step, method
     )
 
 

@@ -44,6 +44,18 @@ def wks(
     variance: float = 7.0,
     normalize: bool = True,
 ) -> np.ndarray: ...
+def fmap(
+    basis_a: Tuple[np.ndarray, np.ndarray, np.ndarray],
+    basis_b: Tuple[np.ndarray, np.ndarray, np.ndarray],
+    descr_a: np.ndarray,
+    descr_b: np.ndarray,
+    k: int = 30,
+    w_descr: float = 1.0,
+    w_lap: float = 0.1,
+    w_dcomm: float = 1.0,
+    w_orient: float = 0.1,
+    meshes: Optional[Tuple[Tuple[np.ndarray, np.ndarray], Tuple[np.ndarray, np.ndarray]]] = None,
+) -> np.ndarray: ...
 def point_map(
     evecs_a: np.ndarray, evecs_b: np.ndarray, fmap_ba: np.ndarray, method: str = "nn"
 ) -> np.ndarray: ...

@@ -5,9 +5,10 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use bfm::eval::{
-    check_map_files, discover_map_folders, load_pair_shapes, plot_mr_curves, score_map,
-    score_map_folders, summarize, summary_table, write_csv, write_json, CacheSource, Dataset,
-    GeodesicCache, IndexBase, Pair, PairRecord, PairSelection, Shape,
+    check_map_files, discover_map_folders, load_pair_shapes, merge_records, plot_mr_curves,
+    read_json, score_map, score_map_folders, summarize, summary_table, write_csv, write_json,
+    CacheSource, Dataset, GeodesicCache, IndexBase, Pair, PairRecord, PairSelection, Shape, Shard,
+    ShardInfo,
 };
 use bfm::io::write_map;
 use bfm::mesh::ShapeRef;
@@ -22,8 +23,8 @@ use crate::error::CliError;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Dataset folder (test_pairs.txt, vtx_5k/*.off, vtx_5k/corres/*.vts).
-    #[arg(long)]
-    dataset: PathBuf,
+    #[arg(long, required_unless_present = "merge")]
+    dataset: Option<PathBuf>,
     /// Pairs to run: all, every:N, first:N, or a part of a split of the shapes:
     /// tuning:FILE (both shapes listed in FILE) or validation:FILE (every other pair);
     /// bench/splits/ holds the declared splits of the shared benchmarks. A+B selects B of
@@ -62,6 +63,15 @@ pub struct Args {
     /// vertices, so the errors compare with those of the meshes.
     #[arg(long)]
     as_clouds: bool,
+    /// Run only slice I of N (0 ≤ I < N) of the selected pairs, for a batch scheduler (a
+    /// Slurm job array: `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`); the output
+    /// folder also gets shard.json, and `--merge` combines the slices' folders.
+    #[arg(long)]
+    shard: Option<Shard>,
+    /// Combine the output folders of the slices of one `--shard` run into --out: the maps,
+    /// pairs.csv, pairs.json, mr.png and the summary of the unsharded run.
+    #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with_all = ["dataset", "maps", "shard", "as_clouds"])]
+    merge: Vec<PathBuf>,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
@@ -77,19 +87,37 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             )));
         }
     }
+    if !args.merge.is_empty() {
+        return merge(args);
+    }
+    let dataset_dir = args
+        .dataset
+        .as_deref()
+        .expect("clap requires --dataset without --merge");
     let methods = match &args.maps {
         Some(_) => Vec::new(),
         None => methods(args)?,
     };
-    let dataset = Dataset::open(&args.dataset)?;
-    let pairs = args.pairs.select(dataset.pairs());
-    if pairs.is_empty() {
+    let dataset = Dataset::open(dataset_dir)?;
+    let selected = args.pairs.select(dataset.pairs());
+    if selected.is_empty() {
         return Err(CliError::Invalid(format!(
             "--pairs {} selects no pair of {}",
             args.pairs,
-            args.dataset.display()
+            dataset_dir.display()
         )));
     }
+    let pairs = match args.shard {
+        Some(shard) if shard.count > selected.len() => {
+            return Err(CliError::Invalid(format!(
+                "--shard {shard}: the {} selected pairs cannot fill {} slices",
+                selected.len(),
+                shard.count
+            )))
+        }
+        Some(shard) => shard.slice(&selected).to_vec(),
+        None => selected.clone(),
+    };
     let folders = match &args.maps {
         Some(maps) => {
             let folders = discover_map_folders(maps)?;
@@ -161,16 +189,90 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     } else {
         run_methods(args, &dataset, &pairs, &inputs, &methods, &mut cache)?
     };
-    write_csv(args.out.join("pairs.csv"), &records)?;
-    write_json(args.out.join("pairs.json"), &records)?;
-    let title = format!("{}: {} pairs", dataset.name(), pairs.len());
-    plot_mr_curves(args.out.join("mr.png"), &title, &records)?;
-    print!("{}", summary_table(&records));
+    let title = match args.shard {
+        Some(shard) => {
+            ShardInfo {
+                dataset: dataset.name().to_string(),
+                selection: args.pairs.to_string(),
+                pairs: selected.len(),
+                shard,
+            }
+            .write(&args.out)?;
+            format!("{}: {} pairs, slice {shard}", dataset.name(), pairs.len())
+        }
+        None => format!("{}: {} pairs", dataset.name(), pairs.len()),
+    };
+    report(args, &records, &title)
+}
+
+/// Writes pairs.csv, pairs.json and mr.png, prints the summary and applies
+/// `--max-mean-error`.
+fn report(args: &Args, records: &[PairRecord], title: &str) -> Result<(), CliError> {
+    write_csv(args.out.join("pairs.csv"), records)?;
+    write_json(args.out.join("pairs.json"), records)?;
+    plot_mr_curves(args.out.join("mr.png"), title, records)?;
+    print!("{}", summary_table(records));
     println!("wrote {}/pairs.csv, pairs.json, mr.png", args.out.display());
     match args.max_mean_error {
-        Some(limit) => check_regression(&records, limit),
+        Some(limit) => check_regression(records, limit),
         None => Ok(()),
     }
+}
+
+/// `--merge DIR...`: the slices' records in the unsharded order, their maps copied.
+fn merge(args: &Args) -> Result<(), CliError> {
+    let mut parts = Vec::with_capacity(args.merge.len());
+    for dir in &args.merge {
+        if dir == &args.out {
+            return Err(CliError::Invalid(format!(
+                "--out {} is one of the folders to merge: give another",
+                dir.display()
+            )));
+        }
+        let info = ShardInfo::read(dir)?;
+        let records = read_json(dir.join("pairs.json"))?;
+        parts.push((dir.clone(), info, records));
+    }
+    let (info, records) = merge_records(parts)?;
+    create_output_dir(&args.out, "--out")?;
+    for dir in &args.merge {
+        copy_maps(&dir.join("maps"), &args.out.join("maps"))?;
+    }
+    eprintln!(
+        "bfm eval: merged {} slices: {} pairs of {}",
+        args.merge.len(),
+        info.pairs,
+        info.dataset
+    );
+    let title = format!("{}: {} pairs", info.dataset, info.pairs);
+    report(args, &records, &title)
+}
+
+/// Copies `from/METHOD/*.map` into `to/METHOD/` (nothing when `from` does not exist: a run
+/// of `--maps` writes no maps).
+fn copy_maps(from: &std::path::Path, to: &std::path::Path) -> Result<(), CliError> {
+    let Ok(methods) = std::fs::read_dir(from) else {
+        return Ok(());
+    };
+    let failed = |path: &std::path::Path, e: std::io::Error| {
+        CliError::Invalid(format!("{}: {e}", path.display()))
+    };
+    for method in methods {
+        let method = method.map_err(|e| failed(from, e))?.path();
+        if !method.is_dir() {
+            continue;
+        }
+        let target = to.join(method.file_name().expect("a folder entry has a name"));
+        create_output_dir(&target, "--out")?;
+        for map in std::fs::read_dir(&method).map_err(|e| failed(&method, e))? {
+            let map = map.map_err(|e| failed(&method, e))?.path();
+            if map.extension().is_some_and(|e| e == "map") {
+                let name = map.file_name().expect("a file has a name");
+                std::fs::copy(&map, target.join(name)).map_err(|e| failed(&map, e))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The methods of `--methods` with their options.
