@@ -1,7 +1,7 @@
 //! Built-in shapes with known geometry and ground truth (bfm-shapes), to try the package
 //! and to test against without data files.
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{Point3, TriMesh};
 use ndarray::Array2;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -9,12 +9,15 @@ use pyo3::prelude::*;
 use crate::arrays::{map_array, value_error};
 use crate::stages::MeshArrays;
 
-/// `(vertices, faces)` of a mesh as numpy arrays.
-pub fn mesh_arrays<'py>(py: Python<'py>, mesh: &TriMesh) -> MeshArrays<'py> {
-    let (v, f) = (mesh.vertices(), mesh.faces());
+/// `(vertices, faces)` as numpy arrays (no faces: a point cloud).
+pub fn mesh_arrays<'py>(py: Python<'py>, v: &[Point3<f64>], f: &[[u32; 3]]) -> MeshArrays<'py> {
     let vertices = Array2::from_shape_fn((v.len(), 3), |(i, j)| v[i][j]);
     let faces = Array2::from_shape_fn((f.len(), 3), |(i, j)| i64::from(f[i][j]));
     (vertices.into_pyarray(py), faces.into_pyarray(py))
+}
+
+fn arrays_of<'py>(py: Python<'py>, mesh: &TriMesh) -> MeshArrays<'py> {
+    mesh_arrays(py, mesh.vertices(), mesh.faces())
 }
 
 /// Two poses of the built-in articulated figure (about `vertices` each, differently
@@ -25,8 +28,8 @@ pub fn pose_pair(py: Python<'_>, vertices: usize, seed: u64) -> PyResult<Bound<'
     let pair = py
         .detach(|| bfm_shapes::pose_pair(vertices, seed))
         .map_err(value_error)?;
-    let (va, fa) = mesh_arrays(py, pair.a.mesh());
-    let (vb, fb) = mesh_arrays(py, pair.b.mesh());
+    let (va, fa) = arrays_of(py, pair.a.mesh());
+    let (vb, fb) = arrays_of(py, pair.b.mesh());
     let truth: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
     (va, fa, vb, fb, map_array(py, truth))
         .into_pyobject(py)
@@ -42,7 +45,7 @@ pub fn icosphere(py: Python<'_>, subdivisions: u32) -> PyResult<MeshArrays<'_>> 
             "subdivisions = {subdivisions}: at most 8 (655,362 vertices)"
         )));
     }
-    Ok(mesh_arrays(py, &bfm_shapes::icosphere(subdivisions)))
+    Ok(arrays_of(py, &bfm_shapes::icosphere(subdivisions)))
 }
 
 /// The unit square in the plane z = 0 as an `n × n` grid of cells, vertex `i + j(n+1)` at
@@ -52,5 +55,5 @@ pub fn grid(py: Python<'_>, n: usize) -> PyResult<MeshArrays<'_>> {
     if n == 0 {
         return Err(value_error("n = 0: a grid needs at least one cell"));
     }
-    Ok(mesh_arrays(py, &bfm_shapes::grid(n)))
+    Ok(arrays_of(py, &bfm_shapes::grid(n)))
 }

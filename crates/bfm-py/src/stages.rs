@@ -50,17 +50,11 @@ pub fn read_mesh<'py>(py: Python<'py>, path: PathBuf) -> PyResult<MeshArrays<'py
     let shape = py
         .detach(|| bfm_io::read_shape(&path))
         .map_err(value_error)?;
-    Ok(match &shape {
-        Shape::Mesh(mesh) => mesh_arrays(py, mesh),
-        Shape::Cloud(cloud) => {
-            let p = cloud.points();
-            let vertices = Array2::from_shape_fn((p.len(), 3), |(i, j)| p[i][j]);
-            (
-                vertices.into_pyarray(py),
-                Array2::zeros((0, 3)).into_pyarray(py),
-            )
-        }
-    })
+    let faces: &[[u32; 3]] = match &shape {
+        Shape::Mesh(mesh) => mesh.faces(),
+        Shape::Cloud(_) => &[],
+    };
+    Ok(mesh_arrays(py, shape.vertices(), faces))
 }
 
 /// Writes a mesh, or a point cloud when `faces` is `None` or empty, in the format of the

@@ -392,8 +392,9 @@ fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
             .filter(|p| *p != "default")
             .and_then(|p| p.parse::<Preset>().ok())
             .ok_or_else(|| {
-                let names: Vec<String> = Preset::ALL[1..]
+                let names: Vec<String> = Preset::ALL
                     .iter()
+                    .filter(|&&p| p != Preset::Default)
                     .map(|p| format!("bfm-{p}"))
                     .collect();
                 CliError::Invalid(format!(
