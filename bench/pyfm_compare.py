@@ -74,11 +74,32 @@ def select(pairs, spec):
     return pairs[::n] if kind.strip() == "every" else pairs[:n]
 
 
-def run(dataset, spec, out, config="readme"):
+def pyfm_map(mesh_dir, a, b, config="readme"):
+    """pyFM's map A → B (one entry per vertex of A: the 0-based vertex of B) and its
+    seconds per stage (preprocess, fit, zoomout, p2p), the meshes' loading excluded."""
     from pyFM.functional import FunctionalMapping
     from pyFM.mesh import TriMesh
 
-    fit = FITS[config]
+    # pyFM's functional map FM_12 goes from mesh1's functions to mesh2's and its point
+    # map p2p_21 from mesh2's vertices to mesh1's: mesh1 = B, mesh2 = A gives the map
+    # A → B (one entry per vertex of A) that bfm writes.
+    mesh_b = TriMesh.load(str(Path(mesh_dir) / f"{b}.off"), **LOAD)
+    mesh_a = TriMesh.load(str(Path(mesh_dir) / f"{a}.off"), **LOAD)
+    t = [time.perf_counter()]
+    model = FunctionalMapping(mesh_b, mesh_a)
+    model.preprocess(**PREPROCESS)
+    t.append(time.perf_counter())
+    model.fit(**FITS[config])
+    t.append(time.perf_counter())
+    fm_zo = model.zoomout_refine(**ZOOMOUT)
+    t.append(time.perf_counter())
+    p2p = model.get_p2p(fm_zo)
+    t.append(time.perf_counter())
+    assert p2p.shape == (mesh_a.n_vertices,) and p2p.max() < mesh_b.n_vertices
+    return p2p, np.diff(t)
+
+
+def run(dataset, spec, out, config="readme"):
     pairs = select(read_pairs(dataset), spec)
     method = f"pyfm-{config}"
     maps = Path(out) / "maps" / method
@@ -86,33 +107,24 @@ def run(dataset, spec, out, config="readme"):
     mesh_dir = Path(dataset) / "vtx_5k"
     rows = []
     print(f"pyFM ({config}): {len(pairs)} pairs; load {LOAD}; preprocess {PREPROCESS}; "
-          f"fit {fit}; zoomout_refine {ZOOMOUT}", file=sys.stderr)
+          f"fit {FITS[config]}; zoomout_refine {ZOOMOUT}", file=sys.stderr)
     for a, b in pairs:
-        # pyFM's functional map FM_12 goes from mesh1's functions to mesh2's and its point
-        # map p2p_21 from mesh2's vertices to mesh1's: mesh1 = B, mesh2 = A gives the map
-        # A → B (one entry per vertex of A) that bfm writes.
-        mesh_b = TriMesh.load(str(mesh_dir / f"{b}.off"), **LOAD)
-        mesh_a = TriMesh.load(str(mesh_dir / f"{a}.off"), **LOAD)
-        t = [time.perf_counter()]
-        model = FunctionalMapping(mesh_b, mesh_a)
-        model.preprocess(**PREPROCESS)
-        t.append(time.perf_counter())
-        model.fit(**fit)
-        t.append(time.perf_counter())
-        fm_zo = model.zoomout_refine(**ZOOMOUT)
-        t.append(time.perf_counter())
-        p2p = model.get_p2p(fm_zo)
-        t.append(time.perf_counter())
-        assert p2p.shape == (mesh_a.n_vertices,) and p2p.max() < mesh_b.n_vertices
+        p2p, stages = pyfm_map(mesh_dir, a, b, config)
         np.savetxt(maps / f"{a}_{b}.map", p2p, fmt="%d")
-        stages = np.diff(t)
-        rows.append([a, b, t[-1] - t[0], *stages])
-        print(f"  {method} {a} → {b}: {t[-1] - t[0]:.2f} s (preprocess {stages[0]:.2f}, "
+        total = stages.sum()
+        rows.append([a, b, total, *stages])
+        print(f"  {method} {a} → {b}: {total:.2f} s (preprocess {stages[0]:.2f}, "
               f"fit {stages[1]:.2f}, zoomout {stages[2]:.2f}, p2p {stages[3]:.2f})",
               file=sys.stderr)
-    with open(Path(out) / f"{method}.seconds.csv", "w", newline="") as f:
+    write_seconds(Path(out) / f"{method}.seconds.csv", rows,
+                  ["preprocess", "fit", "zoomout", "p2p"])
+
+
+def write_seconds(path, rows, stages):
+    """`pair_a,pair_b,seconds,STAGE...`, one row per pair."""
+    with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["pair_a", "pair_b", "seconds", "preprocess", "fit", "zoomout", "p2p"])
+        w.writerow(["pair_a", "pair_b", "seconds", *stages])
         w.writerows(rows)
 
 

@@ -2,9 +2,9 @@
 //! flat squares (Euclidean) and the unit sphere (great circles).
 
 use bfm_geodesic::{
-    distance_matrix, distance_rows, farthest_point_sampling, Dijkstra, DistanceSolver,
-    FastMarching, FastMarchingOptions, GeodesicError, HeatMethod, Source, UpdateRule,
-    DEFAULT_MEMORY_LIMIT,
+    distance_matrix, distance_rows, distance_rows_as, farthest_point_sampling, Dijkstra,
+    DistanceMatrix, DistanceSolver, FastMarching, FastMarchingOptions, GeodesicError, HeatMethod,
+    Source, UpdateRule, DEFAULT_MEMORY_LIMIT,
 };
 use bfm_mesh::{Point3, TriMesh};
 use bfm_shapes::{grid, icosphere, jittered_grid};
@@ -278,7 +278,21 @@ fn rows_match_single_solves_and_the_limit_is_enforced() {
             .zip(&single)
             .all(|(a, b)| (a - b).abs() <= 1e-6 * b.max(1.0)));
     }
+    // In f64 the rows are the single solves exactly, and f32 is their rounding.
+    let wide: DistanceMatrix<f64> = distance_rows_as(&fmm, &sources, DEFAULT_MEMORY_LIMIT).unwrap();
+    for (k, s) in sources.iter().enumerate() {
+        assert_eq!(
+            wide.row(k),
+            &fmm.distances(std::slice::from_ref(s)).unwrap()[..]
+        );
+        let rounded: Vec<f32> = wide.row(k).iter().map(|&d| d as f32).collect();
+        assert_eq!(rows.row(k), &rounded[..]);
+    }
     let n = mesh.n_vertices();
+    assert!(matches!(
+        distance_rows_as::<f64, _>(&fmm, &sources, (2 * n * 8 - 1) as u64),
+        Err(GeodesicError::MatrixTooLarge { needed, .. }) if needed == (2 * n * 8) as u64
+    ));
     assert!(matches!(
         distance_matrix(&fmm, (n * n * 4 - 1) as u64),
         Err(GeodesicError::MatrixTooLarge { needed, .. }) if needed == (n * n * 4) as u64

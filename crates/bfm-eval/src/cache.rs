@@ -79,6 +79,16 @@ impl fmt::Debug for GeodesicCache {
 }
 
 impl GeodesicCache {
+    /// The default folder of a dataset's cache: `$XDG_CACHE_HOME/bfm/geodesics/DATASET`,
+    /// else `~/.cache/bfm/geodesics/DATASET` (the system's temporary folder without a home).
+    pub fn default_dir(dataset: &str) -> PathBuf {
+        let home = std::env::var_os("XDG_CACHE_HOME")
+            .map(PathBuf::from)
+            .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+            .unwrap_or_else(std::env::temp_dir);
+        home.join("bfm").join("geodesics").join(dataset)
+    }
+
     /// A cache in `dir` (created if missing).
     pub fn new(dir: impl AsRef<Path>) -> Result<Self, EvalError> {
         let dir = dir.as_ref().to_path_buf();

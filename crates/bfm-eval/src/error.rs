@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use bfm_geodesic::GeodesicError;
 use bfm_io::IoError;
+use bfm_pipeline::PipelineError;
 use thiserror::Error;
 
 /// Why an evaluation step failed.
@@ -159,6 +160,24 @@ pub enum EvalError {
         path: PathBuf,
         /// What is wrong.
         problem: String,
+    },
+    /// A method name that [`crate::Method::named`] does not know.
+    #[error("unknown method {name:?}: expected {expected}")]
+    UnknownMethod {
+        /// The name given.
+        name: String,
+        /// The names known, comma-separated.
+        expected: String,
+    },
+    /// The pipeline failed on a pair (its mesh files named).
+    #[error("matching {} to {}: {source}", a.display(), b.display())]
+    Pipeline {
+        /// The source shape's mesh file.
+        a: PathBuf,
+        /// The target shape's mesh file.
+        b: PathBuf,
+        /// The pipeline's error.
+        source: PipelineError,
     },
     /// Nothing to report (no records, or no records of the kind asked for).
     #[error("nothing to report: {0}")]

@@ -31,7 +31,8 @@
 //! [`Dataset::load_shape`], [`GeodesicCache::rows`] of the target, [`score_map`] →
 //! [`PairRecord`]s → [`write_csv`], [`write_json`], [`summary_table`], [`plot_mr_curves`].
 //! [`score_map_folders`] does the middle part for folders of published `.map` files
-//! ([`discover_map_folders`]).
+//! ([`discover_map_folders`]), [`run_methods`] for the pipeline's own maps (named
+//! [`Method`]s on the shapes of [`PairInputs`], each shape prepared once per method).
 //!
 //! ```
 //! use bfm_eval::{score_map, GeodesicCache, Pair, PairRecord, Shape, summary_table};
@@ -80,6 +81,7 @@ mod plot;
 mod record;
 mod report;
 mod rows;
+mod run;
 mod score;
 mod selection;
 mod shard;
@@ -95,6 +97,7 @@ pub use plot::{plot_mr_curves, Curve, LegendCorner, LinePlot, PLOT_SIZE};
 pub use record::{method_names, stage_names, PairRecord};
 pub use report::{csv_string, json_string, read_json, records_from_json, write_csv, write_json};
 pub use rows::{mesh_key, GeodesicRows};
+pub use run::{run_methods, Method, PairInputs, PIPELINE_METHOD};
 pub use score::{
     curve_radii, matching_rate, point_errors, score_map, validate_map, ErrorSummary, PairScore,
     PointErrors, CURVE_MAX, CURVE_POINTS, MR_RADII,

@@ -17,7 +17,8 @@
 //! in its symmetrized k-nearest-neighbour graph; sources are points (`Source::vertex`).
 //!
 //! Helpers: [`distance_rows`] / [`distance_matrix`] compute many fields in parallel (rayon,
-//! one workspace per task) into an `f32` [`DistanceMatrix`] under a memory limit, and
+//! one workspace per task) into a [`DistanceMatrix`] (`f32`, or `f64` by [`distance_rows_as`])
+//! under a memory limit, and
 //! [`farthest_point_sampling`] spreads samples over the surface.
 //!
 //! ```
@@ -69,7 +70,8 @@ pub use fmm::{FastMarching, FastMarchingOptions, UpdateRule};
 pub use front::FrontWorkspace;
 pub use heat::{HeatMethod, HeatOptions, HeatWorkspace};
 pub use matrix::{
-    distance_matrix, distance_rows, matrix_bytes, DistanceMatrix, DEFAULT_MEMORY_LIMIT,
+    distance_matrix, distance_rows, distance_rows_as, matrix_bytes, Distance, DistanceMatrix,
+    DEFAULT_MEMORY_LIMIT,
 };
 pub use sampling::farthest_point_sampling;
 pub use solver::DistanceSolver;

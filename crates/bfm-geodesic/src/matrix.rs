@@ -1,5 +1,5 @@
 //! Many distance fields at once: rows of the distance matrix in parallel, and the full
-//! all-pairs matrix in `f32` under a memory limit.
+//! all-pairs matrix (in `f32` by default, `f64` on request) under a memory limit.
 
 use rayon::prelude::*;
 
@@ -10,16 +10,35 @@ use crate::source::Source;
 /// Default memory limit of a distance matrix: 8 GiB.
 pub const DEFAULT_MEMORY_LIMIT: u64 = 8 << 30;
 
-/// A dense row-major `f32` matrix of distances: row `i` is the distance field of the `i`-th
-/// source, one column per vertex.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DistanceMatrix {
-    rows: usize,
-    cols: usize,
-    data: Vec<f32>,
+/// A number type a [`DistanceMatrix`] stores distances as: `f32` (half the memory; what
+/// evaluation caches keep) or `f64` (the solvers' own precision).
+pub trait Distance: Copy + Default + Send + Sync + 'static {
+    /// The distance `d` in this type (rounded to nearest for `f32`).
+    fn from_f64(d: f64) -> Self;
 }
 
-impl DistanceMatrix {
+impl Distance for f32 {
+    fn from_f64(d: f64) -> Self {
+        d as f32
+    }
+}
+
+impl Distance for f64 {
+    fn from_f64(d: f64) -> Self {
+        d
+    }
+}
+
+/// A dense row-major matrix of distances (`f32` unless `T` says otherwise): row `i` is the
+/// distance field of the `i`-th source, one column per vertex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistanceMatrix<T = f32> {
+    rows: usize,
+    cols: usize,
+    data: Vec<T>,
+}
+
+impl<T: Distance> DistanceMatrix<T> {
     /// Number of rows (sources).
     pub fn rows(&self) -> usize {
         self.rows
@@ -31,35 +50,40 @@ impl DistanceMatrix {
     }
 
     /// Row `i`: the distances from source `i` to every vertex.
-    pub fn row(&self, i: usize) -> &[f32] {
+    pub fn row(&self, i: usize) -> &[T] {
         &self.data[i * self.cols..(i + 1) * self.cols]
     }
 
     /// Entry `(i, j)`: the distance from source `i` to vertex `j`.
-    pub fn get(&self, i: usize, j: usize) -> f32 {
+    pub fn get(&self, i: usize, j: usize) -> T {
         self.data[i * self.cols + j]
     }
 
     /// All entries, row-major.
-    pub fn as_slice(&self) -> &[f32] {
+    pub fn as_slice(&self) -> &[T] {
         &self.data
     }
 
     /// Consumes the matrix and returns its entries, row-major.
-    pub fn into_vec(self) -> Vec<f32> {
+    pub fn into_vec(self) -> Vec<T> {
         self.data
     }
 }
 
 /// Bytes taken by a `rows × cols` `f32` distance matrix.
 pub fn matrix_bytes(rows: usize, cols: usize) -> u64 {
-    (rows as u64)
-        .saturating_mul(cols as u64)
-        .saturating_mul(std::mem::size_of::<f32>() as u64)
+    bytes_of::<f32>(rows, cols)
 }
 
-/// The distance field of each source (one row per source), computed in parallel on the
-/// rayon thread pool with one solver workspace per task.
+fn bytes_of<T>(rows: usize, cols: usize) -> u64 {
+    (rows as u64)
+        .saturating_mul(cols as u64)
+        .saturating_mul(std::mem::size_of::<T>() as u64)
+}
+
+/// The distance field of each source (one row per source) in `f32`, computed in parallel
+/// on the rayon thread pool with one solver workspace per task ([`distance_rows_as`] for
+/// another number type).
 ///
 /// Fails with [`GeodesicError::MatrixTooLarge`] if the result would exceed
 /// `memory_limit` bytes (see [`matrix_bytes`], [`DEFAULT_MEMORY_LIMIT`]).
@@ -68,9 +92,19 @@ pub fn distance_rows<S: DistanceSolver>(
     sources: &[Source],
     memory_limit: u64,
 ) -> Result<DistanceMatrix, GeodesicError> {
+    distance_rows_as(solver, sources, memory_limit)
+}
+
+/// [`distance_rows`] with the distances stored as `T` (`f64`: the solver's values
+/// unrounded); the memory limit counts `T`'s size.
+pub fn distance_rows_as<T: Distance, S: DistanceSolver>(
+    solver: &S,
+    sources: &[Source],
+    memory_limit: u64,
+) -> Result<DistanceMatrix<T>, GeodesicError> {
     let cols = solver.n_vertices();
     let rows = sources.len();
-    let needed = matrix_bytes(rows, cols);
+    let needed = bytes_of::<T>(rows, cols);
     if needed > memory_limit {
         return Err(GeodesicError::MatrixTooLarge {
             rows,
@@ -79,7 +113,7 @@ pub fn distance_rows<S: DistanceSolver>(
             limit: memory_limit,
         });
     }
-    let mut data = vec![0f32; rows * cols];
+    let mut data = vec![T::default(); rows * cols];
     data.par_chunks_mut(cols.max(1))
         .zip(sources.par_iter())
         .try_for_each_init(
@@ -87,7 +121,7 @@ pub fn distance_rows<S: DistanceSolver>(
             |(workspace, buf), (row, source)| {
                 solver.solve_into(workspace, std::slice::from_ref(source), buf)?;
                 for (o, &d) in row.iter_mut().zip(buf.iter()) {
-                    *o = d as f32;
+                    *o = T::from_f64(d);
                 }
                 Ok(())
             },

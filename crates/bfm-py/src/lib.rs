@@ -15,6 +15,7 @@
 //! several threads at once). Bad input raises `ValueError` with bfm's message.
 
 mod arrays;
+mod batch;
 mod matching;
 mod shapes;
 mod stages;
@@ -34,6 +35,7 @@ fn _bfm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stages::geodesic, m)?)?;
     m.add_function(wrap_pyfunction!(stages::hks, m)?)?;
     m.add_function(wrap_pyfunction!(stages::wks, m)?)?;
+    m.add_function(wrap_pyfunction!(stages::keypoints, m)?)?;
     m.add_function(wrap_pyfunction!(stages::fmap, m)?)?;
     m.add_function(wrap_pyfunction!(stages::point_map, m)?)?;
     m.add_function(wrap_pyfunction!(stages::zoomout, m)?)?;
@@ -41,11 +43,15 @@ fn _bfm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shapes::pose_pair, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::icosphere, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::grid, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::dataset_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::evaluate_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::report, m)?)?;
     m.add_class::<matching::Matcher>()?;
     m.add_class::<matching::PreparedShape>()?;
     let names: Vec<(&str, &str)> = matching::OPTION_NAMES.to_vec();
     m.add("OPTIONS", names)?;
     let presets: Vec<&str> = bfm_pipeline::Preset::ALL.iter().map(|p| p.name()).collect();
     m.add("PRESETS", presets)?;
+    m.add("METHODS", bfm_eval::Method::names())?;
     Ok(())
 }

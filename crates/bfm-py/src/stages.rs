@@ -4,8 +4,11 @@
 
 use std::path::PathBuf;
 
-use bfm_descriptors::{Hks, Wks};
-use bfm_geodesic::{Dijkstra, DistanceSolver, FastMarching, GeodesicError, Source};
+use bfm_descriptors::{detect_keypoints, Hks, KeypointField, KeypointParams, ShapeContext, Wks};
+use bfm_geodesic::{
+    distance_rows_as, Dijkstra, DistanceMatrix, DistanceSolver, FastMarching, GeodesicError,
+    Source, DEFAULT_MEMORY_LIMIT,
+};
 use bfm_laplace::{CloudNeighbors, Mass};
 use bfm_mesh::{Shape, TriMesh};
 use bfm_pipeline::{
@@ -172,18 +175,12 @@ pub fn geodesic<'py>(
     Ok(rows.into_pyarray(py))
 }
 
-/// One row of distances per source, computed in parallel.
-fn rows<S: DistanceSolver + Sync>(
-    solver: &S,
-    sources: &[usize],
-) -> Result<Array2<f64>, GeodesicError> {
-    use rayon::prelude::*;
-    let n = solver.n_vertices();
-    let rows: Vec<Vec<f64>> = sources
-        .par_iter()
-        .map(|&s| solver.distances(&[Source::vertex(s)]))
-        .collect::<Result<_, _>>()?;
-    Ok(Array2::from_shape_fn((rows.len(), n), |(i, j)| rows[i][j]))
+/// One row of distances per source (`f64`), computed in parallel.
+fn rows<S: DistanceSolver>(solver: &S, sources: &[usize]) -> Result<Array2<f64>, GeodesicError> {
+    let sources: Vec<Source> = sources.iter().map(|&s| Source::vertex(s)).collect();
+    let rows: DistanceMatrix<f64> = distance_rows_as(solver, &sources, DEFAULT_MEMORY_LIMIT)?;
+    let shape = (rows.rows(), rows.cols());
+    Ok(Array2::from_shape_vec(shape, rows.into_vec()).expect("rows × cols distances"))
 }
 
 /// A basis from Python's `(eigenvalues, eigenvectors, vertex masses)`.
@@ -223,6 +220,63 @@ pub fn hks<'py>(
         .map_err(value_error)?;
     Ok(h.into_pyarray(py))
 }
+
+/// Persistence-based keypoints of a shape: the `count` most persistent maxima of `field`
+/// (one value per vertex), or by default of the normalized HKS at fraction `position` of
+/// the basis's diffusion-time range. Returns `(vertices, persistence, value)`, most
+/// persistent first.
+#[pyfunction]
+#[pyo3(signature = (vertices, faces, eigenvalues, eigenvectors, mass, count=6, position=0.3, field=None))]
+pub fn keypoints<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: Option<&Bound<'py, PyAny>>,
+    eigenvalues: &Bound<'py, PyAny>,
+    eigenvectors: &Bound<'py, PyAny>,
+    mass: &Bound<'py, PyAny>,
+    count: usize,
+    position: f64,
+    field: Option<&Bound<'py, PyAny>>,
+) -> PyResult<KeypointArrays<'py>> {
+    let surface = surface(vertices, faces)?;
+    let basis = basis(eigenvalues, eigenvectors, mass, "the")?;
+    let field = match field {
+        Some(values) => KeypointField::Values(vector(values, "field")?),
+        None => KeypointField::Hks { position },
+    };
+    let params = KeypointParams {
+        count,
+        field,
+        ..KeypointParams::default()
+    };
+    let list = py
+        .detach(|| {
+            let context = ShapeContext::new(&surface.mesh, &basis)?;
+            detect_keypoints(&context, &params)
+        })
+        .map_err(|e| value_error(format!("keypoints: {e}")))?;
+    let points = &list.points;
+    Ok((
+        map_array(py, list.vertices()),
+        points
+            .iter()
+            .map(|p| p.persistence)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+        points
+            .iter()
+            .map(|p| p.value)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    ))
+}
+
+/// What [`keypoints`] returns: vertices, persistences and field values.
+type KeypointArrays<'py> = (
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
 
 /// The wave kernel signature `(n, n_energies)` of a basis.
 #[pyfunction]

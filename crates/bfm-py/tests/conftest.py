@@ -1,9 +1,22 @@
 """Shared fixtures: small generated shapes (no data files)."""
 
+import os
+import pathlib
+
 import numpy as np
 import pytest
 
 import bfm
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+
+
+def cli():
+    """The bfm command-line tool (``$BFM_CLI``, else the test build's); skips without it."""
+    path = pathlib.Path(os.environ.get("BFM_CLI") or REPO / "target" / "debug" / "bfm")
+    if not path.exists():
+        pytest.skip(f"the bfm command-line tool is not built ({path})")
+    return path
 
 
 @pytest.fixture(scope="session")

@@ -1,7 +1,5 @@
 """The end-to-end matcher: accuracy, the CLI's map, prepared shapes, threads, errors."""
 
-import os
-import pathlib
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
@@ -9,9 +7,7 @@ import numpy as np
 import pytest
 
 import bfm
-from conftest import mean_geodesic_error
-
-REPO = pathlib.Path(__file__).resolve().parents[3]
+from conftest import cli, mean_geodesic_error
 
 
 def test_match_finds_the_ground_truth_of_the_pose_pair(pose_pair):
@@ -34,14 +30,6 @@ def test_full_results_and_presets(pose_pair):
         bfm.match(va, fa, vb, fb, kk=3)
     with pytest.raises(ValueError, match="recovery"):
         bfm.match(va, fa, vb, fb, recovery="hungarian")
-
-
-def cli():
-    path = os.environ.get("BFM_CLI") or REPO / "target" / "debug" / "bfm"
-    path = pathlib.Path(path)
-    if not path.exists():
-        pytest.skip(f"the bfm command-line tool is not built ({path})")
-    return path
 
 
 def test_the_cli_and_python_give_the_same_map(tmp_path, pose_pair):

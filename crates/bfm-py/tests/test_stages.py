@@ -66,6 +66,34 @@ def test_hks_and_wks_do_not_change_under_scaling(sphere):
     np.testing.assert_allclose(w1, w2, rtol=1e-6, atol=1e-9)
 
 
+def test_keypoints_of_a_given_field_are_its_most_persistent_maxima():
+    v, f = bfm.grid(20)
+    basis = bfm.spectrum(v, f, k=10)
+    # Two bumps: the higher at (0.25, 0.25), the lower at (0.75, 0.75).
+    bump = lambda c, h: h * np.exp(-((v[:, :2] - c) ** 2).sum(axis=1) / 0.02)
+    field = bump((0.25, 0.25), 2.0) + bump((0.75, 0.75), 1.0)
+    vertices, persistence, value = bfm.keypoints(v, f, basis, count=5, field=field)
+    at = lambda x, y: round(20 * x) + 21 * round(20 * y)
+    assert vertices.tolist() == [at(0.25, 0.25), at(0.75, 0.75)]
+    assert value == pytest.approx(field[vertices])
+    assert persistence[0] == pytest.approx(field.max() - field.min())
+    assert persistence[1] == pytest.approx(field[vertices[1]] - field[at(0.5, 0.5)], rel=0.05)
+
+
+def test_hks_keypoints_are_distinct_and_do_not_change_under_scaling(pose_pair):
+    va, fa, _, _, _ = pose_pair
+    found = [
+        bfm.keypoints(s * va, fa, bfm.spectrum(s * va, fa, k=30), count=6)[0] for s in (1.0, 40.0)
+    ]
+    # The figure's five extremities (head, hands, feet): the field has no other maxima.
+    assert len(set(found[0].tolist())) == len(found[0]) == 5
+    np.testing.assert_array_equal(found[0], found[1])
+    with pytest.raises(ValueError, match="position"):
+        bfm.keypoints(va, fa, bfm.spectrum(va, fa, k=30), position=1.5)
+    with pytest.raises(ValueError, match="field"):
+        bfm.keypoints(va, fa, bfm.spectrum(va, fa, k=30), field=np.zeros(3))
+
+
 def test_the_functional_map_of_a_shape_to_itself_is_the_identity(sphere):
     v, f = sphere
     basis = bfm.spectrum(v, f, k=20)

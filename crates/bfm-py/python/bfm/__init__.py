@@ -40,11 +40,13 @@ __all__ = [
     "OPTIONS",
     "PRESETS",
     "PreparedShape",
+    "batch",
     "fmap",
     "geodesic",
     "grid",
     "hks",
     "icosphere",
+    "keypoints",
     "laplacian",
     "match",
     "point_map",
@@ -193,6 +195,38 @@ def wks(
     )
 
 
+def keypoints(
+    vertices: ArrayLike,
+    faces: Optional[ArrayLike],
+    basis: Basis,
+    count: int = 6,
+    position: float = 0.3,
+    field: Optional[ArrayLike] = None,
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Persistence-based keypoints: the ``count`` most persistent maxima of a scalar field
+    over the mesh's edge graph (fewer when the field has fewer maxima).
+
+    ``basis``: ``(evals, evecs, mass)`` of the shape, as ``spectrum`` returns it. The field
+    is ``field`` (one value per vertex) if given, else the normalized heat kernel signature
+    at fraction ``position`` (log scale) of the diffusion-time range ``[4 ln 10 / λ_max,
+    4 ln 10 / λ_1]``, which picks out extremities (limbs, head, tail) and does not change
+    under a uniform scaling of the shape. Returns ``(vertices, persistence, value)``, most
+    persistent first: int64 vertex indices, each maximum's persistence (for the maximum of
+    a connected component, the field's range over it) and the field's value there.
+    """
+    evals, evecs, mass = _basis(basis)
+    return _bfm.keypoints(
+        _array(vertices),
+        _faces(faces),
+        evals,
+        evecs,
+        mass,
+        count,
+        position,
+        None if field is None else np.ascontiguousarray(field, dtype=np.float64),
+    )
+
+
 def fmap(
     basis_a: Basis,
     basis_b: Basis,
@@ -294,3 +328,4 @@ def match(
         full,
         **options,
     )
+from . import batch  # noqa: E402  (after the names it may use)

@@ -10,6 +10,7 @@ _Csr = Tuple[np.ndarray, np.ndarray, np.ndarray]  # (data, indices, indptr)
 __version__: str
 OPTIONS: Sequence[Tuple[str, str]]
 PRESETS: Sequence[str]
+METHODS: Sequence[str]
 
 def read_mesh(path: _Path) -> Tuple[np.ndarray, np.ndarray]: ...
 def write_mesh(path: _Path, vertices: np.ndarray, faces: Optional[np.ndarray] = None) -> None: ...
@@ -36,6 +37,16 @@ def hks(
     n_times: int = 16,
     normalize: bool = True,
 ) -> np.ndarray: ...
+def keypoints(
+    vertices: np.ndarray,
+    faces: Optional[np.ndarray],
+    eigenvalues: np.ndarray,
+    eigenvectors: np.ndarray,
+    mass: np.ndarray,
+    count: int = 6,
+    position: float = 0.3,
+    field: Optional[np.ndarray] = None,
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 def wks(
     eigenvalues: np.ndarray,
     eigenvectors: np.ndarray,
@@ -81,6 +92,22 @@ def pose_pair(
 ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
 def icosphere(subdivisions: int = 3) -> Tuple[np.ndarray, np.ndarray]: ...
 def grid(n: int) -> Tuple[np.ndarray, np.ndarray]: ...
+def dataset_pairs(dataset: _Path, selection: str = "all") -> list[Tuple[str, str]]: ...
+def evaluate_pairs(
+    dataset: _Path,
+    pairs: Sequence[Tuple[str, str]],
+    methods: Sequence[str],
+    cache: Optional[_Path] = None,
+    as_clouds: bool = False,
+    preset: str = "default",
+    **options: Any,
+) -> Tuple[str, list[np.ndarray]]: ...
+def report(
+    records_json: str,
+    maps: Optional[Sequence[np.ndarray]] = None,
+    out: Optional[_Path] = None,
+    title: str = "evaluation",
+) -> str: ...
 
 class PreparedShape:
     @property

@@ -1,19 +1,15 @@
 //! `bfm eval --dataset DIR --out DIR`: runs the pipeline (or scores external maps) on a
 //! benchmark's test pairs and reports geodesic errors and matching rates.
 
-use std::collections::HashMap;
 use std::path::PathBuf;
 
 use bfm::eval::{
-    check_map_files, discover_map_folders, load_pair_shapes, merge_records, plot_mr_curves,
-    read_json, score_map, score_map_folders, summarize, summary_table, write_csv, write_json,
-    CacheSource, Dataset, GeodesicCache, IndexBase, Pair, PairRecord, PairSelection, Shape, Shard,
+    check_map_files, discover_map_folders, merge_records, plot_mr_curves, read_json, run_methods,
+    score_map_folders, summarize, summary_table, write_csv, write_json, CacheSource, Dataset,
+    EvalError, GeodesicCache, IndexBase, Method, PairInputs, PairRecord, PairSelection, Shard,
     ShardInfo,
 };
 use bfm::io::write_map;
-use bfm::mesh::ShapeRef;
-use bfm::pipeline::{match_shapes, MatchOptions, Preset, Silent};
-use bfm::shapes::VertexCloud;
 
 use super::paths::create_output_dir;
 use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs};
@@ -127,40 +123,30 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         None => Vec::new(),
     };
     // The maps' scoring loads its shapes itself (all before any distance).
-    let shapes = if methods.is_empty() {
-        HashMap::new()
+    let inputs = if methods.is_empty() {
+        None
     } else {
-        load_pair_shapes(&dataset, &pairs)?
+        Some(PairInputs::load(&dataset, &pairs, args.as_clouds)?)
     };
-    let clouds: HashMap<String, VertexCloud> = if args.as_clouds {
-        shapes
-            .iter()
-            .map(|(name, shape)| (name.clone(), VertexCloud::new(&shape.mesh, name_seed(name))))
-            .collect()
-    } else {
-        HashMap::new()
-    };
-    let inputs = Inputs {
-        shapes: &shapes,
-        clouds: &clouds,
-    };
-    for (_, options) in &methods {
-        for pair in &pairs {
-            check_pipeline(
-                (inputs.shape(&pair.a), &dataset.mesh_path(&pair.a)),
-                (inputs.shape(&pair.b), &dataset.mesh_path(&pair.b)),
-                options,
-            )?;
+    if let Some(inputs) = &inputs {
+        for method in &methods {
+            for pair in &pairs {
+                check_pipeline(
+                    (inputs.input(&pair.a), inputs.path(&pair.a)),
+                    (inputs.input(&pair.b), inputs.path(&pair.b)),
+                    &method.options,
+                )?;
+            }
         }
     }
     create_output_dir(&args.out, "--out")?;
-    for (name, _) in &methods {
-        create_output_dir(&args.out.join("maps").join(name), "--out")?;
+    for method in &methods {
+        create_output_dir(&args.out.join("maps").join(&method.name), "--out")?;
     }
     let cache_dir = args
         .cache
         .clone()
-        .unwrap_or_else(|| default_cache(&dataset));
+        .unwrap_or_else(|| GeodesicCache::default_dir(&dataset.name()));
     let mut cache = GeodesicCache::new(&cache_dir)?;
     let warn_dir = cache_dir.clone();
     cache.on_event(move |event| {
@@ -179,16 +165,36 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         dataset.name(),
         cache_dir.display()
     );
-    let records = if args.maps.is_some() {
-        let base = if args.base == 1 {
-            IndexBase::One
-        } else {
-            IndexBase::Zero
-        };
-        score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
-    } else {
-        run_methods(args, &dataset, &pairs, &inputs, &methods, &mut cache)?
+    let started = std::time::Instant::now();
+    let records = match &inputs {
+        None => {
+            let base = if args.base == 1 {
+                IndexBase::One
+            } else {
+                IndexBase::Zero
+            };
+            score_map_folders(&dataset, &pairs, &folders, base, &mut cache, report_pair)?
+        }
+        Some(inputs) => {
+            let maps = args.out.join("maps");
+            run_methods(inputs, &pairs, &methods, &mut cache, |record, map| {
+                let file = maps.join(&record.method).join(record.pair.map_file_name());
+                write_map(&file, map).map_err(EvalError::from)?;
+                report_pair(record);
+                Ok(())
+            })
+            .map_err(|e| match e {
+                EvalError::Pipeline { a, b, source } => pipeline_error(source, &a, &b),
+                other => other.into(),
+            })?
+        }
     };
+    let seconds = started.elapsed().as_secs_f64();
+    eprintln!(
+        "bfm eval: {} maps in {seconds:.1} s ({:.2} pairs per second)",
+        records.len(),
+        records.len() as f64 / seconds
+    );
     let title = match args.shard {
         Some(shard) => {
             ShardInfo {
@@ -276,15 +282,15 @@ fn copy_maps(from: &std::path::Path, to: &std::path::Path) -> Result<(), CliErro
 }
 
 /// The methods of `--methods` with their options.
-fn methods(args: &Args) -> Result<Vec<(String, MatchOptions)>, CliError> {
+fn methods(args: &Args) -> Result<Vec<Method>, CliError> {
     let base = args.pipeline.options()?;
-    let methods: Vec<(String, MatchOptions)> = args
+    let methods: Vec<Method> = args
         .methods
         .split(',')
         .map(str::trim)
         .filter(|m| !m.is_empty())
-        .map(|m| Ok((m.to_string(), preset(m, &base)?)))
-        .collect::<Result<_, CliError>>()?;
+        .map(|m| Method::named(m, &base))
+        .collect::<Result<_, EvalError>>()?;
     if methods.is_empty() {
         return Err(CliError::Invalid("--methods names no method".into()));
     }
@@ -308,104 +314,6 @@ fn check_regression(records: &[PairRecord], limit: f64) -> Result<(), CliError> 
     Ok(())
 }
 
-/// The shapes of the selected pairs, and their vertex clouds when they are matched as
-/// clouds (`--as-clouds`).
-struct Inputs<'a> {
-    shapes: &'a HashMap<String, Shape>,
-    clouds: &'a HashMap<String, VertexCloud>,
-}
-
-impl Inputs<'_> {
-    /// What the matcher is given for the shape `name`: its cloud, or its mesh.
-    fn shape(&self, name: &str) -> ShapeRef<'_> {
-        match self.clouds.get(name) {
-            Some(cloud) => ShapeRef::Cloud(&cloud.cloud),
-            None => ShapeRef::Mesh(&self.shapes[name].mesh),
-        }
-    }
-
-    /// A map from the matcher (on the points of the clouds, or on the vertices) on the
-    /// vertices of the meshes.
-    fn vertex_map(&self, a: &str, b: &str, map: &[usize]) -> Vec<u32> {
-        let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
-        match (self.clouds.get(a), self.clouds.get(b)) {
-            (Some(a), Some(b)) => a.to_vertex_map(&map, b),
-            _ => map,
-        }
-    }
-}
-
-/// A seed of the shuffled order of the shape `name` (FNV-1a of the name).
-fn name_seed(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, byte| {
-        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
-/// Runs every method on every pair and scores the maps.
-fn run_methods(
-    args: &Args,
-    dataset: &Dataset,
-    pairs: &[Pair],
-    inputs: &Inputs<'_>,
-    methods: &[(String, MatchOptions)],
-    cache: &mut GeodesicCache,
-) -> Result<Vec<PairRecord>, CliError> {
-    let mut records = Vec::new();
-    for (name, options) in methods {
-        let dir = args.out.join("maps").join(name);
-        for pair in pairs {
-            let (a, b) = (&inputs.shapes[&pair.a], &inputs.shapes[&pair.b]);
-            let (shape_a, shape_b) = (inputs.shape(&pair.a), inputs.shape(&pair.b));
-            let result = match_shapes(shape_a, shape_b, options, &mut Silent).map_err(|e| {
-                pipeline_error(e, &dataset.mesh_path(&pair.a), &dataset.mesh_path(&pair.b))
-            })?;
-            let map = inputs.vertex_map(&pair.a, &pair.b, &result.map);
-            let file = dir.join(pair.map_file_name());
-            write_map(&file, &map)?;
-            let rows = cache.rows(b)?;
-            let record = PairRecord {
-                method: name.clone(),
-                pair: pair.clone(),
-                score: score_map(a, b, rows, &map, &file.display().to_string())?,
-                seconds: result
-                    .timings
-                    .stages
-                    .iter()
-                    .map(|(stage, s)| (stage.name().to_string(), *s))
-                    .collect(),
-            };
-            report_pair(&record);
-            records.push(record);
-        }
-    }
-    Ok(records)
-}
-
-/// The options of a named method (`bfm`, or `bfm-` and a [`Preset`]'s name), derived from
-/// the configured pipeline.
-fn preset(name: &str, base: &MatchOptions) -> Result<MatchOptions, CliError> {
-    let preset = match name {
-        "bfm" => Ok(Preset::Default),
-        other => other
-            .strip_prefix("bfm-")
-            .filter(|p| *p != "default")
-            .and_then(|p| p.parse::<Preset>().ok())
-            .ok_or_else(|| {
-                let names: Vec<String> = Preset::ALL
-                    .iter()
-                    .filter(|&&p| p != Preset::Default)
-                    .map(|p| format!("bfm-{p}"))
-                    .collect();
-                CliError::Invalid(format!(
-                    "unknown method {other:?}: expected bfm, {}",
-                    names.join(", ")
-                ))
-            }),
-    }?;
-    Ok(preset.apply(base))
-}
-
 /// One progress line per scored pair on stderr.
 fn report_pair(record: &PairRecord) {
     let seconds = record
@@ -415,12 +323,4 @@ fn report_pair(record: &PairRecord) {
         "  {:<14} {} → {}: direct {:.4}{}",
         record.method, record.pair.a, record.pair.b, record.score.direct.mean, seconds
     );
-}
-
-fn default_cache(dataset: &Dataset) -> PathBuf {
-    let home = std::env::var_os("XDG_CACHE_HOME")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
-        .unwrap_or_else(std::env::temp_dir);
-    home.join("bfm").join("geodesics").join(dataset.name())
 }
