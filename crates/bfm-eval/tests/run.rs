@@ -42,7 +42,8 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
         k_basis: 30,
         ..MatchOptions::default()
     };
-    let methods: Vec<Method> = ["bfm", "bfm-init"]
+    // Two of the cheaper presets: what is checked is the run over pairs, not accuracy.
+    let methods: Vec<Method> = ["bfm-nostarts", "bfm-init"]
         .iter()
         .map(|name| Method::named(name, &base).unwrap())
         .collect();
@@ -84,7 +85,7 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
     let mean = |a: &str, b: &str| {
         records
             .iter()
-            .find(|r| r.method == "bfm" && r.pair.a == a && r.pair.b == b)
+            .find(|r| r.method == "bfm-nostarts" && r.pair.a == a && r.pair.b == b)
             .unwrap()
             .score
             .direct

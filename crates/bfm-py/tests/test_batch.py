@@ -12,7 +12,8 @@ import bfm
 import bfm.batch
 from conftest import REPO, cli
 
-METHODS = "bfm,bfm-init"
+# Two methods, the cheaper presets: what is checked is the run over pairs, not accuracy.
+METHODS = "bfm-nostarts,bfm-init"
 K = 40
 
 
@@ -77,10 +78,12 @@ def test_in_process_evaluation_gives_the_maps_and_files_of_bfm_eval(dataset, cli
     records, out, cache = cli_run
     ev = bfm.batch.evaluate(dataset, methods=METHODS, cache=cache, out=tmp_path, k=K)
     assert_same_as_cli(ev, records, out)
-    assert ev.mean("bfm") < 0.1
+    assert ev.mean("bfm-nostarts") < 0.1
     # The scaled, moved copy of A is matched as A is.
     direct = {bfm.batch._key(r): r["direct"]["mean"] for r in ev.records}
-    assert direct[("bfm", "c", "b")] == pytest.approx(direct[("bfm", "a", "b")], abs=1e-9)
+    assert direct[("bfm-nostarts", "c", "b")] == pytest.approx(
+        direct[("bfm-nostarts", "a", "b")], abs=1e-9
+    )
     # The files of `bfm eval --out`.
     for name in ("pairs.csv", "pairs.json", "mr.png"):
         assert (tmp_path / name).is_file(), name
@@ -90,24 +93,34 @@ def test_in_process_evaluation_gives_the_maps_and_files_of_bfm_eval(dataset, cli
         assert (tmp_path / "maps" / method / f"{a}_{b}.map").read_text() == (
             out / "maps" / method / f"{a}_{b}.map"
         ).read_text()
-    assert "bfm-init" in ev.summary and "bfm" in ev.summary
+    assert "bfm-init" in ev.summary and "bfm-nostarts" in ev.summary
 
 
-def test_a_dask_cluster_of_two_workers_gives_the_maps_of_bfm_eval(dataset, cli_run):
+@pytest.fixture(scope="module")
+def client():
+    """A LocalCluster of two worker processes, one Dask thread and one rayon thread each
+    (the machine's two cores), and its client."""
     distributed = pytest.importorskip("dask.distributed")
-    records, out, cache = cli_run
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        env={"RAYON_NUM_THREADS": "1"},
     ) as cluster, distributed.Client(cluster) as client:
-        ev = bfm.batch.evaluate(dataset, methods=METHODS, cache=cache, client=client, k=K)
+        yield client
+
+
+def test_a_dask_cluster_of_two_workers_gives_the_maps_of_bfm_eval(dataset, cli_run, client):
+    records, out, cache = cli_run
+    ev = bfm.batch.evaluate(dataset, methods=METHODS, cache=cache, client=client, k=K)
     assert_same_as_cli(ev, records, out)
 
 
-def test_the_regression_pairs_over_dask_give_the_maps_and_mean_of_bfm_eval(tmp_path):
+def test_the_regression_pairs_over_dask_give_the_maps_and_mean_of_bfm_eval(tmp_path, client):
     """The 10 TOSCA pairs of the CI's regression check (`--pairs every:29`), against the
     output of that check (`$BFM_REGRESSION_EVAL`, with its geodesic cache
     `$BFM_REGRESSION_CACHE`) or of a `bfm eval` run here."""
-    distributed = pytest.importorskip("dask.distributed")
     data = REPO.parent / "shared" / "data" / "TOSCA_Isometric"
     if not data.is_dir():
         pytest.skip(f"{data} not found beside the project")
@@ -120,10 +133,7 @@ def test_the_regression_pairs_over_dask_give_the_maps_and_mean_of_bfm_eval(tmp_p
         out = tmp_path / "cli"
         records = bfm_eval(data, out, cache, "--pairs", "every:29")
     assert len(records) == 10
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster, distributed.Client(cluster) as client:
-        ev = bfm.batch.evaluate(data, pairs="every:29", cache=cache, client=client)
+    ev = bfm.batch.evaluate(data, pairs="every:29", cache=cache, client=client)
     assert_same_as_cli(ev, records, out)
 
 
