@@ -25,14 +25,14 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm_assign::{many_to_one, Balanced, PointMapRecovery};
+use bfm_assign::{many_to_one, Balanced};
 use bfm_eval::{
     load_pair_shapes, score_map, Curve, Dataset, GeodesicCache, LegendCorner, LinePlot, Pair,
     PairSelection, Shape,
 };
 use bfm_fmap::fmap_from_correspondences;
 use bfm_fmap::ndarray::s;
-use bfm_pipeline::{LaplacianKind, RecoveryKind};
+use bfm_pipeline::{LaplacianKind, Recovery, RecoveryKind};
 use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
 use clap::Parser;
 use rayon::prelude::*;
@@ -100,13 +100,13 @@ fn in_class(name: &str, class: &str) -> bool {
         .is_some_and(|rest| !rest.is_empty() && rest.bytes().all(|b| b.is_ascii_digit()))
 }
 
-fn recovery(kind: RecoveryKind, beta: Option<f64>) -> Box<dyn PointMapRecovery> {
+fn recovery(kind: RecoveryKind, beta: Option<f64>) -> Recovery {
     match (kind, beta) {
-        (RecoveryKind::Balanced, Some(beta)) => Box::new(Balanced {
+        (RecoveryKind::Balanced, Some(beta)) => Recovery::custom(Balanced {
             beta,
             ..Balanced::default()
         }),
-        _ => bfm_pipeline::recovery(kind),
+        _ => Recovery::of(kind),
     }
 }
 
@@ -147,7 +147,7 @@ fn run(args: Args) -> Result<(), String> {
     }
     println!("bases: {:.1} s", start.elapsed().as_secs_f64());
 
-    let methods: Vec<(RecoveryKind, Box<dyn PointMapRecovery>)> = args
+    let methods: Vec<(RecoveryKind, Recovery)> = args
         .recoveries
         .iter()
         .map(|&kind| (kind, recovery(kind, args.beta)))
@@ -197,6 +197,7 @@ fn run(args: Args) -> Result<(), String> {
                     .iter()
                     .map(|(kind, method)| {
                         let t = method
+                            .method()
                             .recover(phi_b, phi_a, c.view())
                             .map_err(|e| format!("{pair}, {} at k = {k}: {e}", kind.name()))?;
                         let map: Vec<u32> = t.iter().map(|&v| v as u32).collect();

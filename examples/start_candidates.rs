@@ -22,13 +22,12 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use bfm_assign::NearestNeighbor;
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
-    CandidateRank, CandidateScore, ExtrinsicScore, MatchOptions, PreparedShape, Start, StartOrigin,
-    StartSearch,
+    CandidateRank, CandidateScore, ExtrinsicScore, MatchOptions, PreparedShape, Recovery, Start,
+    StartOrigin, StartSearch,
 };
 use clap::Parser;
 
@@ -91,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         detail_k: args.detail_k,
         ..MatchOptions::default()
     };
-    let nn = NearestNeighbor::default();
+    let nn = Recovery::NearestNeighbor;
     let mut pairs: Vec<(String, Vec<Candidate>)> = Vec::new();
     for pair in args.pairs.select(dataset.pairs()) {
         let (a, b) = (dataset.load_shape(&pair.a)?, dataset.load_shape(&pair.b)?);

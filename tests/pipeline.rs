@@ -1,7 +1,7 @@
 //! The end-to-end matcher on the built-in pose pair: accuracy against the built-in ground
 //! truth, determinism, and clear errors for impossible options.
 
-use bfm_eval::{score_map, GeodesicRows, Shape};
+use bfm_eval::TruthScorer;
 use bfm_pipeline::{
     match_shapes, LaplacianKind, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent,
     Stage,
@@ -10,17 +10,9 @@ use bfm_shapes::{pose_pair, VertexCloud};
 
 /// Mean geodesic error / √area(B) of `map` on every 4th vertex of A.
 fn error(pair: &bfm_shapes::PosePair, map: &[usize]) -> f64 {
-    let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(4).collect();
-    let images: Vec<u32> = template.iter().map(|&v| pair.a_to_b[v as usize]).collect();
-    let source = Shape::new("a", a.clone(), template, None).unwrap();
-    let target = Shape::new("b", b.clone(), images, None).unwrap();
-    let rows = GeodesicRows::compute("b", b, &target.ground_truth_vertices()).unwrap();
-    let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
-    score_map(&source, &target, &rows, &map, "test")
+    TruthScorer::new(pair.a.mesh(), pair.b.mesh(), &pair.a_to_b, 4)
+        .and_then(|scorer| scorer.mean_error(map, "test"))
         .unwrap()
-        .direct
-        .mean
 }
 
 fn small() -> MatchOptions {

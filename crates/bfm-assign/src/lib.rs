@@ -57,6 +57,8 @@ pub use balanced::{Balanced, BalancedMaps, ReverseMap};
 pub use error::AssignError;
 pub use exact::{Assignment, ExactAssignment, DEFAULT_CANDIDATES, DEFAULT_MAX_EDGES};
 pub use kdtree::KdTree;
+/// The array crate of the trait's signatures, for implementations of [`PointMapRecovery`].
+pub use ndarray;
 pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
-pub use recovery::{coverage, many_to_one, PointMapRecovery};
+pub use recovery::{coverage, many_to_one, target_embedding, PointMapRecovery};
 pub use search::{kd_tree_max_dim, nearest_rows, Search};

@@ -30,7 +30,10 @@ pub trait PointMapRecovery: Sync {
 /// those of `δ_i`. This is the step of ZoomOut (Melzi et al. 2019) and pyFM's `FM_to_p2p`;
 /// it equals comparing `Φ_N C` with `Φ_M` when `C` is orthogonal, and is more accurate
 /// when it is not (e.g. the rectangular or shrinking maps of ZoomOut's iterations).
-pub(crate) fn target_embedding(
+///
+/// Every built-in [`PointMapRecovery`] starts from it; a new method can too, and gets the
+/// same errors for mismatched sizes, empty shapes and non-finite entries.
+pub fn target_embedding(
     phi_m: ArrayView2<'_, f64>,
     phi_n: ArrayView2<'_, f64>,
     c: ArrayView2<'_, f64>,

@@ -86,6 +86,7 @@ mod score;
 mod selection;
 mod shard;
 mod summary;
+mod truth;
 
 pub use bfm_io::IndexBase;
 pub use cache::{CacheEvent, CacheSource, GeodesicCache};
@@ -105,3 +106,4 @@ pub use score::{
 pub use selection::{PairSelection, Split, SplitPart};
 pub use shard::{merge_records, Shard, ShardInfo, SHARD_FILE};
 pub use summary::{mean, median, summarize, summary_table, MethodSummary};
+pub use truth::TruthScorer;

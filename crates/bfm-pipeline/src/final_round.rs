@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, StartSearch};
-use crate::pointmap::{recovery, refine_chosen};
+use crate::pointmap::refine_chosen;
+use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
 use crate::starts::{
     candidate_score, eligible, map_overlap, overlap_waived, CandidateScore, Screened, Start,
@@ -31,8 +32,8 @@ pub struct FinalRound {
 }
 
 /// Refines the finalists among `screened` (the screened candidates of `starts`, the
-/// descriptor solve first; `chosen` the screening's choice) fully, with the options'
-/// recovery, and chooses among their final maps.
+/// descriptor solve first; `chosen` the screening's choice) fully, their final point maps
+/// by `recovery`, and chooses among their final maps.
 ///
 /// The finalists are the screening's choice and, up to [`crate::StartSearch::finalists`]
 /// in all, the candidates of lowest rank among those that pass the overlap test, skipping
@@ -60,9 +61,8 @@ pub fn final_round(
     screened: &[Screened],
     chosen: usize,
     options: &MatchOptions,
+    recovery: &Recovery,
 ) -> Result<FinalRound, PipelineError> {
-    let method = recovery(options.recovery);
-    let method = method.as_ref();
     let search = &options.start_search;
     let rank = search.rank;
     let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
@@ -114,7 +114,7 @@ pub fn final_round(
     let mut entrants = jobs
         .into_par_iter()
         .map(|(start, screened, original)| {
-            let (c, map) = refine_chosen(a, b, &start, screened, options, method)?;
+            let (c, map) = refine_chosen(a, b, &start, screened, options, recovery)?;
             Ok(Entrant {
                 start,
                 c,

@@ -78,6 +78,7 @@ mod options;
 mod orientation;
 mod pointmap;
 mod progress;
+mod recovery;
 mod shape;
 mod solve;
 mod starts;
@@ -95,15 +96,18 @@ pub use final_round::{
     REPAIR_COVERAGE_SLACK,
 };
 pub use input::{ConditionedMesh, Repairs};
-pub use matcher::{match_prepared, match_shapes, oriented_start, MatchResult};
+pub use matcher::{
+    match_prepared, match_shapes, oriented_start, MatchResult, Matcher, MatcherBuilder,
+};
 pub use options::{
     parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
     MatchOptions, Preset, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
-pub use pointmap::{point_map, recovery, refine, refine_chosen};
+pub use pointmap::{point_map, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
-pub use shape::PreparedShape;
+pub use recovery::Recovery;
+pub use shape::{Preparation, PreparedShape};
 pub use solve::{fmap_energy, fmap_problem, minimize, solve_fmap};
 pub use starts::{
     candidate_score, choose, eligible, map_overlap, overlap_waived, screen, sign_starts,

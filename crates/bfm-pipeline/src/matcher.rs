@@ -1,10 +1,10 @@
 //! The whole pipeline: input conditioning → spectra → constraints → functional map → point
-//! map → refinement → the map on the input's vertices.
+//! map → refinement → the map on the input's vertices; [`Matcher`] holds the options and
+//! the plugged-in parts, the free functions run it with the built-in parts.
 
-use bfm_assign::{coverage, many_to_one};
+use bfm_assign::{coverage, many_to_one, PointMapRecovery};
 use bfm_descriptors::ConstraintSet;
 use bfm_mesh::ShapeRef;
-use bfm_spectral::Basis;
 use ndarray::Array2;
 
 use crate::constraints::{build_constraints, ConstraintSummary};
@@ -15,8 +15,9 @@ use crate::final_round::{final_round, needs_final_round};
 use crate::input::{conditioned_landmarks, Repairs};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
-use crate::pointmap::{point_map, recovery, refine_chosen};
+use crate::pointmap::{point_map, refine_chosen};
 use crate::progress::{timed, Progress, Stage, Timings};
+use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
 use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
@@ -70,54 +71,181 @@ pub struct MatchResult {
     pub timings: Timings,
 }
 
-/// Matches two shapes fully automatically (every stage as `options` says): conditions and
-/// prepares both ([`PreparedShape::pair`]), then [`match_prepared`]. Either shape may be
-/// a mesh (`&TriMesh`) or a point cloud (`&PointCloud`; a `&Shape` is either). The map is
-/// on the input vertices (points); a uniform scale, translation or rigid motion of either
-/// shape leaves it unchanged (up to rounding).
+/// The end-to-end matcher: the options and the parts plugged into the stages. Built by
+/// [`MatcherBuilder`] (`Matcher::builder()`), or from options alone
+/// (`Matcher::from(options)`: the built-in parts they name).
+///
+/// ```
+/// use bfm_assign::Balanced;
+/// use bfm_pipeline::{MatchOptions, Matcher, Silent};
+///
+/// let pair = bfm_shapes::pose_pair(1000, 1)?;
+/// let options = MatchOptions { k_basis: 40, k_fmap: 20, ..Default::default() };
+/// let matcher = Matcher::builder()
+///     .options(options)
+///     .recovery(Balanced { beta: 0.5, ..Default::default() })
+///     .build();
+/// let result = matcher.match_shapes(pair.a.mesh(), pair.b.mesh(), &mut Silent)?;
+/// assert_eq!(result.map.len(), pair.a.mesh().n_vertices());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct Matcher {
+    options: MatchOptions,
+    recovery: Recovery,
+}
+
+impl Matcher {
+    /// A builder starting from the default options and the built-in parts.
+    pub fn builder() -> MatcherBuilder {
+        MatcherBuilder::default()
+    }
+
+    /// The options every match uses.
+    pub fn options(&self) -> &MatchOptions {
+        &self.options
+    }
+
+    /// The point-map recovery every match uses.
+    pub fn recovery(&self) -> &Recovery {
+        &self.recovery
+    }
+
+    /// Prepares one shape for [`Matcher::match_prepared`] ([`PreparedShape::new`] with the
+    /// matcher's options); `label` (`'A'` or `'B'`) names it in errors.
+    pub fn prepare<'s>(
+        &self,
+        shape: impl Into<ShapeRef<'s>>,
+        label: char,
+    ) -> Result<PreparedShape, PipelineError> {
+        PreparedShape::new(shape, &self.options, label)
+    }
+
+    /// Matches two shapes fully automatically: conditions and prepares both
+    /// ([`PreparedShape::pair`]), then [`Matcher::match_prepared`]. Either shape may be a
+    /// mesh (`&TriMesh`) or a point cloud (`&PointCloud`; a `&Shape` is either). The map
+    /// is on the input vertices (points); a uniform scale, translation or rigid motion of
+    /// either shape leaves it unchanged (up to rounding).
+    pub fn match_shapes<'a, 'b>(
+        &self,
+        a: impl Into<ShapeRef<'a>>,
+        b: impl Into<ShapeRef<'b>>,
+        progress: &mut dyn Progress,
+    ) -> Result<MatchResult, PipelineError> {
+        let (a, b) = (a.into(), b.into());
+        let options = &self.options;
+        check_options(a, b, options)?;
+        let mut timings = Timings::default();
+        let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
+            PreparedShape::pair(a, b, options)
+        })?;
+        let mut result = self.match_prepared(&pa, &pb, progress)?;
+        timings.stages.append(&mut result.timings.stages);
+        result.timings = timings;
+        Ok(result)
+    }
+
+    /// Matches two prepared shapes (their spectra already computed with the matcher's
+    /// options). The landmarks of the options and the maps of the result are on the input
+    /// vertices.
+    pub fn match_prepared(
+        &self,
+        a: &PreparedShape,
+        b: &PreparedShape,
+        progress: &mut dyn Progress,
+    ) -> Result<MatchResult, PipelineError> {
+        let options = &self.options;
+        let conditioned = MatchOptions {
+            landmarks: conditioned_landmarks(&a.input, &b.input, &options.landmarks)?,
+            ..options.clone()
+        };
+        let mut result = match_conditioned(a, b, &conditioned, &self.recovery, progress)?;
+        let (to_a, to_b) = (&a.input, &b.input);
+        result.map = to_a.extend_map(&result.map, to_b);
+        result.initial_map = to_a.extend_map(&result.initial_map, to_b);
+        result.many_to_one = many_to_one(&result.map);
+        for (i, j) in &mut result.constraints.keypoints {
+            (*i, *j) = (to_a.input_vertex(*i), to_b.input_vertex(*j));
+        }
+        result.repairs = Repairs {
+            a: to_a.repair,
+            b: to_b.repair,
+        };
+        Ok(result)
+    }
+}
+
+impl From<MatchOptions> for Matcher {
+    /// The matcher of `options` with the built-in parts they name
+    /// ([`Recovery::of`]`(options.recovery)`).
+    fn from(options: MatchOptions) -> Self {
+        let recovery = Recovery::of(options.recovery);
+        Matcher { options, recovery }
+    }
+}
+
+/// Builds a [`Matcher`]: the options, then any part to replace.
+///
+/// ```
+/// use bfm_assign::NearestNeighbor;
+/// use bfm_pipeline::MatcherBuilder;
+///
+/// let matcher = MatcherBuilder::default().recovery(NearestNeighbor::default()).build();
+/// assert_eq!(matcher.recovery().method().name(), "nn");
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct MatcherBuilder {
+    options: MatchOptions,
+    recovery: Option<Recovery>,
+}
+
+impl MatcherBuilder {
+    /// The options (default: [`MatchOptions::default`]); the built-in parts they name are
+    /// used where no part is plugged in.
+    pub fn options(mut self, options: MatchOptions) -> Self {
+        self.options = options;
+        self
+    }
+
+    /// The point-map recovery, in place of [`MatchOptions::recovery`]'s: it recovers the
+    /// initial, screened and final point maps ([`Recovery::Method`]).
+    pub fn recovery(mut self, method: impl PointMapRecovery + Send + 'static) -> Self {
+        self.recovery = Some(Recovery::custom(method));
+        self
+    }
+
+    /// The matcher.
+    pub fn build(self) -> Matcher {
+        let recovery = self
+            .recovery
+            .unwrap_or_else(|| Recovery::of(self.options.recovery));
+        Matcher {
+            options: self.options,
+            recovery,
+        }
+    }
+}
+
+/// Matches two shapes fully automatically with the built-in parts `options` names
+/// ([`Matcher::match_shapes`] of `Matcher::from(options)`).
 pub fn match_shapes<'a, 'b>(
     a: impl Into<ShapeRef<'a>>,
     b: impl Into<ShapeRef<'b>>,
     options: &MatchOptions,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
-    let (a, b) = (a.into(), b.into());
-    check_options(a, b, options)?;
-    let mut timings = Timings::default();
-    let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
-        PreparedShape::pair(a, b, options)
-    })?;
-    let mut result = match_prepared(&pa, &pb, options, progress)?;
-    timings.stages.append(&mut result.timings.stages);
-    result.timings = timings;
-    Ok(result)
+    Matcher::from(options.clone()).match_shapes(a, b, progress)
 }
 
-/// Matches two prepared shapes (their spectra already computed with `options`). The
-/// landmarks of `options` and the maps of the result are on the input vertices.
+/// Matches two prepared shapes (their spectra already computed with `options`) with the
+/// built-in parts `options` names ([`Matcher::match_prepared`]).
 pub fn match_prepared(
     a: &PreparedShape,
     b: &PreparedShape,
     options: &MatchOptions,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
-    let conditioned = MatchOptions {
-        landmarks: conditioned_landmarks(&a.input, &b.input, &options.landmarks)?,
-        ..options.clone()
-    };
-    let mut result = match_conditioned(a, b, &conditioned, progress)?;
-    let (to_a, to_b) = (&a.input, &b.input);
-    result.map = to_a.extend_map(&result.map, to_b);
-    result.initial_map = to_a.extend_map(&result.initial_map, to_b);
-    result.many_to_one = many_to_one(&result.map);
-    for (i, j) in &mut result.constraints.keypoints {
-        (*i, *j) = (to_a.input_vertex(*i), to_b.input_vertex(*j));
-    }
-    result.repairs = Repairs {
-        a: to_a.repair,
-        b: to_b.repair,
-    };
-    Ok(result)
+    Matcher::from(options.clone()).match_prepared(a, b, progress)
 }
 
 /// [`match_prepared`] on the conditioned meshes: the landmarks of `options` and the maps of
@@ -126,18 +254,12 @@ fn match_conditioned(
     a: &PreparedShape,
     b: &PreparedShape,
     options: &MatchOptions,
+    recovery: &Recovery,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
     check_options(a.mesh(), b.mesh(), options)?;
-    for (shape, label) in [(a, 'A'), (b, 'B')] {
-        if shape.basis.eigenvalues().len() < options.k_basis {
-            return Err(PipelineError::InvalidOption(format!(
-                "shape {label} was prepared with {} eigenpairs, the options ask for {}",
-                shape.basis.eigenvalues().len(),
-                options.k_basis
-            )));
-        }
-    }
+    a.check(options, 'A')?;
+    b.check(options, 'B')?;
     let mut timings = Timings::default();
     let (constraints, summary) = timed(Stage::Descriptors, progress, &mut timings, || {
         build_constraints(a, b, options)
@@ -160,7 +282,6 @@ fn match_conditioned(
         reserve = signs.split_off(search.kept.min(signs.len()));
         starts.extend(signs);
     }
-    let method = recovery(options.recovery);
     let mut screened: Vec<Screened> = Vec::new();
     let mut index = 0;
     if starts.len() > 1 {
@@ -170,15 +291,8 @@ fn match_conditioned(
                 more.extend(oriented_start(a, b, &constraints, options)?);
                 Ok(more)
             };
-            (screened, index) = screen_and_choose(
-                a,
-                b,
-                &problem,
-                &mut starts,
-                widened,
-                options,
-                method.as_ref(),
-            )?;
+            (screened, index) =
+                screen_and_choose(a, b, &problem, &mut starts, widened, options, recovery)?;
             Ok::<_, PipelineError>(())
         })?;
     }
@@ -187,12 +301,12 @@ fn match_conditioned(
     let uncertain = needs_final_round(b.mesh(), &screened, index, search);
     let initial = |start: &Start, progress: &mut dyn Progress, timings: &mut Timings| {
         timed(Stage::PointMap, progress, timings, || {
-            point_map(a, b, start.c.view(), method.as_ref())
+            point_map(a, b, start.c.view(), recovery.method())
         })
     };
     let (chosen, initial_map, fmap, map, finalists) = if uncertain {
         let round = timed(Stage::Refinement, progress, &mut timings, || {
-            final_round(a, b, &problem, &starts, &screened, index, options)
+            final_round(a, b, &problem, &starts, &screened, index, options, recovery)
         })?;
         let initial_map = initial(&round.start, progress, &mut timings)?;
         let finalists = round
@@ -205,7 +319,7 @@ fn match_conditioned(
         let chosen = starts.swap_remove(index);
         let initial_map = initial(&chosen, progress, &mut timings)?;
         let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-            refine_chosen(a, b, &chosen, screened.get(index), options, method.as_ref())
+            refine_chosen(a, b, &chosen, screened.get(index), options, recovery)
         })?;
         (chosen, initial_map, fmap, map, Vec::new())
     };

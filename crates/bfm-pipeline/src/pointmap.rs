@@ -1,24 +1,16 @@
 //! Point maps from functional maps: the recovery method and the refinement.
 
-use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
+use bfm_assign::{NearestNeighbor, PointMapRecovery};
 use bfm_refine::{BijectiveZoomOut, Features, Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
 
 use crate::detail::{detail_features, nn_step};
 use crate::error::PipelineError;
-use crate::options::{MatchOptions, RecoveryKind, RefineKind};
+use crate::options::{MatchOptions, RefineKind};
+use crate::recovery::Recovery;
 use crate::shape::{subsample, PreparedShape};
 use crate::starts::{Screened, Start};
-
-/// The recovery method a choice names.
-pub fn recovery(kind: RecoveryKind) -> Box<dyn PointMapRecovery> {
-    match kind {
-        RecoveryKind::Balanced => Box::new(Balanced::default()),
-        RecoveryKind::Nn => Box::new(NearestNeighbor::default()),
-        RecoveryKind::Exact => Box::new(ExactAssignment::default()),
-    }
-}
 
 /// The point map A → B of `c` (`k × k`, coefficients on B to coefficients on A).
 pub fn point_map(
@@ -34,21 +26,23 @@ pub fn point_map(
 }
 
 /// Refines `c` as `options.refine` says; returns the refined map and its point map A → B
-/// (by `method`; with no refinement, the point map of `c`).
+/// (by `recovery`; with no refinement, the point map of `c`).
 ///
 /// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
-/// step, and the only one cheap enough to run once per added function); `method` recovers
-/// the final point map from the refined functional map. ZoomOut's steps, and a final
-/// nearest-neighbour map, match the shell detail too when `options.detail_weight > 0`.
+/// step, and the only one cheap enough to run once per added function); `recovery`
+/// recovers the final point map from the refined functional map, or with
+/// [`Recovery::NearestNeighbor`] takes the refinement's own last step. ZoomOut's steps,
+/// and a final nearest-neighbour map, match the shell detail too when
+/// `options.detail_weight > 0`.
 pub fn refine(
     a: &PreparedShape,
     b: &PreparedShape,
     c: ArrayView2<'_, f64>,
     options: &MatchOptions,
-    method: &dyn PointMapRecovery,
+    recovery: &Recovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
     if options.refine == RefineKind::None {
-        return Ok((c.to_owned(), point_map(a, b, c, method)?));
+        return Ok((c.to_owned(), point_map(a, b, c, recovery.method())?));
     }
     let plain = NearestNeighbor::default();
     let subsample = options
@@ -89,13 +83,13 @@ pub fn refine(
         let refined = zoomout.upsample(&b.basis, &a.basis, c, step.as_ref())?;
         (refined, None)
     };
-    let map = match map {
-        Some(t) if method.name() == plain.name() => t,
-        _ if method.name() == plain.name() => {
+    let map = match (recovery, map) {
+        (Recovery::NearestNeighbor, Some(t)) => t,
+        (Recovery::NearestNeighbor, None) => {
             let last = nn_step(a, b, None, options.detail_weight);
             point_map(a, b, refined.view(), last.as_ref())?
         }
-        _ => point_map(a, b, refined.view(), method)?,
+        (Recovery::Method(method), _) => point_map(a, b, refined.view(), method.as_ref())?,
     };
     Ok((refined, map))
 }
@@ -112,15 +106,15 @@ pub fn refine_chosen(
     start: &Start,
     screened: Option<&Screened>,
     options: &MatchOptions,
-    method: &dyn PointMapRecovery,
+    recovery: &Recovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
     match (screened, options.regrow) {
         (Some(screened), Some(regrow)) if options.refine.grows() => {
             let (k_rows, k_cols) = screened.c.dim();
             let k = options.k_basis.saturating_sub(regrow).max(options.k_fmap);
             let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);
-            refine(a, b, leading, options, method)
+            refine(a, b, leading, options, recovery)
         }
-        _ => refine(a, b, start.c.view(), options, method),
+        _ => refine(a, b, start.c.view(), options, recovery),
     }
 }

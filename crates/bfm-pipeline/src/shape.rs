@@ -8,7 +8,7 @@ use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 use crate::error::PipelineError;
 use crate::input::ConditionedMesh;
-use crate::options::{MatchOptions, RefineKind};
+use crate::options::{LaplacianKind, MatchOptions, RefineKind};
 use crate::surface::laplace_operator;
 
 /// A mesh conditioned for matching ([`ConditionedMesh`]: repaired, centred, unit area)
@@ -30,6 +30,57 @@ pub struct PreparedShape {
     /// The [`ShellDetail`] of `MatchOptions::detail_k` functions, one value per vertex,
     /// when the options use it ([`MatchOptions::uses_detail`]; empty otherwise).
     pub detail: Vec<f64>,
+    /// The options the shape was prepared with, as far as they shape what it holds.
+    pub prepared: Preparation,
+}
+
+/// What a [`PreparedShape`] was prepared with: the options that decide its basis and shell
+/// detail. [`Preparation::check`] refuses options that would need another preparation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Preparation {
+    /// The mesh's Laplacian (`None` for a point cloud: always the point-cloud Laplacian of
+    /// its neighbourhoods, [`crate::ConditionedMesh::cloud_neighbors`]).
+    pub laplacian: Option<LaplacianKind>,
+    /// How many eigenpairs were solved.
+    pub k_basis: usize,
+    /// The shell detail's `detail_k`, when it was computed.
+    pub detail_k: Option<usize>,
+}
+
+impl Preparation {
+    /// Checks that a shape prepared like this can be matched with `options`: the same
+    /// Laplacian, at least `options.k_basis` eigenpairs, the shell detail of the same
+    /// `detail_k` when the options use it. `label` (`'A'` or `'B'`) names the shape; a
+    /// point cloud's neighbourhoods are checked by [`PreparedShape::check`].
+    pub fn check(&self, options: &MatchOptions, label: char) -> Result<(), PipelineError> {
+        let refuse = |what: String| {
+            Err(PipelineError::InvalidOption(format!(
+                "shape {label} was prepared with {what}: prepare it again with these options"
+            )))
+        };
+        if self.k_basis < options.k_basis {
+            return refuse(format!(
+                "{} eigenpairs, the options ask for {}",
+                self.k_basis, options.k_basis
+            ));
+        }
+        if let Some(laplacian) = self.laplacian.filter(|&l| l != options.laplacian) {
+            return refuse(format!(
+                "the `{laplacian}` Laplacian, the options ask for `{}`",
+                options.laplacian
+            ));
+        }
+        if options.uses_detail() && self.detail_k != Some(options.detail_k) {
+            let had = self.detail_k.map_or("no shell detail".to_string(), |k| {
+                format!("the shell detail of {k} functions")
+            });
+            return refuse(format!(
+                "{had}, the options use it with {} functions",
+                options.detail_k
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl PreparedShape {
@@ -85,13 +136,35 @@ impl PreparedShape {
             Vec::new()
         };
         let samples = euclidean_farthest_points(mesh, count);
+        let prepared = Preparation {
+            laplacian: input.cloud_neighbors.is_none().then_some(options.laplacian),
+            k_basis: options.k_basis,
+            detail_k: options.uses_detail().then_some(options.detail_k),
+        };
         Ok(Self {
             input,
             basis,
             geodesic,
             samples,
             detail,
+            prepared,
         })
+    }
+
+    /// Checks that this shape can be matched with `options` ([`Preparation::check`]) and,
+    /// for a point cloud, that it was meshed with the options' neighbourhoods.
+    pub fn check(&self, options: &MatchOptions, label: char) -> Result<(), PipelineError> {
+        self.prepared.check(options, label)?;
+        match self.input.cloud_neighbors {
+            Some(used) if used != options.cloud_neighbors => {
+                Err(PipelineError::InvalidOption(format!(
+                    "shape {label} was prepared with {used} cloud neighbours, the options ask \
+                     for {}: prepare it again with these options",
+                    options.cloud_neighbors
+                )))
+            }
+            _ => Ok(()),
+        }
     }
 
     /// The conditioned mesh that every stage works on.

@@ -14,6 +14,7 @@ use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::refine;
+use crate::recovery::Recovery;
 use crate::shape::{subsample, PreparedShape};
 
 /// A starting functional map (`k_fmap × k_fmap`, coefficients on B to coefficients on A)
@@ -175,7 +176,7 @@ fn constant_sign(basis: &SpectralBasis) -> f64 {
 }
 
 /// The screening of `start`: its refinement with [`MatchOptions::screening`] (point maps
-/// by `method`), and the score of its point map; `reference` is the screened point map of
+/// by `recovery`), and the score of its point map; `reference` is the screened point map of
 /// the descriptor solve (`None` when `start` is that solve).
 pub fn screen(
     a: &PreparedShape,
@@ -183,10 +184,10 @@ pub fn screen(
     problem: &FmapProblem,
     start: &Start,
     options: &MatchOptions,
-    method: &dyn PointMapRecovery,
+    recovery: &Recovery,
     reference: Option<&[usize]>,
 ) -> Result<Screened, PipelineError> {
-    let (c, map) = refine(a, b, start.c.view(), &options.screening(), method)?;
+    let (c, map) = refine(a, b, start.c.view(), &options.screening(), recovery)?;
     let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
     scored(
         a,
@@ -253,7 +254,7 @@ pub(crate) fn screen_and_choose(
     starts: &mut Vec<Start>,
     reserve: impl FnOnce() -> Result<Vec<Start>, PipelineError>,
     options: &MatchOptions,
-    method: &dyn PointMapRecovery,
+    recovery: &Recovery,
 ) -> Result<(Vec<Screened>, usize), PipelineError> {
     let search = &options.start_search;
     // The refinements are independent and small (500 samples), so they run side by side;
@@ -263,7 +264,7 @@ pub(crate) fn screen_and_choose(
     let screen_all = |starts: &[Start], screened: &mut Vec<Screened>| {
         let refined = starts
             .par_iter()
-            .map(|start| refine(a, b, start.c.view(), &screening, method))
+            .map(|start| refine(a, b, start.c.view(), &screening, recovery))
             .collect::<Result<Vec<_>, PipelineError>>()?;
         // The first is the reference of the others' overlaps.
         let mut refined = refined.into_iter();

@@ -19,6 +19,7 @@ use crate::error::PipelineError;
 use crate::options::MatchOptions;
 use crate::orientation::{face_orientations, orientation_agreement};
 use crate::pointmap::{point_map, refine};
+use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
 use crate::starts::{SignUpsampler, Start, StartOrigin};
 
@@ -69,7 +70,13 @@ pub fn intrinsic_symmetry(
     else {
         return Ok(None);
     };
-    let (_, map) = refine(shape, shape, c.view(), &options.screening(), &plain)?;
+    let (_, map) = refine(
+        shape,
+        shape,
+        c.view(),
+        &options.screening(),
+        &Recovery::NearestNeighbor,
+    )?;
     let reversing = orientation_agreement(shape.mesh(), shape.mesh(), &map) < REVERSING_AGREEMENT;
     Ok(reversing.then_some(map))
 }

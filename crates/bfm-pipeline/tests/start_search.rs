@@ -1,13 +1,12 @@
 //! The start search: sign starts, the choice among screened candidates, the orientation
 //! score of the chosen map, and clear errors for impossible search options.
 
-use bfm_assign::NearestNeighbor;
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
     build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
     orientation_agreement, refine_chosen, screen, sign_starts, CandidateRank, ExtrinsicScore,
-    MatchOptions, PipelineError, PreparedShape, Screened, Silent, Stage, Start, StartOrigin,
-    StartSearch, DUPLICATE_START_DISTANCE,
+    MatchOptions, PipelineError, PreparedShape, Recovery, Screened, Silent, Stage, Start,
+    StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
@@ -189,7 +188,7 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
             origin: StartOrigin::Descriptors,
         }];
         starts.extend(sign_starts(pa, pb, &problem, &options.start_search).unwrap());
-        let nn = NearestNeighbor::default();
+        let nn = Recovery::NearestNeighbor;
         let mut screened: Vec<Screened> = Vec::new();
         for start in &starts {
             let reference = screened.first().map(|s| s.map.as_slice());
@@ -203,7 +202,8 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
                 },
                 ..options.clone()
             };
-            let round = final_round(pa, pb, &problem, &starts, &screened, 0, &options).unwrap();
+            let round =
+                final_round(pa, pb, &problem, &starts, &screened, 0, &options, &nn).unwrap();
             // The screened choice is refined first, as the pipeline would refine it.
             assert_eq!(round.finalists[0].0, starts[0]);
             let (_, alone) =
@@ -228,7 +228,7 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
                 },
                 ..options.clone()
             };
-            let kept = final_round(pa, pb, &problem, &starts, &screened, 0, &strict).unwrap();
+            let kept = final_round(pa, pb, &problem, &starts, &screened, 0, &strict, &nn).unwrap();
             assert_eq!(kept.start, starts[0]);
             assert_eq!(kept.map, alone);
         }

@@ -12,7 +12,7 @@ use bfm_geodesic::{
 use bfm_laplace::{CloudNeighbors, Mass};
 use bfm_mesh::{Shape, TriMesh};
 use bfm_pipeline::{
-    fmap_energy, minimize, recovery, EnergyWeights, LaplacianKind, MatchOptions, RecoveryKind,
+    fmap_energy, minimize, EnergyWeights, LaplacianKind, MatchOptions, Recovery, RecoveryKind,
     Surface,
 };
 use bfm_refine::ZoomOut;
@@ -393,13 +393,13 @@ pub fn point_map<'py>(
     fmap_ba: &Bound<'py, PyAny>,
     method: &str,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
-    let solver = recovery(recovery_kind(method)?);
+    let solver = Recovery::of(recovery_kind(method)?);
     let phi_a = Matrix::extract(evecs_a, "evecs_a")?;
     let phi_b = Matrix::extract(evecs_b, "evecs_b")?;
     let c = Matrix::extract(fmap_ba, "fmap_ba")?;
     let (phi_a, phi_b, c) = (phi_a.view(), phi_b.view(), c.view());
     let map = py
-        .detach(|| solver.recover(phi_b, phi_a, c))
+        .detach(|| solver.method().recover(phi_b, phi_a, c))
         .map_err(value_error)?;
     Ok(map_array(py, map))
 }
@@ -417,7 +417,7 @@ pub fn zoomout<'py>(
     step: usize,
     method: &str,
 ) -> PyResult<Refined<'py>> {
-    let solver = recovery(recovery_kind(method)?);
+    let solver = Recovery::of(recovery_kind(method)?);
     let a = basis(&basis_a.0, &basis_a.1, &basis_a.2, "A's")?;
     let b = basis(&basis_b.0, &basis_b.1, &basis_b.2, "B's")?;
     let c = Matrix::extract(fmap_ba, "fmap_ba")?;
@@ -428,7 +428,7 @@ pub fn zoomout<'py>(
         subsample: None,
     };
     let refined = py
-        .detach(|| zoomout.refine(&b, &a, c, solver.as_ref()))
+        .detach(|| zoomout.refine(&b, &a, c, solver.method()))
         .map_err(value_error)?;
     Ok((refined.c.into_pyarray(py), map_array(py, refined.t)))
 }

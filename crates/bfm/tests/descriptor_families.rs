@@ -5,19 +5,14 @@
 use std::process::Command;
 
 use bfm::descriptors::DescriptorKind;
-use bfm::eval::{score_map, GeodesicRows, Shape};
+use bfm::eval::TruthScorer;
 use bfm::pipeline::{match_shapes, MatchOptions, Silent};
 use bfm::shapes::PosePair;
 
 /// The mean geodesic error (÷ √area of B) of `map` on every 5th vertex of A.
 fn mean_error(pair: &PosePair, map: &[u32]) -> f64 {
-    let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(5).collect();
-    let images = template.iter().map(|&v| pair.a_to_b[v as usize]).collect();
-    let source = Shape::new("a", a.clone(), template, None).unwrap();
-    let target = Shape::new("b", b.clone(), images, None).unwrap();
-    let rows = GeodesicRows::compute("b", b, &target.ground_truth_vertices()).unwrap();
-    score_map(&source, &target, &rows, map, "map")
+    TruthScorer::new(pair.a.mesh(), pair.b.mesh(), &pair.a_to_b, 5)
+        .and_then(|scorer| scorer.score(map, "map"))
         .unwrap()
         .direct
         .mean

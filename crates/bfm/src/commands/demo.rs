@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use bfm::eval::{score_map, GeodesicRows};
+use bfm::eval::TruthScorer;
 use bfm::io::{write_map, write_mesh, write_ply, write_shape, PlyEncoding};
 use bfm::mesh::{Shape, TriMesh};
 use bfm::pipeline::match_shapes;
@@ -152,12 +152,7 @@ fn score_against(
     truth: &[u32],
     map: &[u32],
 ) -> Result<(f64, usize), CliError> {
-    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(SCORE_STRIDE).collect();
-    let images: Vec<u32> = template.iter().map(|&v| truth[v as usize]).collect();
-    let source = bfm::eval::Shape::new("figure_a", a.clone(), template, None)?;
-    let target = bfm::eval::Shape::new("figure_b", b.clone(), images, None)?;
-    let rows = GeodesicRows::compute("figure_b", b, &target.ground_truth_vertices())?;
-    let score = score_map(&source, &target, &rows, map, "demo map")?;
+    let score = TruthScorer::new(a, b, truth, SCORE_STRIDE)?.score(map, "demo map")?;
     Ok((score.direct.mean, score.n_points))
 }
 

@@ -1,0 +1,158 @@
+//! The matcher built from parts, from outside the crate: a plugged-in point-map recovery
+//! is the one used (whatever its name), and the free functions equal the matcher of their
+//! options.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use bfm_assign::ndarray::{s, ArrayView2};
+use bfm_assign::{AssignError, NearestNeighbor, PointMapRecovery};
+use bfm_pipeline::{
+    match_prepared, match_shapes, MatchOptions, Matcher, MatcherBuilder, Recovery, RecoveryKind,
+    Silent,
+};
+use bfm_spectral::Basis;
+
+fn small() -> MatchOptions {
+    MatchOptions {
+        k_basis: 40,
+        k_fmap: 15,
+        ..MatchOptions::default()
+    }
+}
+
+/// Plain nearest neighbour under the built-in method's name, counting its calls.
+struct CountingNearest {
+    calls: Arc<AtomicUsize>,
+}
+
+impl PointMapRecovery for CountingNearest {
+    fn name(&self) -> &'static str {
+        "nn"
+    }
+
+    fn recover(
+        &self,
+        phi_m: ArrayView2<'_, f64>,
+        phi_n: ArrayView2<'_, f64>,
+        c: ArrayView2<'_, f64>,
+    ) -> Result<Vec<usize>, AssignError> {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        NearestNeighbor::default().recover(phi_m, phi_n, c)
+    }
+}
+
+#[test]
+fn a_plugged_in_recovery_gives_every_point_map_even_under_a_built_in_name() {
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    // No extrinsic alignment: the final map is then the recovery's map of the final
+    // functional map.
+    let options = MatchOptions {
+        extrinsic_weight: 0.0,
+        ..small()
+    };
+    let calls = Arc::new(AtomicUsize::new(0));
+    let matcher = MatcherBuilder::default()
+        .options(options.clone())
+        .recovery(CountingNearest {
+            calls: Arc::clone(&calls),
+        })
+        .build();
+    assert!(matches!(matcher.recovery(), Recovery::Method(_)));
+    let (pa, pb) = (
+        matcher.prepare(a, 'A').unwrap(),
+        matcher.prepare(b, 'B').unwrap(),
+    );
+    let result = matcher.match_prepared(&pa, &pb, &mut Silent).unwrap();
+    // The initial map, the screened maps and the final map.
+    assert!(calls.load(Ordering::Relaxed) >= 2);
+    let k = options.k_basis;
+    let (phi_a, phi_b) = (pa.basis.eigenvectors(), pb.basis.eigenvectors());
+    let plain = NearestNeighbor::default()
+        .recover(
+            phi_b.slice(s![.., ..k]),
+            phi_a.slice(s![.., ..k]),
+            result.fmap.view(),
+        )
+        .unwrap();
+    assert_eq!(result.map, pa.input.extend_map(&plain, &pb.input));
+    // The built-in nearest neighbour takes the refinement's last step, which also matches
+    // the shell detail: another map from the same start.
+    let builtin = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
+    assert_eq!(builtin.start, result.start);
+    assert_ne!(builtin.map, result.map);
+}
+
+#[test]
+fn the_free_functions_are_the_matcher_of_their_options() {
+    let pair = bfm_shapes::pose_pair(1000, 3).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    for kind in [RecoveryKind::Nn, RecoveryKind::Balanced] {
+        let options = MatchOptions {
+            recovery: kind,
+            ..small()
+        };
+        let matcher = Matcher::from(options.clone());
+        assert_eq!(matcher.recovery().method().name(), kind.to_string());
+        assert_eq!(
+            matcher.match_shapes(a, b, &mut Silent).unwrap().map,
+            match_shapes(a, b, &options, &mut Silent).unwrap().map
+        );
+        // The builder without parts is the same matcher.
+        let built = Matcher::builder().options(options.clone()).build();
+        assert_eq!(built.recovery().method().name(), kind.to_string());
+        assert_eq!(built.options(), &options);
+    }
+}
+
+#[test]
+fn a_shape_prepared_with_other_options_is_refused_with_what_differs() {
+    let pair = bfm_shapes::pose_pair(1000, 1).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    // Prepared without the start search and the shell detail.
+    let plain = MatchOptions {
+        start_search: bfm_pipeline::StartSearch::off(),
+        detail_weight: 0.0,
+        ..small()
+    };
+    assert!(!plain.uses_detail() && small().uses_detail());
+    let (pa, pb) = bfm_pipeline::PreparedShape::pair(a, b, &plain).unwrap();
+    assert_eq!(pa.prepared.k_basis, plain.k_basis);
+    assert_eq!(pa.prepared.detail_k, None);
+    assert!(match_prepared(&pa, &pb, &plain, &mut Silent).is_ok());
+    let refused = |options: &MatchOptions| {
+        match_prepared(&pa, &pb, options, &mut Silent)
+            .expect_err("a mismatch is refused")
+            .to_string()
+    };
+    let message = refused(&small());
+    assert!(
+        message.contains("shape A was prepared with no shell detail"),
+        "{message}"
+    );
+    let more = MatchOptions {
+        k_basis: plain.k_basis + 10,
+        ..plain.clone()
+    };
+    assert!(refused(&more).contains("40 eigenpairs, the options ask for 50"));
+    let other = if plain.laplacian == bfm_pipeline::LaplacianKind::Cws {
+        bfm_pipeline::LaplacianKind::Ancws
+    } else {
+        bfm_pipeline::LaplacianKind::Cws
+    };
+    let message = refused(&MatchOptions {
+        laplacian: other,
+        ..plain.clone()
+    });
+    assert!(
+        message.contains(&format!("Laplacian, the options ask for `{other}`")),
+        "{message}"
+    );
+    // Fewer eigenpairs than prepared are a prefix of the basis: accepted.
+    let fewer = MatchOptions {
+        k_basis: 30,
+        ..plain
+    };
+    assert!(match_prepared(&pa, &pb, &fewer, &mut Silent).is_ok());
+}

@@ -1,0 +1,55 @@
+//! The examples of the extension points run on the built-in figure pair and print the
+//! error of the map they build against the built-in ground truth.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// The example binary `name`, which `cargo test` builds beside the test binaries.
+fn example(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("the test binary's path");
+    let profile_dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/PROFILE/deps");
+    let path = profile_dir.join("examples").join(name);
+    assert!(
+        path.is_file(),
+        "{} not built (cargo test builds the examples)",
+        path.display()
+    );
+    path
+}
+
+/// Runs `name` with `args`; returns its standard output.
+fn run(name: &str, args: &[&str]) -> String {
+    let output = Command::new(example(name)).args(args).output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "{name} failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    stdout
+}
+
+/// The number after `label` on the line that starts with `line`.
+fn value(stdout: &str, line: &str, label: &str) -> f64 {
+    let text = stdout
+        .lines()
+        .find(|l| l.starts_with(line))
+        .unwrap_or_else(|| panic!("no line `{line}` in\n{stdout}"));
+    let after = &text[text.find(label).expect(label) + label.len()..];
+    after.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn custom_recovery_matches_the_figure_pair_with_its_own_recovery() {
+    let stdout = run("custom_recovery", &["1000"]);
+    for line in ["nearest neighbour (default)", "csls (this example)"] {
+        let error = value(&stdout, line, "final");
+        assert!(
+            error.is_finite() && error < 0.1,
+            "{line}: {error}\n{stdout}"
+        );
+    }
+}
