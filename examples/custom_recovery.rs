@@ -26,6 +26,9 @@ use bfm_eval::TruthScorer;
 use bfm_pipeline::{MatchOptions, MatchResult, Matcher, Silent};
 use rayon::prelude::*;
 
+#[path = "common/figure.rs"]
+mod figure;
+
 /// Query rows per block of the brute-force distance products.
 const BLOCK: usize = 256;
 
@@ -93,13 +96,7 @@ fn blocked_rows<T: Send>(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let vertices: usize = match std::env::args().nth(1) {
-        Some(arg) => arg
-            .parse()
-            .map_err(|_| format!("VERTICES: `{arg}` is not a count"))?,
-        None => 2000,
-    };
-    let pair = bfm_shapes::pose_pair(vertices, 1)?;
+    let pair = figure::figure_pair_from_args()?;
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
     let scorer = TruthScorer::new(a, b, &pair.a_to_b, 1)?;
     let options = MatchOptions::default();

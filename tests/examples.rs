@@ -42,14 +42,31 @@ fn value(stdout: &str, line: &str, label: &str) -> f64 {
     after.split_whitespace().next().unwrap().parse().unwrap()
 }
 
-#[test]
-fn custom_recovery_matches_the_figure_pair_with_its_own_recovery() {
-    let stdout = run("custom_recovery", &["1000"]);
-    for line in ["nearest neighbour (default)", "csls (this example)"] {
+/// Runs the example `name` on the 1000-vertex figure pair and checks that each of `lines`
+/// reports a final error below 0.1.
+fn assert_final_errors_below_a_tenth(name: &str, lines: &[&str]) {
+    let stdout = run(name, &["1000"]);
+    for line in lines {
         let error = value(&stdout, line, "final");
         assert!(
             error.is_finite() && error < 0.1,
             "{line}: {error}\n{stdout}"
         );
     }
+}
+
+#[test]
+fn custom_recovery_matches_the_figure_pair_with_its_own_recovery() {
+    assert_final_errors_below_a_tenth(
+        "custom_recovery",
+        &["nearest neighbour (default)", "csls (this example)"],
+    );
+}
+
+#[test]
+fn precomputed_basis_matches_the_figure_pair_with_eigenpairs_read_from_npy() {
+    assert_final_errors_below_a_tenth(
+        "precomputed_basis",
+        &["the pipeline's own basis", "basis read from .npy"],
+    );
 }

@@ -52,6 +52,18 @@ impl Mass {
         }
     }
 
+    /// `factor · M` (the mass of the mesh scaled by `√factor` in every direction).
+    pub fn scaled(&self, factor: f64) -> Self {
+        match self {
+            Mass::Diagonal(d) => Mass::Diagonal(d.iter().map(|v| v * factor).collect()),
+            Mass::Sparse(m) => {
+                let mut m = m.clone();
+                m.values_mut().iter_mut().for_each(|v| *v *= factor);
+                Mass::Sparse(m)
+            }
+        }
+    }
+
     /// `y = M x`.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         match self {

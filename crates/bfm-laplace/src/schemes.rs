@@ -16,6 +16,12 @@ pub struct Cotangent;
 
 /// The paper's ANCWS: cotangent stiffness W with a lumped mass of vertex areas
 /// (`W φ = λ M φ`).
+///
+/// "Area-normalized" is the paper's name for weighting each vertex by its area (the
+/// generalized problem with the mass `M`), not a rescaling of the mesh to unit total area:
+/// the eigenvalues scale as `1 / s²` when the mesh scales by `s`. The end-to-end matcher
+/// scales every shape to unit area before this operator is assembled
+/// (`bfm_pipeline::ConditionedMesh`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct AreaNormalizedCotangent {
     /// How face areas are shared among vertices.

@@ -5,6 +5,7 @@
 use bfm_assign::{coverage, many_to_one, PointMapRecovery};
 use bfm_descriptors::ConstraintSet;
 use bfm_mesh::ShapeRef;
+use bfm_spectral::SpectralBasis;
 use ndarray::Array2;
 
 use crate::constraints::{build_constraints, ConstraintSummary};
@@ -119,6 +120,18 @@ impl Matcher {
         label: char,
     ) -> Result<PreparedShape, PipelineError> {
         PreparedShape::new(shape, &self.options, label)
+    }
+
+    /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it
+    /// ([`PreparedShape::with_basis`]: one row per input vertex, orthonormal for the basis'
+    /// own mass); `label` names it in errors.
+    pub fn prepare_with_basis<'s>(
+        &self,
+        shape: impl Into<ShapeRef<'s>>,
+        basis: &SpectralBasis,
+        label: char,
+    ) -> Result<PreparedShape, PipelineError> {
+        PreparedShape::with_basis(shape, basis, &self.options, label)
     }
 
     /// Matches two shapes fully automatically: conditions and prepares both

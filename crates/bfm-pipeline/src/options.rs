@@ -282,7 +282,7 @@ impl StartSearch {
     /// 0: the test keeps the correct starts out where the descriptor solve is turned, and
     /// the waiver alone does not let all of them back), no final round. On SMAL_r_train's tuning pairs it
     /// halves the error of turned-around animals; on FAUST's it turns some humans around
-    /// (docs/results.md, "Non-isometric pairs").
+    /// (docs/results.md, "SMAL_r_train").
     /// `StartSearch::default().extrinsic()` is the search of `bfm eval`'s method
     /// `bfm-extrinsic`.
     pub fn extrinsic(self) -> Self {

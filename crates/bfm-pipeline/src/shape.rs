@@ -4,7 +4,7 @@ use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_geodesic::FastMarching;
 use bfm_mesh::{ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
-use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
+use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 use crate::error::PipelineError;
 use crate::input::ConditionedMesh;
@@ -38,10 +38,11 @@ pub struct PreparedShape {
 /// detail. [`Preparation::check`] refuses options that would need another preparation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Preparation {
-    /// The mesh's Laplacian (`None` for a point cloud: always the point-cloud Laplacian of
-    /// its neighbourhoods, [`crate::ConditionedMesh::cloud_neighbors`]).
+    /// The mesh's Laplacian (`None` for a point cloud, always the point-cloud Laplacian of
+    /// its neighbourhoods, [`crate::ConditionedMesh::cloud_neighbors`], and for a basis
+    /// computed elsewhere, [`PreparedShape::with_basis`]).
     pub laplacian: Option<LaplacianKind>,
-    /// How many eigenpairs were solved.
+    /// How many eigenpairs the basis holds.
     pub k_basis: usize,
     /// The shell detail's `detail_k`, when it was computed.
     pub detail_k: Option<usize>,
@@ -114,6 +115,80 @@ impl PreparedShape {
                     shape: label,
                     source,
                 })?;
+        let laplacian = input.cloud_neighbors.is_none().then_some(options.laplacian);
+        Self::complete(input, basis, laplacian, options)
+    }
+
+    /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it (another tool, a
+    /// learned basis): `basis` has one row per input vertex and at least `options.k_basis`
+    /// eigenpairs, orthonormal for its own mass. The input conditioning scales the mesh to
+    /// unit area, so the basis is carried to the conditioned mesh as the eigenproblem
+    /// `W φ = λ M φ` scales (the cotangent stiffness `W` does not change): eigenvalues times
+    /// the input area `A`, eigenvectors times `√A`, the mass divided by `A`.
+    ///
+    /// Errors: a point cloud; a mesh the conditioning repairs (a basis of the input is then
+    /// not one of the mesh matched: repair the input first, e.g. `bfm info` lists what is
+    /// wrong); a basis of another size or with fewer eigenpairs than `options.k_basis`.
+    /// [`PreparedShape::prepared`] records no Laplacian: any discretization's basis is
+    /// accepted.
+    pub fn with_basis<'s>(
+        shape: impl Into<ShapeRef<'s>>,
+        basis: &SpectralBasis,
+        options: &MatchOptions,
+        label: char,
+    ) -> Result<Self, PipelineError> {
+        let shape = shape.into();
+        let refuse = |problem: String| {
+            Err(PipelineError::InvalidOption(format!(
+                "the basis of shape {label}: {problem}"
+            )))
+        };
+        let ShapeRef::Mesh(mesh) = shape else {
+            return refuse("a point cloud takes the pipeline's own basis".into());
+        };
+        let (rows, k) = basis.eigenvectors().dim();
+        if rows != mesh.n_vertices() {
+            return refuse(format!(
+                "{rows} rows, the mesh has {} vertices",
+                mesh.n_vertices()
+            ));
+        }
+        if k < options.k_basis {
+            return refuse(format!(
+                "{k} eigenpairs, the options ask for {}",
+                options.k_basis
+            ));
+        }
+        let input = ConditionedMesh::of_shape(shape, options.cloud_neighbors, label)?;
+        if !input.repair.is_empty() {
+            return refuse(format!(
+                "the input conditioning repairs the mesh ({}), so it is not the mesh matched",
+                input.repair
+            ));
+        }
+        let area = mesh.total_area();
+        let eigenvalues = basis.eigenvalues().iter().map(|l| l * area).collect();
+        let eigenvectors = basis.eigenvectors().mapv(|v| v * area.sqrt());
+        let mass = basis.mass().scaled(1.0 / area);
+        let conditioned =
+            SpectralBasis::new(eigenvalues, eigenvectors, mass).map_err(|source| {
+                PipelineError::Spectral {
+                    shape: label,
+                    source,
+                }
+            })?;
+        Self::complete(input, conditioned, None, options)
+    }
+
+    /// The rest of a preparation once the basis is known: the geodesic solver, the samples
+    /// and the shell detail the options use.
+    fn complete(
+        input: ConditionedMesh,
+        basis: SpectralBasis,
+        laplacian: Option<LaplacianKind>,
+        options: &MatchOptions,
+    ) -> Result<Self, PipelineError> {
+        let mesh = &input.mesh;
         let geodesic = FastMarching::from_mesh(mesh)?;
         // As many as the refinement and the start search take (none for what is off).
         let refined = options
@@ -137,8 +212,8 @@ impl PreparedShape {
         };
         let samples = euclidean_farthest_points(mesh, count);
         let prepared = Preparation {
-            laplacian: input.cloud_neighbors.is_none().then_some(options.laplacian),
-            k_basis: options.k_basis,
+            laplacian,
+            k_basis: basis.eigenvalues().len(),
             detail_k: options.uses_detail().then_some(options.detail_k),
         };
         Ok(Self {

@@ -156,3 +156,58 @@ fn a_shape_prepared_with_other_options_is_refused_with_what_differs() {
     };
     assert!(match_prepared(&pa, &pb, &fewer, &mut Silent).is_ok());
 }
+
+#[test]
+fn a_basis_computed_on_the_input_is_carried_to_the_unit_area_mesh() {
+    use bfm_laplace::{AreaNormalizedCotangent, Discretization};
+    use bfm_mesh::{TriMesh, VertexAreaKind};
+    use bfm_spectral::{Eigensolver, ShiftInvertLanczos};
+
+    let pair = bfm_shapes::pose_pair(1000, 4).unwrap();
+    // The input in other units: 7 times larger.
+    let mesh = pair.a.mesh();
+    let big: Vec<_> = mesh.vertices().iter().map(|p| p * 7.0).collect();
+    let big = TriMesh::new(big, mesh.faces().to_vec()).unwrap();
+    let options = small();
+    let ancws = AreaNormalizedCotangent {
+        areas: VertexAreaKind::MixedVoronoi,
+    };
+    let basis = ShiftInvertLanczos::default()
+        .solve(&ancws.assemble(&big).unwrap(), options.k_basis)
+        .unwrap();
+    let matcher = Matcher::from(options.clone());
+    let given = matcher.prepare_with_basis(&big, &basis, 'A').unwrap();
+    let own = matcher.prepare(&big, 'A').unwrap();
+    assert_eq!(given.prepared.laplacian, None);
+    for (x, y) in given
+        .basis
+        .eigenvalues()
+        .iter()
+        .zip(own.basis.eigenvalues())
+        .skip(1)
+    {
+        assert!((x - y).abs() <= 1e-6 * y, "{x} against {y}");
+    }
+    // The mass of the unit-area mesh: total 1.
+    let total: f64 = given.basis.mass().vertex_weights().iter().sum();
+    assert!((total - 1.0).abs() < 1e-9, "{total}");
+
+    let refused = |result: Result<bfm_pipeline::PreparedShape, bfm_pipeline::PipelineError>| {
+        result.map(|_| ()).expect_err("refused").to_string()
+    };
+    let other = pair.b.mesh();
+    let message = refused(matcher.prepare_with_basis(other, &basis, 'B'));
+    assert!(
+        message.contains("the basis of shape B") && message.contains("rows"),
+        "{message}"
+    );
+    let more = Matcher::from(MatchOptions {
+        k_basis: options.k_basis + 5,
+        ..options.clone()
+    });
+    let message = refused(more.prepare_with_basis(&big, &basis, 'A'));
+    assert!(
+        message.contains("eigenpairs, the options ask for"),
+        "{message}"
+    );
+}

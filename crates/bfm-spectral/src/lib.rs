@@ -61,10 +61,13 @@ pub use basis::{fix_signs, Basis, SpectralBasis};
 pub use dense::DenseSolver;
 pub use error::SpectralError;
 pub use lanczos::{Shift, ShiftInvertLanczos};
+/// The array crate of [`Basis`] and [`SpectralBasis`], for implementations of [`Basis`].
+pub use ndarray;
 pub use products::{par_dot, par_dot_tn, PARALLEL_ROWS};
 pub use residual::{orthonormality_error, relative_residual, subspace_sine};
 pub use sampled::SampledBasis;
 pub use solver::Eigensolver;
 pub use stats::SolveStats;
+
 #[cfg(test)]
 mod tests;

@@ -24,3 +24,25 @@ pub use bfm_refine as refine;
 pub use bfm_render as render;
 pub use bfm_shapes as shapes;
 pub use bfm_spectral as spectral;
+
+/// The traits of the plug-in points, so that their methods resolve with one import:
+/// `use bfm::prelude::*;`.
+///
+/// ```
+/// use bfm::prelude::*;
+///
+/// let sphere = bfm::shapes::icosphere(2);
+/// let operator = bfm::laplace::Cotangent.assemble(&sphere)?;
+/// let basis = bfm::spectral::ShiftInvertLanczos::default().solve(&operator, 4)?;
+/// assert_eq!(basis.eigenvectors().ncols(), 4);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub mod prelude {
+    pub use bfm_assign::PointMapRecovery;
+    pub use bfm_descriptors::{Descriptor, GeodesicDistances};
+    pub use bfm_fmap::Energy;
+    pub use bfm_geodesic::DistanceSolver;
+    pub use bfm_laplace::Discretization;
+    pub use bfm_pipeline::Progress;
+    pub use bfm_spectral::{Basis, Eigensolver};
+}
