@@ -15,14 +15,12 @@ dataset="$(cd "${1:-$root/../shared/data/TOSCA_Isometric}" && pwd)"
 pairs="${2:-all}"
 workers="${3:-2}"
 out="$here/out/batch"
-cache="${BFM_GEODESIC_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/bfm/geodesics/$(basename "$dataset")}"
 
 . "$here/venv.sh"
+cache="$(geodesic_cache "$dataset")"
 bench_venv "import distributed" "dask[distributed]"
 cd "$root"
-"$venv/bin/pip" install --quiet --disable-pip-version-check ./crates/bfm-py
-cargo build --release --quiet -p bfm --bin bfm
-bfm="${CARGO_TARGET_DIR:-$root/target}/release/bfm"
+bench_package
 
 rm -rf "$out"
 mkdir -p "$out"

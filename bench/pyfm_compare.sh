@@ -30,8 +30,7 @@ methods="${BFM_METHODS:-bfm}"
 . "$here/pyfm_env.sh"
 
 cd "$root"
-cargo build --release --quiet -p bfm --bin bfm
-bfm="${CARGO_TARGET_DIR:-$root/target}/release/bfm"
+bench_cli
 
 rm -rf "$out"
 mkdir -p "$out"

@@ -24,9 +24,7 @@ out="$here/out/python"
 . "$here/pyfm_env.sh"
 
 cd "$root"
-"$venv/bin/pip" install --quiet --disable-pip-version-check ./crates/bfm-py
-cargo build --release --quiet -p bfm --bin bfm
-bfm="${CARGO_TARGET_DIR:-$root/target}/release/bfm"
+bench_package
 
 rm -rf "$out"
 mkdir -p "$out"

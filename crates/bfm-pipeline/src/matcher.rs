@@ -90,7 +90,7 @@ pub struct MatchResult {
 /// assert_eq!(result.map.len(), pair.a.mesh().n_vertices());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Matcher {
     options: MatchOptions,
     recovery: Recovery,
@@ -188,6 +188,13 @@ impl Matcher {
     }
 }
 
+impl Default for Matcher {
+    /// The matcher of the default options.
+    fn default() -> Self {
+        Matcher::from(MatchOptions::default())
+    }
+}
+
 impl From<MatchOptions> for Matcher {
     /// The matcher of `options` with the built-in parts they name
     /// ([`Recovery::of`]`(options.recovery)`).
@@ -229,13 +236,11 @@ impl MatcherBuilder {
 
     /// The matcher.
     pub fn build(self) -> Matcher {
-        let recovery = self
-            .recovery
-            .unwrap_or_else(|| Recovery::of(self.options.recovery));
-        Matcher {
-            options: self.options,
-            recovery,
+        let mut matcher = Matcher::from(self.options);
+        if let Some(recovery) = self.recovery {
+            matcher.recovery = recovery;
         }
+        matcher
     }
 }
 

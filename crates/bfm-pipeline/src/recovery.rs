@@ -54,13 +54,6 @@ impl Recovery {
     }
 }
 
-impl Default for Recovery {
-    /// Nearest neighbour, the default of [`crate::MatchOptions::recovery`].
-    fn default() -> Self {
-        Recovery::NearestNeighbor
-    }
-}
-
 impl fmt::Debug for Recovery {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
