@@ -81,7 +81,7 @@ fn main() -> Result<(), Error> {
         std::env::temp_dir().join(format!("bfm-precomputed-basis-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     for (mesh, name) in [(a, "a"), (b, "b")] {
-        export_basis(mesh, options.k_basis, &dir, name)?;
+        export_basis(mesh, options.basis.k, &dir, name)?;
     }
     let matcher = Matcher::from(options);
     let pa = matcher.prepare_with_basis(a, &import_basis(&dir, "a")?, 'A')?;
@@ -95,7 +95,7 @@ fn main() -> Result<(), Error> {
         "built-in figure pair: {} → {} vertices, k = {}; mean geodesic error / √area(B)",
         a.n_vertices(),
         b.n_vertices(),
-        matcher.options().k_basis
+        matcher.options().basis.k
     );
     for (name, result) in [
         ("the pipeline's own basis", &default),

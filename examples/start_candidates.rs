@@ -26,8 +26,8 @@ use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
 use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
-    CandidateRank, CandidateScore, ExtrinsicScore, MatchOptions, PreparedShape, Recovery, Start,
-    StartOrigin, StartSearch,
+    CandidateRank, CandidateScore, DescriptorOptions, ExtrinsicScore, MatchOptions, PreparedShape,
+    Recovery, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
 
@@ -60,7 +60,7 @@ struct Args {
     #[arg(long)]
     repair: bool,
     /// Functions of the smooth shell whose detail is compared.
-    #[arg(long, default_value_t = MatchOptions::default().detail_k)]
+    #[arg(long, default_value_t = MatchOptions::default().descriptors.detail_k)]
     detail_k: usize,
 }
 
@@ -81,13 +81,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dataset = Dataset::open(&args.dataset)?;
     let mut cache = GeodesicCache::new(&args.cache)?;
     let options = MatchOptions {
-        start_search: StartSearch {
-            kept: args.kept,
-            kept_widened: args.kept,
+        descriptors: DescriptorOptions {
+            detail_k: args.detail_k,
+            ..DescriptorOptions::default()
+        },
+        search: StartSearch {
+            sign_starts: args.kept,
+            sign_starts_widened: args.kept,
             rank: args.rank,
             ..StartSearch::default()
         },
-        detail_k: args.detail_k,
         ..MatchOptions::default()
     };
     let nn = Recovery::NearestNeighbor;
@@ -102,7 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             c: minimize(&problem, &options)?,
             origin: StartOrigin::Descriptors,
         }];
-        starts.extend(sign_starts(&pa, &pb, &problem, &options.start_search)?);
+        starts.extend(sign_starts(&pa, &pb, &problem, &options.search)?);
         starts.extend(oriented_start(&pa, &pb, &constraints, &options)?);
         let extrinsic = ExtrinsicScore::for_rank(&pa, &pb, &options)?;
         let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
@@ -157,13 +160,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             // Each original candidate once; its repaired version is appended and screened
             // after all originals.
             if let Some(symmetry) = symmetry.as_ref().filter(|_| i <= originals) {
-                let repaired = repair_flips(
-                    &pa,
-                    &pb,
-                    &screened.map,
-                    symmetry,
-                    options.start_search.repair_k,
-                )?;
+                let repaired =
+                    repair_flips(&pa, &pb, &screened.map, symmetry, options.search.repair_k)?;
                 starts.push(repaired_start(&pa, &pb, &repaired.map, &options)?);
                 flipped_areas.push(repaired.flipped_area);
             }

@@ -6,7 +6,7 @@
 //! cargo run --release --example zoomout_compare -- DATASET_DIR A B OUT_DIR [K0] [K_FINAL] [SAMPLES]
 //! ```
 //! Defaults: K0 = 30, K_FINAL = 100 (pyFM's `zoomout_refine(nit=70, step=1)`), SAMPLES =
-//! 1000 (the pipeline's `refine_samples`). Both shapes get the pipeline's basis (ANCWS,
+//! 1000 (the pipeline's `refine.samples`). Both shapes get the pipeline's basis (ANCWS,
 //! `ShiftInvertLanczos::default()`, K_FINAL eigenpairs of the mesh as read). The start `C`
 //! (K0 × K0, coefficients on B to coefficients on A, pyFM's `FM_12` with mesh1 = B,
 //! mesh2 = A) is the least-squares fit of the ground-truth template pairs.
@@ -106,7 +106,7 @@ fn run(args: &[String]) -> Result<(), Failure> {
             s.parse().map_err(|e| format!("argument {s:?}: {e}").into())
         })
     };
-    let default_samples = MatchOptions::default().refine_samples.unwrap_or(1000);
+    let default_samples = MatchOptions::default().refine.samples.unwrap_or(1000);
     let (k0, k_final, samples) = (number(0, 30)?, number(1, 100)?, number(2, default_samples)?);
     let (dataset, out) = (Path::new(dataset), Path::new(out));
     let pair = format!("{a}_{b}");

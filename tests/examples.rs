@@ -70,3 +70,20 @@ fn precomputed_basis_matches_the_figure_pair_with_eigenpairs_read_from_npy() {
         &["the pipeline's own basis", "basis read from .npy"],
     );
 }
+
+#[test]
+fn custom_descriptor_matches_the_figure_pair_with_its_own_constraints() {
+    assert_final_errors_below_a_tenth(
+        "custom_descriptor",
+        &["default families", "default + curvature", "curvature alone"],
+    );
+    let stdout = run("custom_descriptor", &["1000"]);
+    let alone = stdout
+        .lines()
+        .find(|l| l.starts_with("curvature alone"))
+        .unwrap();
+    assert!(
+        alone.ends_with("constraints: curvature 4"),
+        "the user family is the only one: {alone}"
+    );
+}

@@ -3,8 +3,8 @@
 
 use bfm_eval::TruthScorer;
 use bfm_pipeline::{
-    match_shapes, LaplacianKind, MatchOptions, PipelineError, RecoveryKind, RefineKind, Silent,
-    Stage,
+    match_shapes, BasisOptions, DescriptorOptions, LaplacianKind, MatchOptions, PipelineError,
+    RecoveryKind, RefineKind, RefineOptions, Silent, Stage,
 };
 use bfm_shapes::{pose_pair, VertexCloud};
 
@@ -17,8 +17,7 @@ fn error(pair: &bfm_shapes::PosePair, map: &[usize]) -> f64 {
 
 fn small() -> MatchOptions {
     MatchOptions {
-        k_basis: 60,
-        k_fmap: 20,
+        basis: BasisOptions::sized(60, 20),
         ..MatchOptions::default()
     }
 }
@@ -44,11 +43,17 @@ fn the_bijective_refinement_and_the_robust_laplacian_match_the_pose_pair() {
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
     for options in [
         MatchOptions {
-            refine: RefineKind::Bijective,
+            refine: RefineOptions {
+                kind: RefineKind::Bijective,
+                ..small().refine
+            },
             ..small()
         },
         MatchOptions {
-            laplacian: LaplacianKind::Robust,
+            basis: BasisOptions {
+                laplacian: LaplacianKind::Robust,
+                ..small().basis
+            },
             ..small()
         },
     ] {
@@ -58,8 +63,8 @@ fn the_bijective_refinement_and_the_robust_laplacian_match_the_pose_pair() {
         assert!(
             refined < 0.04,
             "{} / {}: error {refined}",
-            options.refine,
-            options.laplacian
+            options.refine.kind,
+            options.basis.laplacian
         );
     }
 }
@@ -73,7 +78,10 @@ fn the_default_constraints_are_wks_and_the_shell_detail() {
     assert_eq!(result.constraints.columns, vec![("wks", 20), ("detail", 1)]);
     // The detail alone is a valid (if weak) constraint set.
     let options = MatchOptions {
-        descriptors: vec![bfm_descriptors::DescriptorKind::Detail],
+        descriptors: DescriptorOptions {
+            kinds: vec![bfm_descriptors::DescriptorKind::Detail],
+            ..small().descriptors
+        },
         ..small()
     };
     let alone = match_shapes(a, b, &options, &mut Silent).unwrap();
@@ -86,8 +94,7 @@ fn every_recovery_and_refinement_runs_and_results_are_deterministic() {
     let pair = pose_pair(1000, 2).unwrap();
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
     let base = MatchOptions {
-        k_basis: 40,
-        k_fmap: 15,
+        basis: BasisOptions::sized(40, 15),
         ..MatchOptions::default()
     };
     let first = match_shapes(a, b, &base, &mut Silent).unwrap();
@@ -95,11 +102,11 @@ fn every_recovery_and_refinement_runs_and_results_are_deterministic() {
     assert_eq!(first.map, again.map);
     for recovery in [RecoveryKind::Balanced, RecoveryKind::Exact] {
         for refine in [RefineKind::None, RefineKind::Icp] {
-            let options = MatchOptions {
+            let mut options = MatchOptions {
                 recovery,
-                refine,
                 ..base.clone()
             };
+            options.refine.kind = refine;
             let r = match_shapes(a, b, &options, &mut Silent).unwrap();
             assert!(r.map.iter().all(|&v| v < b.n_vertices()));
             if recovery == RecoveryKind::Exact && a.n_vertices() <= b.n_vertices() {
@@ -115,20 +122,32 @@ fn impossible_options_are_clear_errors() {
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
     let cases = [
         MatchOptions {
-            k_fmap: 50,
-            k_basis: 40,
+            basis: BasisOptions {
+                k_fmap: 50,
+                k: 40,
+                ..BasisOptions::default()
+            },
             ..MatchOptions::default()
         },
         MatchOptions {
-            k_basis: 5000,
+            basis: BasisOptions {
+                k: 5000,
+                ..BasisOptions::default()
+            },
             ..MatchOptions::default()
         },
         MatchOptions {
-            descriptors: Vec::new(),
+            descriptors: DescriptorOptions {
+                kinds: Vec::new(),
+                ..small().descriptors
+            },
             ..small()
         },
         MatchOptions {
-            landmarks: vec![(0, 99_999)],
+            descriptors: DescriptorOptions {
+                landmarks: vec![(0, 99_999)],
+                ..small().descriptors
+            },
             ..small()
         },
     ];
@@ -166,7 +185,7 @@ fn the_pose_pair_given_as_shuffled_clouds_matches_as_well_as_the_meshes() {
     let e = match_shapes(&tiny, b, &small(), &mut Silent).unwrap_err();
     assert!(
         e.to_string()
-            .contains("`cloud_neighbors` = 8..30 is outside 2..10"),
+            .contains("`basis.cloud_neighbors` = 8..30 is outside 2..10"),
         "{e}"
     );
 }
@@ -178,7 +197,10 @@ fn four_pairs_matched_from_four_threads_at_once_give_the_sequential_maps() {
     bfm_openblas::set_num_threads(1);
     let pairs: Vec<_> = (1..=4).map(|seed| pose_pair(1000, seed).unwrap()).collect();
     let options = MatchOptions {
-        k_basis: 40,
+        basis: BasisOptions {
+            k: 40,
+            ..small().basis
+        },
         ..small()
     };
     let run = |pair: &bfm_shapes::PosePair| {

@@ -5,7 +5,7 @@ mod common;
 
 use bfm_eval::{run_methods, Dataset, EvalError, GeodesicCache, Method, PairInputs, PairSelection};
 use bfm_mesh::{Point3, TriMesh};
-use bfm_pipeline::{match_shapes, MatchOptions, Silent};
+use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, Silent};
 
 /// `mesh` scaled by `s` and moved by `t` (the same shape to the matcher).
 fn moved(mesh: &TriMesh, s: f64, t: f64) -> TriMesh {
@@ -39,7 +39,10 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
     let dataset = Dataset::open(&data).unwrap();
     let pairs = PairSelection::All.select(dataset.pairs());
     let base = MatchOptions {
-        k_basis: 30,
+        basis: BasisOptions {
+            k: 30,
+            ..BasisOptions::default()
+        },
         ..MatchOptions::default()
     };
     // Two of the cheaper presets: what is checked is the run over pairs, not accuracy.
@@ -101,7 +104,7 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
 
 #[test]
 fn an_unknown_method_lists_the_known_ones() {
-    let err = Method::named("bfm-fast", &MatchOptions::default()).unwrap_err();
+    let err = Method::named("bfm-quick", &MatchOptions::default()).unwrap_err();
     assert!(matches!(err, EvalError::UnknownMethod { .. }));
     let message = err.to_string();
     for name in Method::names() {

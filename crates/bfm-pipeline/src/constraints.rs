@@ -1,8 +1,11 @@
 //! The corresponding functions of a pair: descriptors, matched keypoints and regions,
 //! user landmarks — normalized column by column.
 
+use std::fmt;
+use std::sync::Arc;
+
 use bfm_descriptors::{
-    detect_keypoints, detect_regions, match_keypoints, match_regions, ConstraintSet,
+    detect_keypoints, detect_regions, match_keypoints, match_regions, ConstraintSet, Descriptor,
     DescriptorKind, Hks, KeypointParams, MatchParams, RegionParams, ShapeContext, ShellDetail, Wks,
 };
 use bfm_spectral::{Basis, SpectralBasis};
@@ -24,6 +27,24 @@ pub struct ConstraintSummary {
     pub regions: usize,
 }
 
+/// Descriptor families of one's own, computed on both shapes and appended to the built-in
+/// ones as constraint columns ([`crate::MatcherBuilder::descriptor`]).
+///
+/// Each is computed on the conditioned shapes ([`crate::ConditionedMesh`]: repaired,
+/// centred, scaled to unit area), from the [`ShapeContext`] of each: its mesh, its
+/// spectral basis and its geodesic solver. Its columns are scaled to unit norm like the
+/// built-in families'.
+#[derive(Clone, Default)]
+pub struct UserDescriptors(pub Vec<Arc<dyn Descriptor + Send + Sync>>);
+
+impl fmt::Debug for UserDescriptors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list()
+            .entries(self.0.iter().map(|d| d.name()))
+            .finish()
+    }
+}
+
 /// The constraint functions of `options` on both shapes, each column scaled to unit
 /// L²(mass) norm on its shape so that every family weighs alike.
 pub fn build_constraints(
@@ -31,17 +52,30 @@ pub fn build_constraints(
     b: &PreparedShape,
     options: &MatchOptions,
 ) -> Result<(ConstraintSet, ConstraintSummary), PipelineError> {
+    build_constraints_with(a, b, options, &UserDescriptors::default())
+}
+
+/// [`build_constraints`] with the families of `user` after the built-in ones (before the
+/// landmarks).
+pub fn build_constraints_with(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    options: &MatchOptions,
+    user: &UserDescriptors,
+) -> Result<(ConstraintSet, ConstraintSummary), PipelineError> {
     let ca = ShapeContext::new(a.mesh(), &a.basis)?.with_geodesic(&a.geodesic)?;
     let cb = ShapeContext::new(b.mesh(), &b.basis)?.with_geodesic(&b.geodesic)?;
     let mut set = ConstraintSet::new(a.mesh().n_vertices(), b.mesh().n_vertices());
     let mut summary = ConstraintSummary::default();
-    for &kind in &options.descriptors {
+    for &kind in &options.descriptors.kinds {
         let before = set.len();
         match kind {
             DescriptorKind::Wks => {
                 let mut wks = ConstraintSet::new(set.a.nrows(), set.b.nrows());
                 wks.add_descriptor(&Wks::default(), &ca, &cb)?;
-                let keep: Vec<usize> = (0..wks.len()).step_by(options.wks_stride.max(1)).collect();
+                let keep: Vec<usize> = (0..wks.len())
+                    .step_by(options.descriptors.wks_stride.max(1))
+                    .collect();
                 set.push(
                     wks.a.select(Axis(1), &keep),
                     wks.b.select(Axis(1), &keep),
@@ -51,7 +85,7 @@ pub fn build_constraints(
             DescriptorKind::Hks => set.add_descriptor(&Hks::default(), &ca, &cb)?,
             DescriptorKind::Detail => {
                 let shell = ShellDetail {
-                    k: options.detail_k,
+                    k: options.descriptors.detail_k,
                 };
                 set.add_descriptor(&shell, &ca, &cb)?
             }
@@ -63,7 +97,7 @@ pub fn build_constraints(
                 );
                 let matching = match_keypoints(&ca, &ka, &cb, &kb, &MatchParams::default())?;
                 let pairs = matching.vertex_pairs(&ka.vertices(), &kb.vertices());
-                set.add_landmarks(&ca, &cb, &pairs, options.landmark_sigma)?;
+                set.add_landmarks(&ca, &cb, &pairs, options.descriptors.landmark_sigma)?;
                 summary.keypoints = pairs;
             }
             DescriptorKind::Regions => {
@@ -76,15 +110,28 @@ pub fn build_constraints(
         }
         summary.columns.push((kind.name(), set.len() - before));
     }
-    if !options.landmarks.is_empty() {
+    for descriptor in &user.0 {
         let before = set.len();
-        set.add_landmarks(&ca, &cb, &options.landmarks, options.landmark_sigma)?;
+        set.add_descriptor(descriptor.as_ref(), &ca, &cb)?;
+        summary
+            .columns
+            .push((descriptor.name(), set.len() - before));
+    }
+    if !options.descriptors.landmarks.is_empty() {
+        let before = set.len();
+        set.add_landmarks(
+            &ca,
+            &cb,
+            &options.descriptors.landmarks,
+            options.descriptors.landmark_sigma,
+        )?;
         summary.columns.push(("landmarks", set.len() - before));
     }
     if set.is_empty() {
         return Err(PipelineError::InvalidOption(
-            "no constraint functions: the `descriptors` gave none (no keypoints or regions \
-             matched) and there are no `landmarks`; add a descriptor family or landmarks"
+            "no constraint functions: the `descriptors.kinds` gave none (no keypoints or \
+             regions matched) and there are no `descriptors.landmarks`; add a descriptor \
+             family or landmarks"
                 .into(),
         ));
     }

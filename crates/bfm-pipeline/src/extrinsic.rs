@@ -11,8 +11,8 @@ use crate::error::PipelineError;
 use crate::options::MatchOptions;
 use crate::shape::{subsample, PreparedShape};
 
-/// [`ExtrinsicAlignment`] of `map` (A → B) with weight `options.extrinsic_weight` on the
-/// first `k_basis` functions: the point map A → B (`t`) and its `k_basis × k_basis`
+/// [`ExtrinsicAlignment`] of `map` (A → B) with weight `options.refine.extrinsic_weight` on the
+/// first `basis.k` functions: the point map A → B (`t`) and its `basis.k × basis.k`
 /// functional map (`c`); `None` when the weight is 0.
 ///
 /// The positions are those of the prepared meshes, which the input conditioning has
@@ -23,10 +23,10 @@ pub fn extrinsic_alignment(
     map: &[usize],
     options: &MatchOptions,
 ) -> Result<Option<Refined>, PipelineError> {
-    if options.extrinsic_weight <= 0.0 {
+    if options.refine.extrinsic_weight <= 0.0 {
         return Ok(None);
     }
-    let refined = alignment(options, options.extrinsic_weight).refine(
+    let refined = alignment(options, options.refine.extrinsic_weight).refine(
         &b.basis,
         &a.basis,
         &positions(b, None),
@@ -36,13 +36,13 @@ pub fn extrinsic_alignment(
     Ok(Some(refined))
 }
 
-/// The alignment of `options`: `k_basis` functions, the default deformation (at most
-/// `k_basis` functions) and iterations, weight `weight`.
+/// The alignment of `options`: `basis.k` functions, the default deformation (at most
+/// `basis.k` functions) and iterations, weight `weight`.
 fn alignment(options: &MatchOptions, weight: f64) -> ExtrinsicAlignment {
     let defaults = ExtrinsicAlignment::default();
     ExtrinsicAlignment {
-        k: options.k_basis,
-        k_deform: defaults.k_deform.min(options.k_basis),
+        k: options.basis.k,
+        k_deform: defaults.k_deform.min(options.basis.k),
         weight,
         ..defaults
     }
@@ -59,7 +59,7 @@ fn positions(shape: &PreparedShape, samples: Option<&[usize]>) -> Vec<[f64; 3]> 
 }
 
 /// The extrinsic score of a candidate point map A → B ([`crate::CandidateRank::Extrinsic`]):
-/// the map, restricted to `start_search.samples` farthest points of each shape, aligned as
+/// the map, restricted to `search.samples` farthest points of each shape, aligned as
 /// the last stage aligns (same weight, deformation and iterations, on
 /// [`SampledBasis`]es), and the [`fit_residual`] of the aligned map. With the last stage
 /// off (`extrinsic_weight` 0) the score aligns at the default weight.
@@ -88,10 +88,10 @@ impl ExtrinsicScore {
         b: &PreparedShape,
         options: &MatchOptions,
     ) -> Result<Self, PipelineError> {
-        let sample = subsample(a, b, options.start_search.samples);
-        let weight = match options.extrinsic_weight {
+        let sample = subsample(a, b, options.search.samples);
+        let weight = match options.refine.extrinsic_weight {
             w if w > 0.0 => w,
-            _ => MatchOptions::default().extrinsic_weight,
+            _ => MatchOptions::default().refine.extrinsic_weight,
         };
         let align = alignment(options, weight);
         let (x_a, x_b) = (positions(a, Some(&sample.n)), positions(b, Some(&sample.m)));
@@ -128,7 +128,7 @@ impl ExtrinsicScore {
         b: &PreparedShape,
         options: &MatchOptions,
     ) -> Result<Option<Self>, PipelineError> {
-        let search = &options.start_search;
+        let search = &options.search;
         if search.is_on() && search.rank.uses_extrinsic() {
             Ok(Some(Self::new(a, b, options)?))
         } else {

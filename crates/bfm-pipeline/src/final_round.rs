@@ -63,7 +63,7 @@ pub fn final_round(
     options: &MatchOptions,
     recovery: &Recovery,
 ) -> Result<FinalRound, PipelineError> {
-    let search = &options.start_search;
+    let search = &options.search;
     let rank = search.rank;
     let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
     let eligible = eligible(&scores, search);

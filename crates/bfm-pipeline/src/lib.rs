@@ -13,7 +13,7 @@
 //!    mesh of its local triangulations ([`bfm_laplace::point_cloud_mesh`]), on which every
 //!    later stage works beside the cloud's own Laplacian;
 //! 1. **spectra** — the chosen Laplace–Beltrami discretization (for a cloud, the
-//!    point-cloud Laplacian with [`MatchOptions::cloud_neighbors`]) and its first `k_basis`
+//!    point-cloud Laplacian with [`BasisOptions::cloud_neighbors`]) and its first `basis.k`
 //!    eigenpairs on both shapes (in parallel), plus a fast-marching solver;
 //! 2. **descriptors** — the constraint functions ([`build_constraints`]): WKS (every
 //!    `wks_stride`-th energy), HKS, geodesic distance functions of automatically matched
@@ -40,7 +40,7 @@
 //!    ([`repair_flips`], [`intrinsic_symmetry`]; a repaired map competes only if it covers
 //!    as much of B, [`repair_competes`]), and chooses among the final maps;
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
-//! 6. **refinement** — none, ICP, or ZoomOut up to `k_basis`;
+//! 6. **refinement** — none, ICP, or ZoomOut up to `basis.k`;
 //! 7. **extrinsic alignment** — the refined map in the spectral embedding beside the 3D
 //!    positions of both unit-area shapes, A carried onto B by a proper rigid fit and a
 //!    smooth deformation fitted to the map ([`extrinsic_alignment`]; off with
@@ -53,11 +53,11 @@
 //! vertex of B for vertex `v` of A.
 //!
 //! ```
-//! use bfm_pipeline::{match_shapes, MatchOptions, Silent, Stage};
+//! use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, Silent, Stage};
 //!
 //! let pair = bfm_shapes::pose_pair(1000, 1)?;
 //! let (a, b) = (pair.a.mesh(), pair.b.mesh());
-//! let options = MatchOptions { k_basis: 40, k_fmap: 20, ..Default::default() };
+//! let options = MatchOptions { basis: BasisOptions::sized(40, 20), ..Default::default() };
 //! let result = match_shapes(a, b, &options, &mut Silent)?;
 //! assert_eq!(result.map.len(), a.n_vertices());
 //! assert!(result.map.iter().all(|&v| v < b.n_vertices()));
@@ -86,7 +86,9 @@ mod surface;
 mod symmetry;
 mod validate;
 
-pub use constraints::{build_constraints, ConstraintSummary};
+pub use constraints::{
+    build_constraints, build_constraints_with, ConstraintSummary, UserDescriptors,
+};
 pub use coverage::{collapsed, COLLAPSE_COVERAGE};
 pub use detail::detail_residual;
 pub use error::PipelineError;
@@ -100,8 +102,9 @@ pub use matcher::{
     match_prepared, match_shapes, oriented_start, MatchResult, Matcher, MatcherBuilder,
 };
 pub use options::{
-    parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind, LaplacianKind,
-    MatchOptions, Preset, RecoveryKind, RefineKind, StartSearch, UnknownChoice,
+    descriptor_list, parse_count_or_off, parse_descriptor_list, BasisOptions, CandidateRank,
+    DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
+    Preset, RecoveryKind, RefineKind, RefineOptions, StartSearch, UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, refine, refine_chosen};

@@ -2,13 +2,15 @@
 //! map → refinement → the map on the input's vertices; [`Matcher`] holds the options and
 //! the plugged-in parts, the free functions run it with the built-in parts.
 
+use std::sync::Arc;
+
 use bfm_assign::{coverage, many_to_one, PointMapRecovery};
-use bfm_descriptors::ConstraintSet;
+use bfm_descriptors::{ConstraintSet, Descriptor};
 use bfm_mesh::ShapeRef;
 use bfm_spectral::SpectralBasis;
 use ndarray::Array2;
 
-use crate::constraints::{build_constraints, ConstraintSummary};
+use crate::constraints::{build_constraints_with, ConstraintSummary, UserDescriptors};
 use crate::coverage::collapsed;
 use crate::error::PipelineError;
 use crate::extrinsic::extrinsic_alignment;
@@ -22,7 +24,7 @@ use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
 use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
-use crate::validate::check_options;
+use crate::validate::check_matcher;
 
 /// The result of matching A to B.
 ///
@@ -78,10 +80,10 @@ pub struct MatchResult {
 ///
 /// ```
 /// use bfm_assign::Balanced;
-/// use bfm_pipeline::{MatchOptions, Matcher, Silent};
+/// use bfm_pipeline::{BasisOptions, MatchOptions, Matcher, Silent};
 ///
 /// let pair = bfm_shapes::pose_pair(1000, 1)?;
-/// let options = MatchOptions { k_basis: 40, k_fmap: 20, ..Default::default() };
+/// let options = MatchOptions { basis: BasisOptions::sized(40, 20), ..Default::default() };
 /// let matcher = Matcher::builder()
 ///     .options(options)
 ///     .recovery(Balanced { beta: 0.5, ..Default::default() })
@@ -94,6 +96,7 @@ pub struct MatchResult {
 pub struct Matcher {
     options: MatchOptions,
     recovery: Recovery,
+    descriptors: UserDescriptors,
 }
 
 impl Matcher {
@@ -110,6 +113,11 @@ impl Matcher {
     /// The point-map recovery every match uses.
     pub fn recovery(&self) -> &Recovery {
         &self.recovery
+    }
+
+    /// The descriptor families of one's own appended to the options' built-in ones.
+    pub fn descriptors(&self) -> &UserDescriptors {
+        &self.descriptors
     }
 
     /// Prepares one shape for [`Matcher::match_prepared`] ([`PreparedShape::new`] with the
@@ -147,7 +155,7 @@ impl Matcher {
     ) -> Result<MatchResult, PipelineError> {
         let (a, b) = (a.into(), b.into());
         let options = &self.options;
-        check_options(a, b, options)?;
+        check_matcher(a, b, options, self.descriptors.0.len())?;
         let mut timings = Timings::default();
         let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
             PreparedShape::pair(a, b, options)
@@ -168,11 +176,10 @@ impl Matcher {
         progress: &mut dyn Progress,
     ) -> Result<MatchResult, PipelineError> {
         let options = &self.options;
-        let conditioned = MatchOptions {
-            landmarks: conditioned_landmarks(&a.input, &b.input, &options.landmarks)?,
-            ..options.clone()
-        };
-        let mut result = match_conditioned(a, b, &conditioned, &self.recovery, progress)?;
+        let mut conditioned = options.clone();
+        conditioned.descriptors.landmarks =
+            conditioned_landmarks(&a.input, &b.input, &options.descriptors.landmarks)?;
+        let mut result = match_conditioned(a, b, &conditioned, self, progress)?;
         let (to_a, to_b) = (&a.input, &b.input);
         result.map = to_a.extend_map(&result.map, to_b);
         result.initial_map = to_a.extend_map(&result.initial_map, to_b);
@@ -200,7 +207,11 @@ impl From<MatchOptions> for Matcher {
     /// ([`Recovery::of`]`(options.recovery)`).
     fn from(options: MatchOptions) -> Self {
         let recovery = Recovery::of(options.recovery);
-        Matcher { options, recovery }
+        Matcher {
+            options,
+            recovery,
+            descriptors: UserDescriptors::default(),
+        }
     }
 }
 
@@ -217,6 +228,7 @@ impl From<MatchOptions> for Matcher {
 pub struct MatcherBuilder {
     options: MatchOptions,
     recovery: Option<Recovery>,
+    descriptors: UserDescriptors,
 }
 
 impl MatcherBuilder {
@@ -234,12 +246,21 @@ impl MatcherBuilder {
         self
     }
 
+    /// A descriptor family of one's own, appended to the built-in families of
+    /// [`crate::DescriptorOptions::kinds`] as constraint columns ([`UserDescriptors`]);
+    /// call it once per family.
+    pub fn descriptor(mut self, descriptor: impl Descriptor + Send + Sync + 'static) -> Self {
+        self.descriptors.0.push(Arc::new(descriptor));
+        self
+    }
+
     /// The matcher.
     pub fn build(self) -> Matcher {
         let mut matcher = Matcher::from(self.options);
         if let Some(recovery) = self.recovery {
             matcher.recovery = recovery;
         }
+        matcher.descriptors = self.descriptors;
         matcher
     }
 }
@@ -272,15 +293,21 @@ fn match_conditioned(
     a: &PreparedShape,
     b: &PreparedShape,
     options: &MatchOptions,
-    recovery: &Recovery,
+    parts: &Matcher,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
-    check_options(a.mesh(), b.mesh(), options)?;
+    let recovery = &parts.recovery;
+    check_matcher(
+        a.mesh().into(),
+        b.mesh().into(),
+        options,
+        parts.descriptors.0.len(),
+    )?;
     a.check(options, 'A')?;
     b.check(options, 'B')?;
     let mut timings = Timings::default();
     let (constraints, summary) = timed(Stage::Descriptors, progress, &mut timings, || {
-        build_constraints(a, b, options)
+        build_constraints_with(a, b, options, &parts.descriptors)
     })?;
     let (problem, c) = timed(Stage::FunctionalMap, progress, &mut timings, || {
         let problem = fmap_problem(a, b, &constraints, options)?;
@@ -291,13 +318,13 @@ fn match_conditioned(
         c,
         origin: StartOrigin::Descriptors,
     }];
-    let search = &options.start_search;
+    let search = &options.search;
     let mut reserve = Vec::new();
     if search.is_on() {
         let mut signs = timed(Stage::StartSearch, progress, &mut timings, || {
             sign_starts(a, b, &problem, search)
         })?;
-        reserve = signs.split_off(search.kept.min(signs.len()));
+        reserve = signs.split_off(search.sign_starts.min(signs.len()));
         starts.extend(signs);
     }
     let mut screened: Vec<Screened> = Vec::new();
@@ -372,12 +399,12 @@ pub fn oriented_start(
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<Option<Start>, PipelineError> {
-    let weight = options.start_search.widen_orientation;
-    if weight <= 0.0 || !options.orientation {
+    let weight = options.search.widen_orientation;
+    if weight <= 0.0 || !options.energy.orientation {
         return Ok(None);
     }
     let mut oriented = options.clone();
-    oriented.weights.orientation = weight;
+    oriented.energy.weights.orientation = weight;
     let problem = fmap_problem(a, b, constraints, &oriented)?;
     Ok(Some(Start {
         c: minimize(&problem, &oriented)?,

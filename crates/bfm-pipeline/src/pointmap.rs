@@ -25,7 +25,7 @@ pub fn point_map(
     Ok(method.recover(phi_b.slice(s![.., ..k_b]), phi_a.slice(s![.., ..k_a]), c)?)
 }
 
-/// Refines `c` as `options.refine` says; returns the refined map and its point map A → B
+/// Refines `c` as `options.refine.kind` says; returns the refined map and its point map A → B
 /// (by `recovery`; with no refinement, the point map of `c`).
 ///
 /// The refinement iterates with nearest-neighbour point maps (the standard ICP/ZoomOut
@@ -33,7 +33,7 @@ pub fn point_map(
 /// recovers the final point map from the refined functional map, or with
 /// [`Recovery::NearestNeighbor`] takes the refinement's own last step. ZoomOut's steps,
 /// and a final nearest-neighbour map, match the shell detail too when
-/// `options.detail_weight > 0`.
+/// `options.refine.detail_weight > 0`.
 pub fn refine(
     a: &PreparedShape,
     b: &PreparedShape,
@@ -41,26 +41,27 @@ pub fn refine(
     options: &MatchOptions,
     recovery: &Recovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
-    if options.refine == RefineKind::None {
+    if options.refine.kind == RefineKind::None {
         return Ok((c.to_owned(), point_map(a, b, c, recovery.method())?));
     }
     let plain = NearestNeighbor::default();
     let subsample = options
-        .refine_samples
+        .refine
+        .samples
         .filter(|&count| count < a.mesh().n_vertices().max(b.mesh().n_vertices()))
         .map(|count| subsample(a, b, count));
-    let (refined, map) = if options.refine == RefineKind::Icp {
+    let (refined, map) = if options.refine.kind == RefineKind::Icp {
         let refined = Icp {
             subsample,
             ..Icp::default()
         }
         .refine(&b.basis, &a.basis, c, &plain)?;
         (refined.c, Some(refined.t))
-    } else if options.refine == RefineKind::Bijective {
-        let features = detail_features(a, b, options.detail_weight);
+    } else if options.refine.kind == RefineKind::Bijective {
+        let features = detail_features(a, b, options.refine.detail_weight);
         let refined = BijectiveZoomOut {
-            k_final: options.k_basis,
-            step: options.zoomout_step,
+            k_final: options.basis.k,
+            step: options.refine.zoomout_step,
             subsample,
         }
         .refine(
@@ -74,10 +75,10 @@ pub fn refine(
         )?;
         (refined.forward.c, Some(refined.forward.t))
     } else {
-        let step = nn_step(a, b, subsample.as_ref(), options.detail_weight);
+        let step = nn_step(a, b, subsample.as_ref(), options.refine.detail_weight);
         let zoomout = ZoomOut {
-            k_final: options.k_basis,
-            step: options.zoomout_step,
+            k_final: options.basis.k,
+            step: options.refine.zoomout_step,
             subsample,
         };
         let refined = zoomout.upsample(&b.basis, &a.basis, c, step.as_ref())?;
@@ -86,7 +87,7 @@ pub fn refine(
     let map = match (recovery, map) {
         (Recovery::NearestNeighbor, Some(t)) => t,
         (Recovery::NearestNeighbor, None) => {
-            let last = nn_step(a, b, None, options.detail_weight);
+            let last = nn_step(a, b, None, options.refine.detail_weight);
             point_map(a, b, refined.view(), last.as_ref())?
         }
         (Recovery::Method(method), _) => point_map(a, b, refined.view(), method.as_ref())?,
@@ -95,8 +96,8 @@ pub fn refine(
 }
 
 /// The final refinement of the chosen start ([`refine`]). With ZoomOut and
-/// `options.regrow = Some(r)`, a screened start resumes from the leading
-/// `(k_basis − r) × (k_basis − r)` block of its screened map (at least `k_fmap`, at most
+/// `options.refine.regrow = Some(r)`, a screened start resumes from the leading
+/// `(basis.k − r) × (basis.k − r)` block of its screened map (at least `basis.k_fmap`, at most
 /// the screened size, [`crate::StartSearch::screen_k`]), so that only the last functions
 /// are grown again on the denser refinement sample; otherwise
 /// the start is refined from its own size.
@@ -108,10 +109,14 @@ pub fn refine_chosen(
     options: &MatchOptions,
     recovery: &Recovery,
 ) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
-    match (screened, options.regrow) {
-        (Some(screened), Some(regrow)) if options.refine.grows() => {
+    match (screened, options.refine.regrow) {
+        (Some(screened), Some(regrow)) if options.refine.kind.grows() => {
             let (k_rows, k_cols) = screened.c.dim();
-            let k = options.k_basis.saturating_sub(regrow).max(options.k_fmap);
+            let k = options
+                .basis
+                .k
+                .saturating_sub(regrow)
+                .max(options.basis.k_fmap);
             let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);
             refine(a, b, leading, options, recovery)
         }

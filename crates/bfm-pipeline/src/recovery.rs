@@ -14,13 +14,13 @@ use crate::options::RecoveryKind;
 /// The refinement's own iterations always take nearest-neighbour steps (ZoomOut and ICP
 /// are defined with them, and nothing else is cheap enough to run once per added
 /// function); the recovery decides every other point map. The extrinsic alignment, when
-/// on ([`crate::MatchOptions::extrinsic_weight`] above 0), starts from the recovered final
+/// on ([`crate::RefineOptions::extrinsic_weight`] above 0), starts from the recovered final
 /// map and replaces it by the map of its aligned embedding.
 #[derive(Clone)]
 pub enum Recovery {
     /// Nearest neighbour in the spectral embedding ([`NearestNeighbor`]). After a
     /// refinement the final map is the refinement's own last nearest-neighbour step, which
-    /// also matches the shell detail when [`crate::MatchOptions::detail_weight`] is above 0.
+    /// also matches the shell detail when [`crate::RefineOptions::detail_weight`] is above 0.
     NearestNeighbor,
     /// Any other method: it recovers the initial, screened and final maps from their
     /// functional maps. The built-in ones are [`Balanced`] and [`ExactAssignment`].

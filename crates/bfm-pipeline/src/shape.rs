@@ -12,7 +12,7 @@ use crate::options::{LaplacianKind, MatchOptions, RefineKind};
 use crate::surface::laplace_operator;
 
 /// A mesh conditioned for matching ([`ConditionedMesh`]: repaired, centred, unit area)
-/// with its spectral basis (`k_basis` eigenpairs), fast-marching solver and farthest-point
+/// with its spectral basis (`basis.k` eigenpairs), fast-marching solver and farthest-point
 /// samples, all on the conditioned mesh ([`PreparedShape::mesh`]); vertex indices of the
 /// stages that take a `PreparedShape` are its vertices.
 /// Computing it is the pipeline's main fixed cost; an evaluation over many pairs can
@@ -27,7 +27,7 @@ pub struct PreparedShape {
     /// Euclidean farthest-point samples, in order ([`euclidean_farthest_points`]): as many
     /// as the refinement and the start search of the options use.
     pub samples: Vec<usize>,
-    /// The [`ShellDetail`] of `MatchOptions::detail_k` functions, one value per vertex,
+    /// The [`ShellDetail`] of `DescriptorOptions::detail_k` functions, one value per vertex,
     /// when the options use it ([`MatchOptions::uses_detail`]; empty otherwise).
     pub detail: Vec<f64>,
     /// The options the shape was prepared with, as far as they shape what it holds.
@@ -50,7 +50,7 @@ pub struct Preparation {
 
 impl Preparation {
     /// Checks that a shape prepared like this can be matched with `options`: the same
-    /// Laplacian, at least `options.k_basis` eigenpairs, the shell detail of the same
+    /// Laplacian, at least `options.basis.k` eigenpairs, the shell detail of the same
     /// `detail_k` when the options use it. `label` (`'A'` or `'B'`) names the shape; a
     /// point cloud's neighbourhoods are checked by [`PreparedShape::check`].
     pub fn check(&self, options: &MatchOptions, label: char) -> Result<(), PipelineError> {
@@ -59,25 +59,25 @@ impl Preparation {
                 "shape {label} was prepared with {what}: prepare it again with these options"
             )))
         };
-        if self.k_basis < options.k_basis {
+        if self.k_basis < options.basis.k {
             return refuse(format!(
                 "{} eigenpairs, the options ask for {}",
-                self.k_basis, options.k_basis
+                self.k_basis, options.basis.k
             ));
         }
-        if let Some(laplacian) = self.laplacian.filter(|&l| l != options.laplacian) {
+        if let Some(laplacian) = self.laplacian.filter(|&l| l != options.basis.laplacian) {
             return refuse(format!(
                 "the `{laplacian}` Laplacian, the options ask for `{}`",
-                options.laplacian
+                options.basis.laplacian
             ));
         }
-        if options.uses_detail() && self.detail_k != Some(options.detail_k) {
+        if options.uses_detail() && self.detail_k != Some(options.descriptors.detail_k) {
             let had = self.detail_k.map_or("no shell detail".to_string(), |k| {
                 format!("the shell detail of {k} functions")
             });
             return refuse(format!(
                 "{had}, the options use it with {} functions",
-                options.detail_k
+                options.descriptors.detail_k
             ));
         }
         Ok(())
@@ -86,23 +86,21 @@ impl Preparation {
 
 impl PreparedShape {
     /// Conditions `shape`, a mesh or a point cloud ([`ConditionedMesh::of_shape`] with
-    /// `options.cloud_neighbors`), assembles the chosen Laplacian of the conditioned mesh
+    /// `options.basis.cloud_neighbors`), assembles the chosen Laplacian of the conditioned mesh
     /// (of a cloud: the point-cloud Laplacian of its conditioned points, whatever
-    /// `options.laplacian` says) and solves its first `options.k_basis` eigenpairs. `label`
+    /// `options.basis.laplacian` says) and solves its first `options.basis.k` eigenpairs. `label`
     /// (`'A'` or `'B'`) names the shape in errors.
     pub fn new<'s>(
         shape: impl Into<ShapeRef<'s>>,
         options: &MatchOptions,
         label: char,
     ) -> Result<Self, PipelineError> {
-        let input = ConditionedMesh::of_shape(shape, options.cloud_neighbors, label)?;
+        let input = ConditionedMesh::of_shape(shape, options.basis.cloud_neighbors, label)?;
         let mesh = &input.mesh;
-        let operator =
-            laplace_operator(mesh, input.cloud_neighbors, options.laplacian).map_err(|source| {
-                PipelineError::Laplace {
-                    shape: label,
-                    source,
-                }
+        let operator = laplace_operator(mesh, input.cloud_neighbors, options.basis.laplacian)
+            .map_err(|source| PipelineError::Laplace {
+                shape: label,
+                source,
             })?;
         let solver = ShiftInvertLanczos {
             seed: options.seed,
@@ -110,17 +108,20 @@ impl PreparedShape {
         };
         let basis =
             solver
-                .solve(&operator, options.k_basis)
+                .solve(&operator, options.basis.k)
                 .map_err(|source| PipelineError::Spectral {
                     shape: label,
                     source,
                 })?;
-        let laplacian = input.cloud_neighbors.is_none().then_some(options.laplacian);
+        let laplacian = input
+            .cloud_neighbors
+            .is_none()
+            .then_some(options.basis.laplacian);
         Self::complete(input, basis, laplacian, options)
     }
 
     /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it (another tool, a
-    /// learned basis): `basis` has one row per input vertex and at least `options.k_basis`
+    /// learned basis): `basis` has one row per input vertex and at least `options.basis.k`
     /// eigenpairs, orthonormal for its own mass. The input conditioning scales the mesh to
     /// unit area, so the basis is carried to the conditioned mesh as the eigenproblem
     /// `W φ = λ M φ` scales (the cotangent stiffness `W` does not change): eigenvalues times
@@ -128,7 +129,7 @@ impl PreparedShape {
     ///
     /// Errors: a point cloud; a mesh the conditioning repairs (a basis of the input is then
     /// not one of the mesh matched: repair the input first, e.g. `bfm info` lists what is
-    /// wrong); a basis of another size or with fewer eigenpairs than `options.k_basis`.
+    /// wrong); a basis of another size or with fewer eigenpairs than `options.basis.k`.
     /// [`PreparedShape::prepared`] records no Laplacian: any discretization's basis is
     /// accepted.
     pub fn with_basis<'s>(
@@ -153,13 +154,13 @@ impl PreparedShape {
                 mesh.n_vertices()
             ));
         }
-        if k < options.k_basis {
+        if k < options.basis.k {
             return refuse(format!(
                 "{k} eigenpairs, the options ask for {}",
-                options.k_basis
+                options.basis.k
             ));
         }
-        let input = ConditionedMesh::of_shape(shape, options.cloud_neighbors, label)?;
+        let input = ConditionedMesh::of_shape(shape, options.basis.cloud_neighbors, label)?;
         if !input.repair.is_empty() {
             return refuse(format!(
                 "the input conditioning repairs the mesh ({}), so it is not the mesh matched",
@@ -192,11 +193,12 @@ impl PreparedShape {
         let geodesic = FastMarching::from_mesh(mesh)?;
         // As many as the refinement and the start search take (none for what is off).
         let refined = options
-            .refine_samples
-            .filter(|_| options.refine != RefineKind::None)
+            .refine
+            .samples
+            .filter(|_| options.refine.kind != RefineKind::None)
             .unwrap_or(0);
-        let searched = if options.start_search.is_on() {
-            options.start_search.samples
+        let searched = if options.search.is_on() {
+            options.search.samples
         } else {
             0
         };
@@ -204,7 +206,7 @@ impl PreparedShape {
         let detail = if options.uses_detail() {
             let context = ShapeContext::new(mesh, &basis)?;
             let shell = ShellDetail {
-                k: options.detail_k,
+                k: options.descriptors.detail_k,
             };
             shell.compute(&context)?.into_raw_vec_and_offset().0
         } else {
@@ -214,7 +216,9 @@ impl PreparedShape {
         let prepared = Preparation {
             laplacian,
             k_basis: basis.eigenvalues().len(),
-            detail_k: options.uses_detail().then_some(options.detail_k),
+            detail_k: options
+                .uses_detail()
+                .then_some(options.descriptors.detail_k),
         };
         Ok(Self {
             input,
@@ -231,11 +235,11 @@ impl PreparedShape {
     pub fn check(&self, options: &MatchOptions, label: char) -> Result<(), PipelineError> {
         self.prepared.check(options, label)?;
         match self.input.cloud_neighbors {
-            Some(used) if used != options.cloud_neighbors => {
+            Some(used) if used != options.basis.cloud_neighbors => {
                 Err(PipelineError::InvalidOption(format!(
                     "shape {label} was prepared with {used} cloud neighbours, the options ask \
                      for {}: prepare it again with these options",
-                    options.cloud_neighbors
+                    options.basis.cloud_neighbors
                 )))
             }
             _ => Ok(()),

@@ -25,14 +25,14 @@ pub fn solve_fmap(
     minimize(&fmap_problem(a, b, constraints, options)?, options)
 }
 
-/// The minimizer of `problem` by `options.fmap_method`.
+/// The minimizer of `problem` by `options.energy.solver`.
 pub fn minimize(
     problem: &FmapProblem,
     options: &MatchOptions,
 ) -> Result<Array2<f64>, PipelineError> {
-    let c = match options.fmap_method {
-        FmapSolverKind::Direct => problem.solve(&options.fmap_solver)?.0,
-        FmapSolverKind::Lbfgs => problem.lbfgs_from_separable(&options.fmap_solver)?.0,
+    let c = match options.energy.solver {
+        FmapSolverKind::Direct => problem.solve(&options.energy.lbfgs)?.0,
+        FmapSolverKind::Lbfgs => problem.lbfgs_from_separable(&options.energy.lbfgs)?.0,
     };
     Ok(c)
 }
@@ -47,13 +47,13 @@ pub fn fmap_problem(
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<FmapProblem, PipelineError> {
-    let meshes = options.orientation.then(|| (a.mesh(), b.mesh()));
+    let meshes = options.energy.orientation.then(|| (a.mesh(), b.mesh()));
     let problem = fmap_energy(
         (&a.basis, &b.basis),
         (constraints.a.view(), constraints.b.view()),
         meshes,
-        options.k_fmap,
-        options.weights,
+        options.basis.k_fmap,
+        options.energy.weights,
     )?;
     Ok(problem)
 }

@@ -44,8 +44,8 @@ pub enum StartOrigin {
     Repaired,
 }
 
-/// The `max(search.kept, search.kept_widened)` sign starts of lowest energy, distinct
-/// from each other (the pipeline screens the first `search.kept`, and the rest when the
+/// The `max(search.sign_starts, search.sign_starts_widened)` sign starts of lowest energy, distinct
+/// from each other (the pipeline screens the first `search.sign_starts`, and the rest when the
 /// search widens, [`StartSearch::widen_below`]).
 ///
 /// Near-isometric shapes have nearly equal low eigenfunctions up to sign, so the map is
@@ -78,7 +78,7 @@ pub fn sign_starts(
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     scored.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let wanted = search.kept.max(search.kept_widened);
+    let wanted = search.sign_starts.max(search.sign_starts_widened);
     let mut kept: Vec<Start> = Vec::with_capacity(wanted);
     for (_, signs, c) in scored {
         if kept.len() == wanted {
@@ -230,7 +230,7 @@ pub fn candidate_score(
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {
-        map_overlap(b.mesh(), r, map, options.start_search.overlap_radius)
+        map_overlap(b.mesh(), r, map, options.search.overlap_radius)
     });
     Ok(CandidateScore {
         agreement: crate::orientation_agreement(a.mesh(), b.mesh(), map),
@@ -256,7 +256,7 @@ pub(crate) fn screen_and_choose(
     options: &MatchOptions,
     recovery: &Recovery,
 ) -> Result<(Vec<Screened>, usize), PipelineError> {
-    let search = &options.start_search;
+    let search = &options.search;
     // The refinements are independent and small (500 samples), so they run side by side;
     // the scores need the descriptor solve's screened map, the first.
     let screening = options.screening();
@@ -321,7 +321,7 @@ pub(crate) fn screen_and_choose(
 #[derive(Debug, Clone, PartialEq)]
 pub struct Screened {
     /// The functional map after the screening refinement (with ZoomOut, grown to
-    /// [`StartSearch::screen_k`] or `k_basis`).
+    /// [`StartSearch::screen_k`] or `basis.k`).
     pub c: Array2<f64>,
     /// Its point map A → B on all vertices.
     pub map: Vec<usize>,

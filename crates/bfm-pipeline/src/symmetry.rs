@@ -34,8 +34,8 @@ pub const REVERSING_AGREEMENT: f64 = 0.3;
 /// A symmetric shape's eigenfunctions are even or odd under its symmetry, so the
 /// symmetry's functional map is close to `diag(±1)` on the first ones (Ovsjanikov, Sun &
 /// Guibas 2008, "Global intrinsic symmetries of shapes"). Every sign choice but the
-/// identity on the constant function and the next `m = start_search.sign_functions` is
-/// upsampled by ZoomOut to `k_fmap` functions (as the sign starts are); among the
+/// identity on the constant function and the next `m = search.sign_functions` is
+/// upsampled by ZoomOut to `basis.k_fmap` functions (as the sign starts are); among the
 /// orientation-reversing self-maps, the one that carries the shell detail over best per
 /// covered fraction of the shape (a symmetry is a bijection; by the coverage alone when
 /// the shape was prepared without its detail) is refined like a screened candidate.
@@ -43,8 +43,8 @@ pub fn intrinsic_symmetry(
     shape: &PreparedShape,
     options: &MatchOptions,
 ) -> Result<Option<Vec<usize>>, PipelineError> {
-    let search = &options.start_search;
-    let k = options.k_fmap;
+    let search = &options.search;
+    let k = options.basis.k_fmap;
     let m = search.sign_functions.min(k.saturating_sub(1));
     if m == 0 {
         return Ok(None);
@@ -162,7 +162,7 @@ pub fn repaired_start(
     repaired: &[usize],
     options: &MatchOptions,
 ) -> Result<Start, PipelineError> {
-    let k = options.k_fmap;
+    let k = options.basis.k_fmap;
     Ok(Start {
         c: fmap_from_pointmap(&b.basis, &a.basis, repaired, k, k)?,
         origin: StartOrigin::Repaired,
@@ -172,6 +172,7 @@ pub fn repaired_start(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::options::BasisOptions;
     use bfm_mesh::{Point3, TriMesh};
 
     /// An ellipsoid with three distinct axes: mirror-symmetric in each coordinate plane.
@@ -195,8 +196,7 @@ mod tests {
 
     fn options() -> MatchOptions {
         MatchOptions {
-            k_basis: 40,
-            k_fmap: 20,
+            basis: BasisOptions::sized(40, 20),
             ..MatchOptions::default()
         }
     }

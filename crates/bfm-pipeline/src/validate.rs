@@ -1,8 +1,8 @@
 //! The checks of [`MatchOptions`] against each other and against the two meshes, done
 //! before any work so that a bad option fails at once instead of after the spectra.
 //!
-//! Messages name the options by their field paths in backticks (`` `k_basis` ``,
-//! `` `start_search.samples` ``), written `` `field` = value `` where the value matters, so
+//! Messages name the options by their field paths in backticks (`` `basis.k` ``,
+//! `` `search.samples` ``), written `` `field` = value `` where the value matters, so
 //! that a front end can put its own names in their place ([`OPTION_FIELDS`] lists every
 //! field a message can name).
 
@@ -15,37 +15,37 @@ use crate::options::{MatchOptions, RefineKind};
 /// Every option field that a message of [`check_options`] can name, as written in the
 /// message between backticks.
 pub const OPTION_FIELDS: &[&str] = &[
-    "k_basis",
-    "cloud_neighbors",
-    "k_fmap",
-    "descriptors",
-    "landmarks",
-    "landmark_sigma",
-    "zoomout_step",
-    "refine_samples",
-    "detail_k",
-    "detail_weight",
-    "extrinsic_weight",
-    "weights.descriptors",
-    "weights.laplacian",
-    "weights.commutativity",
-    "weights.orientation",
-    "start_search.sign_functions",
-    "start_search.samples",
-    "start_search.step",
-    "start_search.screen_k",
-    "start_search.widen_below",
-    "start_search.widen_orientation",
-    "start_search.final_below",
-    "start_search.confirm_overlap",
-    "start_search.finalists",
-    "start_search.final_margin",
-    "start_search.repair_k",
-    "start_search.orientation_tolerance",
-    "start_search.detail_weight",
-    "start_search.overlap_radius",
-    "start_search.min_overlap",
-    "start_search.overlap_waiver",
+    "basis.k",
+    "basis.cloud_neighbors",
+    "basis.k_fmap",
+    "descriptors.kinds",
+    "descriptors.landmarks",
+    "descriptors.landmark_sigma",
+    "refine.zoomout_step",
+    "refine.samples",
+    "descriptors.detail_k",
+    "refine.detail_weight",
+    "refine.extrinsic_weight",
+    "energy.weights.descriptors",
+    "energy.weights.laplacian",
+    "energy.weights.commutativity",
+    "energy.weights.orientation",
+    "search.sign_functions",
+    "search.samples",
+    "search.step",
+    "search.screen_k",
+    "search.widen_below",
+    "search.widen_orientation",
+    "search.final_below",
+    "search.confirm_overlap",
+    "search.finalists",
+    "search.final_margin",
+    "search.repair_k",
+    "search.orientation_tolerance",
+    "search.detail_weight",
+    "search.overlap_radius",
+    "search.min_overlap",
+    "search.overlap_waiver",
 ];
 
 /// Rejects options that cannot work on meshes `a` and `b` before any work is done: sizes
@@ -60,28 +60,48 @@ pub fn check_options<'a, 'b>(
     b: impl Into<ShapeRef<'b>>,
     options: &MatchOptions,
 ) -> Result<(), PipelineError> {
-    let (a, b) = (a.into(), b.into());
+    check_matcher(a.into(), b.into(), options, 0)
+}
+
+/// [`check_options`] for a matcher with `user_families` descriptor families of its own
+/// besides the options' ([`crate::MatcherBuilder::descriptor`]).
+pub(crate) fn check_matcher(
+    a: ShapeRef<'_>,
+    b: ShapeRef<'_>,
+    options: &MatchOptions,
+    user_families: usize,
+) -> Result<(), PipelineError> {
     check_values(options)?;
+    if options.descriptors.kinds.is_empty()
+        && options.descriptors.landmarks.is_empty()
+        && user_families == 0
+    {
+        return invalid(
+            "`descriptors.kinds` is empty and there are no `descriptors.landmarks`: the \
+             functional map needs at least one descriptor family or landmark"
+                .into(),
+        );
+    }
     for (shape, label) in [(a, 'A'), (b, 'B')] {
-        let (k, n) = (options.cloud_neighbors, shape.n_vertices());
+        let (k, n) = (options.basis.cloud_neighbors, shape.n_vertices());
         if matches!(shape, ShapeRef::Cloud(_)) && !(2..n).contains(&k.max()) {
             return invalid(format!(
-                "`cloud_neighbors` = {k} is outside 2..{n}: shape {label} is a cloud of {n} \
+                "`basis.cloud_neighbors` = {k} is outside 2..{n}: shape {label} is a cloud of {n} \
                  points, each triangulated with up to that many of the others"
             ));
         }
         if !k.is_valid_range() {
             return invalid(format!(
-                "`cloud_neighbors` = {k}: an adaptive range needs 2 ≤ MIN ≤ MAX"
+                "`basis.cloud_neighbors` = {k}: an adaptive range needs 2 ≤ MIN ≤ MAX"
             ));
         }
     }
     check_sizes(a.n_vertices(), b.n_vertices(), options)?;
     check_samples(options)?;
-    for &(i, j) in &options.landmarks {
+    for &(i, j) in &options.descriptors.landmarks {
         if i >= a.n_vertices() || j >= b.n_vertices() {
             return invalid(format!(
-                "`landmarks`: the pair ({i}, {j}) is off the shapes (shape A has {} vertices, \
+                "`descriptors.landmarks`: the pair ({i}, {j}) is off the shapes (shape A has {} vertices, \
                  shape B {})",
                 a.n_vertices(),
                 b.n_vertices()
@@ -97,91 +117,86 @@ fn invalid(message: String) -> Result<(), PipelineError> {
 
 /// The basis sizes against each other and against the vertex counts `n_a`, `n_b`.
 fn check_sizes(n_a: usize, n_b: usize, options: &MatchOptions) -> Result<(), PipelineError> {
-    let (k, k_fmap) = (options.k_basis, options.k_fmap);
+    let (k, k_fmap) = (options.basis.k, options.basis.k_fmap);
     if k_fmap == 0 {
         return invalid(
-            "`k_fmap` = 0 is too small: the functional map needs at least 1 function".into(),
+            "`basis.k_fmap` = 0 is too small: the functional map needs at least 1 function".into(),
         );
     }
     if k_fmap > k {
         return invalid(format!(
-            "`k_basis` = {k} is too small: the functional map needs `k_fmap` = {k_fmap} ≤ `k_basis`"
+            "`basis.k` = {k} is too small: the functional map needs `basis.k_fmap` = {k_fmap} ≤ `basis.k`"
         ));
     }
     let n = n_a.min(n_b);
     if k >= n {
         return invalid(format!(
-            "`k_basis` = {k} is too large: each shape needs more vertices than eigenpairs \
+            "`basis.k` = {k} is too large: each shape needs more vertices than eigenpairs \
              (shape A has {n_a} vertices, shape B {n_b})"
         ));
     }
-    let search = &options.start_search;
+    let search = &options.search;
     if let Some(screen) = search.screen_k {
         if screen < k_fmap || screen > k {
             return invalid(format!(
-                "`start_search.screen_k` = {screen} is outside {k_fmap}..={k} (`k_fmap`..=`k_basis`): \
-                 the screening grows the maps from `k_fmap` functions up to it"
+                "`search.screen_k` = {screen} is outside {k_fmap}..={k} (`basis.k_fmap`..=`basis.k`): \
+                 the screening grows the maps from `basis.k_fmap` functions up to it"
             ));
         }
     }
-    let detail = options.uses_detail() || options.descriptors.contains(&DescriptorKind::Detail);
-    if detail && (options.detail_k == 0 || options.detail_k > k) {
+    let detail =
+        options.uses_detail() || options.descriptors.kinds.contains(&DescriptorKind::Detail);
+    if detail && (options.descriptors.detail_k == 0 || options.descriptors.detail_k > k) {
         return invalid(format!(
-            "`detail_k` = {} is outside 1..={k} (1..=`k_basis`): the shell detail smooths the \
+            "`descriptors.detail_k` = {} is outside 1..={k} (1..=`basis.k`): the shell detail smooths the \
              surface on that many basis functions",
-            options.detail_k
+            options.descriptors.detail_k
         ));
     }
     // The flip repair runs in the final round only.
     let repairs = search.is_on() && search.repair && search.final_below > 0.0;
     if repairs && (search.repair_k == 0 || search.repair_k > k) {
         return invalid(format!(
-            "`start_search.repair_k` = {} is outside 1..={k} (1..=`k_basis`): the flip repair \
+            "`search.repair_k` = {} is outside 1..={k} (1..=`basis.k`): the flip repair \
              finds the flipped parts on that many basis functions",
             search.repair_k
         ));
-    }
-    if options.descriptors.is_empty() && options.landmarks.is_empty() {
-        return invalid(
-            "`descriptors` is empty and there are no `landmarks`: the functional map needs at \
-             least one descriptor family or landmark"
-                .into(),
-        );
     }
     Ok(())
 }
 
 /// Weights, fractions and counts, each on its own.
 fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
-    let search = &options.start_search;
-    if options.zoomout_step == 0 {
+    let search = &options.search;
+    if options.refine.zoomout_step == 0 {
         return invalid(
-            "`zoomout_step` = 0: ZoomOut must add at least 1 function per iteration".into(),
+            "`refine.zoomout_step` = 0: ZoomOut must add at least 1 function per iteration".into(),
         );
     }
     if search.step == 0 {
         return invalid(
-            "`start_search.step` = 0: the screening's ZoomOut must add at least 1 function per \
+            "`search.step` = 0: the screening's ZoomOut must add at least 1 function per \
              iteration"
                 .into(),
         );
     }
-    if !(options.landmark_sigma.is_finite() && options.landmark_sigma > 0.0) {
+    if !(options.descriptors.landmark_sigma.is_finite() && options.descriptors.landmark_sigma > 0.0)
+    {
         return invalid(format!(
-            "`landmark_sigma` = {} must be finite and positive",
-            options.landmark_sigma
+            "`descriptors.landmark_sigma` = {} must be finite and positive",
+            options.descriptors.landmark_sigma
         ));
     }
-    let w = options.weights;
+    let w = options.energy.weights;
     for (name, value) in [
-        ("weights.descriptors", w.descriptors),
-        ("weights.laplacian", w.laplacian),
-        ("weights.commutativity", w.commutativity),
-        ("weights.orientation", w.orientation),
-        ("start_search.detail_weight", search.detail_weight),
-        ("start_search.widen_orientation", search.widen_orientation),
-        ("detail_weight", options.detail_weight),
-        ("extrinsic_weight", options.extrinsic_weight),
+        ("energy.weights.descriptors", w.descriptors),
+        ("energy.weights.laplacian", w.laplacian),
+        ("energy.weights.commutativity", w.commutativity),
+        ("energy.weights.orientation", w.orientation),
+        ("search.detail_weight", search.detail_weight),
+        ("search.widen_orientation", search.widen_orientation),
+        ("refine.detail_weight", options.refine.detail_weight),
+        ("refine.extrinsic_weight", options.refine.extrinsic_weight),
     ] {
         if !(value.is_finite() && value >= 0.0) {
             return invalid(format!(
@@ -190,15 +205,12 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
         }
     }
     for (name, value) in [
-        (
-            "start_search.orientation_tolerance",
-            search.orientation_tolerance,
-        ),
-        ("start_search.min_overlap", search.min_overlap),
-        ("start_search.overlap_waiver", search.overlap_waiver),
-        ("start_search.widen_below", search.widen_below),
-        ("start_search.final_below", search.final_below),
-        ("start_search.confirm_overlap", search.confirm_overlap),
+        ("search.orientation_tolerance", search.orientation_tolerance),
+        ("search.min_overlap", search.min_overlap),
+        ("search.overlap_waiver", search.overlap_waiver),
+        ("search.widen_below", search.widen_below),
+        ("search.final_below", search.final_below),
+        ("search.confirm_overlap", search.confirm_overlap),
     ] {
         if !(0.0..=1.0).contains(&value) {
             return invalid(format!("`{name}` = {value} must lie in [0, 1]"));
@@ -206,26 +218,26 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
     }
     if !(search.overlap_radius > 0.0 && search.overlap_radius <= 1.0) {
         return invalid(format!(
-            "`start_search.overlap_radius` = {} must lie in (0, 1]",
+            "`search.overlap_radius` = {} must lie in (0, 1]",
             search.overlap_radius
         ));
     }
     if !(0.0..1.0).contains(&search.final_margin) {
         return invalid(format!(
-            "`start_search.final_margin` = {} must lie in [0, 1)",
+            "`search.final_margin` = {} must lie in [0, 1)",
             search.final_margin
         ));
     }
     if search.sign_functions > 16 {
         return invalid(format!(
-            "`start_search.sign_functions` = {} is too large: the search enumerates 2^{} sign \
+            "`search.sign_functions` = {} is too large: the search enumerates 2^{} sign \
              starts, at most 16 functions",
             search.sign_functions, search.sign_functions
         ));
     }
     if search.finalists == 0 {
         return invalid(
-            "`start_search.finalists` = 0: the final round needs at least one finalist".into(),
+            "`search.finalists` = 0: the final round needs at least one finalist".into(),
         );
     }
     Ok(())
@@ -235,35 +247,35 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
 /// fewer than `k` points is singular, so each sample must be at least as large as the
 /// maps fitted on it.
 fn check_samples(options: &MatchOptions) -> Result<(), PipelineError> {
-    let search = &options.start_search;
-    let zoomout = options.refine.grows();
+    let search = &options.search;
+    let zoomout = options.refine.kind.grows();
     if search.is_on() {
-        // The sign starts are upsampled to `k_fmap` on the samples, and with ZoomOut the
-        // screening grows them to `screen_k` (or `k_basis`) there.
+        // The sign starts are upsampled to `basis.k_fmap` on the samples, and with ZoomOut the
+        // screening grows them to `screen_k` (or `basis.k`) there.
         let (needed, what) = match (zoomout, search.screen_k) {
-            (true, Some(screen)) => (screen, "`start_search.screen_k`"),
-            (true, None) => (options.k_basis, "`k_basis`"),
-            (false, _) => (options.k_fmap, "`k_fmap`"),
+            (true, Some(screen)) => (screen, "`search.screen_k`"),
+            (true, None) => (options.basis.k, "`basis.k`"),
+            (false, _) => (options.basis.k_fmap, "`basis.k_fmap`"),
         };
         if search.samples < needed {
             return invalid(format!(
-                "`start_search.samples` = {} is too few for {what} = {needed}: the start search \
+                "`search.samples` = {} is too few for {what} = {needed}: the start search \
                  fits maps of {what} functions on its samples, so it needs at least {what} of \
-                 them (raise `start_search.samples`, or turn the start search off with \
-                 `start_search.sign_functions` = 0)",
+                 them (raise `search.samples`, or turn the start search off with \
+                 `search.sign_functions` = 0)",
                 search.samples
             ));
         }
     }
-    if let Some(samples) = options.refine_samples {
-        let (needed, what) = match options.refine {
-            RefineKind::Zoomout | RefineKind::Bijective => (options.k_basis, "`k_basis`"),
-            RefineKind::Icp => (options.k_fmap, "`k_fmap`"),
+    if let Some(samples) = options.refine.samples {
+        let (needed, what) = match options.refine.kind {
+            RefineKind::Zoomout | RefineKind::Bijective => (options.basis.k, "`basis.k`"),
+            RefineKind::Icp => (options.basis.k_fmap, "`basis.k_fmap`"),
             RefineKind::None => (0, ""),
         };
         if samples < needed {
             return invalid(format!(
-                "`refine_samples` = {samples} is too few for {what} = {needed}: the refinement \
+                "`refine.samples` = {samples} is too few for {what} = {needed}: the refinement \
                  fits maps of {what} functions on its samples, so it needs at least {what} of \
                  them"
             ));
@@ -275,6 +287,7 @@ fn check_samples(options: &MatchOptions) -> Result<(), PipelineError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::options::BasisOptions;
 
     fn message(options: &MatchOptions) -> String {
         match check_values(options)
@@ -297,36 +310,42 @@ mod tests {
     #[test]
     fn sizes_are_named_with_both_fields() {
         let mut o = MatchOptions {
-            k_basis: 2,
+            basis: BasisOptions {
+                k: 2,
+                ..BasisOptions::default()
+            },
             ..MatchOptions::default()
         };
         assert_eq!(
             message(&o),
-            "`k_basis` = 2 is too small: the functional map needs `k_fmap` = 30 ≤ `k_basis`"
+            "`basis.k` = 2 is too small: the functional map needs `basis.k_fmap` = 30 ≤ `basis.k`"
         );
-        o.k_basis = 4000;
+        o.basis.k = 4000;
         assert!(message(&o).contains("shape B 4000"), "{}", message(&o));
     }
 
     #[test]
     fn the_search_and_refinement_samples_must_hold_the_maps_fitted_on_them() {
         let mut o = MatchOptions {
-            k_basis: 501,
+            basis: BasisOptions {
+                k: 501,
+                ..BasisOptions::default()
+            },
             ..MatchOptions::default()
         };
         let m = message(&o);
         assert!(
-            m.starts_with("`start_search.samples` = 500 is too few for `k_basis` = 501"),
+            m.starts_with("`search.samples` = 500 is too few for `basis.k` = 501"),
             "{m}"
         );
-        o.start_search.screen_k = Some(400);
+        o.search.screen_k = Some(400);
         assert!(check_samples(&o).is_ok());
-        o.start_search.screen_k = None;
-        o.start_search.sign_functions = 0;
+        o.search.screen_k = None;
+        o.search.sign_functions = 0;
         assert!(check_samples(&o).is_ok());
-        o.k_basis = 2001;
-        assert!(message(&o).starts_with("`refine_samples` = 2000 is too few for `k_basis` = 2001"));
-        o.refine = RefineKind::None;
+        o.basis.k = 2001;
+        assert!(message(&o).starts_with("`refine.samples` = 2000 is too few for `basis.k` = 2001"));
+        o.refine.kind = RefineKind::None;
         assert!(check_samples(&o).is_ok());
     }
 }

@@ -4,14 +4,13 @@
 //! vertex; extreme but finite coordinates are matched like any others.
 
 use bfm_mesh::{Point3, TriMesh, Vector3};
-use bfm_pipeline::{match_shapes, MatchOptions, MatchResult, Silent};
+use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, MatchResult, Silent};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 /// Small bases, so that a match of the ~1000-vertex pose pair takes about a second.
 fn small() -> MatchOptions {
     MatchOptions {
-        k_basis: 40,
-        k_fmap: 15,
+        basis: BasisOptions::sized(40, 15),
         ..MatchOptions::default()
     }
 }

@@ -8,15 +8,14 @@ use std::sync::Arc;
 use bfm_assign::ndarray::{s, ArrayView2};
 use bfm_assign::{AssignError, NearestNeighbor, PointMapRecovery};
 use bfm_pipeline::{
-    match_prepared, match_shapes, MatchOptions, Matcher, MatcherBuilder, Recovery, RecoveryKind,
-    Silent,
+    match_prepared, match_shapes, BasisOptions, MatchOptions, Matcher, MatcherBuilder, Recovery,
+    RecoveryKind, RefineOptions, Silent,
 };
 use bfm_spectral::Basis;
 
 fn small() -> MatchOptions {
     MatchOptions {
-        k_basis: 40,
-        k_fmap: 15,
+        basis: BasisOptions::sized(40, 15),
         ..MatchOptions::default()
     }
 }
@@ -49,7 +48,10 @@ fn a_plugged_in_recovery_gives_every_point_map_even_under_a_built_in_name() {
     // No extrinsic alignment: the final map is then the recovery's map of the final
     // functional map.
     let options = MatchOptions {
-        extrinsic_weight: 0.0,
+        refine: RefineOptions {
+            extrinsic_weight: 0.0,
+            ..small().refine
+        },
         ..small()
     };
     let calls = Arc::new(AtomicUsize::new(0));
@@ -67,7 +69,7 @@ fn a_plugged_in_recovery_gives_every_point_map_even_under_a_built_in_name() {
     let result = matcher.match_prepared(&pa, &pb, &mut Silent).unwrap();
     // The initial map, the screened maps and the final map.
     assert!(calls.load(Ordering::Relaxed) >= 2);
-    let k = options.k_basis;
+    let k = options.basis.k;
     let (phi_a, phi_b) = (pa.basis.eigenvectors(), pb.basis.eigenvectors());
     let plain = NearestNeighbor::default()
         .recover(
@@ -112,13 +114,16 @@ fn a_shape_prepared_with_other_options_is_refused_with_what_differs() {
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
     // Prepared without the start search and the shell detail.
     let plain = MatchOptions {
-        start_search: bfm_pipeline::StartSearch::off(),
-        detail_weight: 0.0,
+        refine: RefineOptions {
+            detail_weight: 0.0,
+            ..small().refine
+        },
+        search: bfm_pipeline::StartSearch::off(),
         ..small()
     };
     assert!(!plain.uses_detail() && small().uses_detail());
     let (pa, pb) = bfm_pipeline::PreparedShape::pair(a, b, &plain).unwrap();
-    assert_eq!(pa.prepared.k_basis, plain.k_basis);
+    assert_eq!(pa.prepared.k_basis, plain.basis.k);
     assert_eq!(pa.prepared.detail_k, None);
     assert!(match_prepared(&pa, &pb, &plain, &mut Silent).is_ok());
     let refused = |options: &MatchOptions| {
@@ -132,17 +137,23 @@ fn a_shape_prepared_with_other_options_is_refused_with_what_differs() {
         "{message}"
     );
     let more = MatchOptions {
-        k_basis: plain.k_basis + 10,
+        basis: BasisOptions {
+            k: plain.basis.k + 10,
+            ..plain.clone().basis
+        },
         ..plain.clone()
     };
     assert!(refused(&more).contains("40 eigenpairs, the options ask for 50"));
-    let other = if plain.laplacian == bfm_pipeline::LaplacianKind::Cws {
+    let other = if plain.basis.laplacian == bfm_pipeline::LaplacianKind::Cws {
         bfm_pipeline::LaplacianKind::Ancws
     } else {
         bfm_pipeline::LaplacianKind::Cws
     };
     let message = refused(&MatchOptions {
-        laplacian: other,
+        basis: BasisOptions {
+            laplacian: other,
+            ..plain.clone().basis
+        },
         ..plain.clone()
     });
     assert!(
@@ -151,7 +162,10 @@ fn a_shape_prepared_with_other_options_is_refused_with_what_differs() {
     );
     // Fewer eigenpairs than prepared are a prefix of the basis: accepted.
     let fewer = MatchOptions {
-        k_basis: 30,
+        basis: BasisOptions {
+            k: 30,
+            ..plain.basis
+        },
         ..plain
     };
     assert!(match_prepared(&pa, &pb, &fewer, &mut Silent).is_ok());
@@ -173,7 +187,7 @@ fn a_basis_computed_on_the_input_is_carried_to_the_unit_area_mesh() {
         areas: VertexAreaKind::MixedVoronoi,
     };
     let basis = ShiftInvertLanczos::default()
-        .solve(&ancws.assemble(&big).unwrap(), options.k_basis)
+        .solve(&ancws.assemble(&big).unwrap(), options.basis.k)
         .unwrap();
     let matcher = Matcher::from(options.clone());
     let given = matcher.prepare_with_basis(&big, &basis, 'A').unwrap();
@@ -202,7 +216,10 @@ fn a_basis_computed_on_the_input_is_carried_to_the_unit_area_mesh() {
         "{message}"
     );
     let more = Matcher::from(MatchOptions {
-        k_basis: options.k_basis + 5,
+        basis: BasisOptions {
+            k: options.basis.k + 5,
+            ..options.clone().basis
+        },
         ..options.clone()
     });
     let message = refused(more.prepare_with_basis(&big, &basis, 'A'));

@@ -4,15 +4,15 @@
 use bfm_mesh::TriMesh;
 use bfm_pipeline::{
     build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
-    orientation_agreement, refine_chosen, screen, sign_starts, CandidateRank, ExtrinsicScore,
-    MatchOptions, PipelineError, PreparedShape, Recovery, Screened, Silent, Stage, Start,
-    StartOrigin, StartSearch, DUPLICATE_START_DISTANCE,
+    orientation_agreement, refine_chosen, screen, sign_starts, BasisOptions, CandidateRank,
+    DescriptorOptions, ExtrinsicScore, MatchOptions, PipelineError, PreparedShape, Recovery,
+    RefineOptions, Screened, Silent, Stage, Start, StartOrigin, StartSearch,
+    DUPLICATE_START_DISTANCE,
 };
 
 fn small() -> MatchOptions {
     MatchOptions {
-        k_basis: 40,
-        k_fmap: 15,
+        basis: BasisOptions::sized(40, 15),
         ..MatchOptions::default()
     }
 }
@@ -41,11 +41,11 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
         );
         // The descriptor solve and the kept sign starts were screened (more if the search
         // widened); the rule picked one.
-        assert!(result.candidates.len() > options.start_search.kept);
+        assert!(result.candidates.len() > options.search.sign_starts);
         assert_eq!(result.candidates[0].0, StartOrigin::Descriptors);
         assert!(matches!(result.candidates[1].0, StartOrigin::Signs(_)));
         let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
-        let index = options.start_search.choose(&scores).unwrap();
+        let index = options.search.choose(&scores).unwrap();
         assert_eq!(result.candidates[0].1.overlap, 1.0);
         // The screened choice, unless a final round ran and chose among its finalists.
         if result.finalists.is_empty() {
@@ -63,20 +63,23 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
 
         // Without the search: the descriptor solve alone, nothing screened.
         let off = MatchOptions {
-            start_search: StartSearch::off(),
+            search: StartSearch::off(),
             ..options.clone()
         };
-        assert!(options.start_search.is_on(), "on by default");
+        assert!(options.search.is_on(), "on by default");
         let plain = match_prepared(pa, pb, &off, &mut Silent).unwrap();
         // Ranked by energy, no detail in any step: the shapes carry none, the scores say
         // so.
         let by_energy = MatchOptions {
-            start_search: StartSearch {
+            refine: RefineOptions {
+                detail_weight: 0.0,
+                ..options.clone().refine
+            },
+            search: StartSearch {
                 rank: CandidateRank::Energy,
                 detail_weight: 0.0,
-                ..options.start_search.clone()
+                ..options.search.clone()
             },
-            detail_weight: 0.0,
             ..options.clone()
         };
         let (ea, eb) = PreparedShape::pair(pa.mesh(), pb.mesh(), &by_energy).unwrap();
@@ -95,11 +98,11 @@ fn a_widened_search_screens_more_starts_and_chooses_among_all() {
     on_pose_pair(2, |pa, pb, options| {
         let with = |widen_below: f64| {
             let options = MatchOptions {
-                start_search: StartSearch {
-                    kept: 1,
-                    kept_widened: 3,
+                search: StartSearch {
+                    sign_starts: 1,
+                    sign_starts_widened: 3,
                     widen_below,
-                    ..options.start_search.clone()
+                    ..options.search.clone()
                 },
                 ..options.clone()
             };
@@ -116,7 +119,7 @@ fn a_widened_search_screens_more_starts_and_chooses_among_all() {
         // The first candidates are the same, screened the same way.
         assert_eq!(wide.candidates[..2], narrow.candidates[..]);
         let scores: Vec<_> = wide.candidates.iter().map(|c| c.1).collect();
-        let index = wide_options.start_search.choose(&scores).unwrap();
+        let index = wide_options.search.choose(&scores).unwrap();
         assert_eq!(wide.start, wide.candidates[index].0);
         // Below the chosen candidate's agreement, nothing widens.
         let chosen = narrow
@@ -137,7 +140,7 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
         let problem = fmap_problem(pa, pb, &constraints, options).unwrap();
         let search = StartSearch {
             sign_functions: 4,
-            kept: 16,
+            sign_starts: 16,
             ..StartSearch::default()
         };
         let starts = sign_starts(pa, pb, &problem, &search).unwrap();
@@ -163,12 +166,12 @@ fn sign_starts_are_square_distinct_and_sorted_by_energy() {
         }
         // The lowest-energy start comes first whatever is kept.
         let one = StartSearch {
-            kept: 1,
+            sign_starts: 1,
             ..search.clone()
         };
         assert_eq!(sign_starts(pa, pb, &problem, &one).unwrap()[0], starts[0]);
         for start in &starts {
-            assert_eq!(start.c.dim(), (options.k_fmap, options.k_fmap));
+            assert_eq!(start.c.dim(), (options.basis.k_fmap, options.basis.k_fmap));
         }
         let none = StartSearch {
             sign_functions: 0,
@@ -187,7 +190,7 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
             c: minimize(&problem, options).unwrap(),
             origin: StartOrigin::Descriptors,
         }];
-        starts.extend(sign_starts(pa, pb, &problem, &options.start_search).unwrap());
+        starts.extend(sign_starts(pa, pb, &problem, &options.search).unwrap());
         let nn = Recovery::NearestNeighbor;
         let mut screened: Vec<Screened> = Vec::new();
         for start in &starts {
@@ -196,9 +199,9 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
         }
         for repair in [true, false] {
             let options = MatchOptions {
-                start_search: StartSearch {
+                search: StartSearch {
                     repair,
-                    ..options.start_search.clone()
+                    ..options.search.clone()
                 },
                 ..options.clone()
             };
@@ -210,10 +213,10 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
                 refine_chosen(pa, pb, &starts[0], Some(&screened[0]), &options, &nn).unwrap();
             let first = orientation_agreement(pa.mesh(), pb.mesh(), &alone);
             assert_eq!(round.finalists[0].1.agreement, first);
-            assert!(round.finalists.len() <= 2 * options.start_search.finalists);
+            assert!(round.finalists.len() <= 2 * options.search.finalists);
             assert!(round.finalists.iter().any(|f| f.0 == round.start));
             assert_eq!(round.map.len(), pa.mesh().n_vertices());
-            assert_eq!(round.fmap.dim(), (options.k_basis, options.k_basis));
+            assert_eq!(round.fmap.dim(), (options.basis.k, options.basis.k));
             if !repair {
                 assert!(round
                     .finalists
@@ -222,9 +225,9 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
             }
             // With an unreachable margin the screened choice stays.
             let strict = MatchOptions {
-                start_search: StartSearch {
+                search: StartSearch {
                     final_margin: 0.99,
-                    ..options.start_search.clone()
+                    ..options.search.clone()
                 },
                 ..options.clone()
             };
@@ -258,15 +261,21 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
     // Also when the final ZoomOut resumes from the screened map, and when the screening
     // stops short of k_basis.
     let resumed = MatchOptions {
-        regrow: Some(10),
+        refine: RefineOptions {
+            regrow: Some(10),
+            ..options.clone().refine
+        },
         ..options.clone()
     };
     let short = MatchOptions {
-        start_search: StartSearch {
+        refine: RefineOptions {
+            regrow: Some(10),
+            ..options.clone().refine
+        },
+        search: StartSearch {
             screen_k: Some(25),
             ..StartSearch::default()
         },
-        regrow: Some(10),
         ..options.clone()
     };
     // The shell detail is carried over exactly by the true map, badly by a scrambled one.
@@ -283,7 +292,7 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
             exact as f64 >= 0.95 * n as f64,
             "{exact} of {n} vertices exact"
         );
-        assert_eq!(result.fmap.dim(), (options.k_basis, options.k_basis));
+        assert_eq!(result.fmap.dim(), (options.basis.k, options.basis.k));
     }
 }
 
@@ -297,124 +306,130 @@ fn impossible_search_options_are_rejected() {
                     orientation_tolerance: 1.5,
                     ..base.clone()
                 },
-                "`start_search.orientation_tolerance`",
+                "`search.orientation_tolerance`",
             ),
             (
                 StartSearch {
                     orientation_tolerance: f64::NAN,
                     ..base.clone()
                 },
-                "`start_search.orientation_tolerance`",
+                "`search.orientation_tolerance`",
             ),
             (
                 StartSearch {
                     step: 0,
                     ..base.clone()
                 },
-                "`start_search.step`",
+                "`search.step`",
             ),
             (
                 StartSearch {
                     sign_functions: 17,
                     ..base.clone()
                 },
-                "`start_search.sign_functions`",
+                "`search.sign_functions`",
             ),
             (
                 StartSearch {
                     samples: 10,
                     ..base.clone()
                 },
-                "`start_search.samples`",
+                "`search.samples`",
             ),
             (
                 StartSearch {
                     screen_k: Some(10),
                     ..base.clone()
                 },
-                "`start_search.screen_k`",
+                "`search.screen_k`",
             ),
             (
                 StartSearch {
                     screen_k: Some(41),
                     ..base.clone()
                 },
-                "`start_search.screen_k`",
+                "`search.screen_k`",
             ),
             (
                 StartSearch {
                     widen_orientation: -1.0,
                     ..base.clone()
                 },
-                "`start_search.widen_orientation`",
+                "`search.widen_orientation`",
             ),
             (
                 StartSearch {
                     widen_below: 1.5,
                     ..base.clone()
                 },
-                "`start_search.widen_below`",
+                "`search.widen_below`",
             ),
             (
                 StartSearch {
                     detail_weight: -1.0,
                     ..base.clone()
                 },
-                "`start_search.detail_weight`",
+                "`search.detail_weight`",
             ),
             (
                 StartSearch {
                     final_below: -0.1,
                     ..base.clone()
                 },
-                "`start_search.final_below`",
+                "`search.final_below`",
             ),
             (
                 StartSearch {
                     confirm_overlap: 2.0,
                     ..base.clone()
                 },
-                "`start_search.confirm_overlap`",
+                "`search.confirm_overlap`",
             ),
             (
                 StartSearch {
                     final_margin: 1.0,
                     ..base.clone()
                 },
-                "`start_search.final_margin`",
+                "`search.final_margin`",
             ),
             (
                 StartSearch {
                     finalists: 0,
                     ..base.clone()
                 },
-                "`start_search.finalists`",
+                "`search.finalists`",
             ),
             (
                 StartSearch {
                     repair_k: 41,
                     ..base.clone()
                 },
-                "`start_search.repair_k`",
+                "`search.repair_k`",
             ),
         ];
         for (search, expected) in cases {
             let bad = MatchOptions {
-                start_search: search,
+                search,
                 ..options.clone()
             };
             let err = match_prepared(pa, pb, &bad, &mut Silent).unwrap_err();
             assert!(matches!(err, PipelineError::InvalidOption(_)), "{err}");
             assert!(err.to_string().contains(expected), "{err}");
         }
-        let shells = [(0, "`detail_k` = 0"), (41, "`detail_k` = 41")];
-        let weights = [(f64::NAN, "`detail_weight` = NaN")];
+        let shells = [
+            (0, "`descriptors.detail_k` = 0"),
+            (41, "`descriptors.detail_k` = 41"),
+        ];
+        let weights = [(f64::NAN, "`refine.detail_weight` = NaN")];
         let bad_options = shells
             .iter()
             .map(|&(k, e)| {
                 (
                     MatchOptions {
-                        detail_k: k,
+                        descriptors: DescriptorOptions {
+                            detail_k: k,
+                            ..options.clone().descriptors
+                        },
                         ..options.clone()
                     },
                     e,
@@ -423,7 +438,10 @@ fn impossible_search_options_are_rejected() {
             .chain(weights.iter().map(|&(w, e)| {
                 (
                     MatchOptions {
-                        detail_weight: w,
+                        refine: RefineOptions {
+                            detail_weight: w,
+                            ..options.clone().refine
+                        },
                         ..options.clone()
                     },
                     e,
@@ -471,7 +489,7 @@ fn turned_map(a: &TriMesh, b: &TriMesh) -> Vec<usize> {
 fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
     let pair = bfm_shapes::pose_pair(1000, 1).unwrap();
     let options = MatchOptions {
-        start_search: StartSearch::default().extrinsic(),
+        search: StartSearch::default().extrinsic(),
         ..small()
     };
     let (pa, pb) = PreparedShape::pair(pair.a.mesh(), pair.b.mesh(), &options).unwrap();
@@ -495,11 +513,11 @@ fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
     // residual among the well-oriented ones, and finds the correct map.
     let result = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();
     let scores: Vec<_> = result.candidates.iter().map(|c| c.1).collect();
-    assert!(scores.len() > StartSearch::default().kept_widened.min(8));
+    assert!(scores.len() > StartSearch::default().sign_starts_widened.min(8));
     assert!(scores
         .iter()
         .all(|s| s.extrinsic.is_some_and(f64::is_finite)));
-    let index = options.start_search.choose(&scores).unwrap();
+    let index = options.search.choose(&scores).unwrap();
     assert_eq!(result.start, result.candidates[index].0);
     assert!(result.finalists.is_empty(), "no final round");
     let b_points = pb.mesh().vertices();

@@ -46,31 +46,33 @@ pub fn options(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<Ma
         let key: String = key.extract()?;
         let bad = |e: &dyn std::fmt::Display| value_error(format!("option {key}: {e}"));
         match key.as_str() {
-            "k" => o.k_basis = value.extract()?,
-            "k_fmap" => o.k_fmap = value.extract()?,
-            "laplacian" => o.laplacian = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
+            "k" => o.basis.k = value.extract()?,
+            "k_fmap" => o.basis.k_fmap = value.extract()?,
+            "laplacian" => {
+                o.basis.laplacian = value.extract::<String>()?.parse().map_err(|e| bad(&e))?
+            }
             "cloud_neighbors" => {
                 let text = match value.extract::<usize>() {
                     Ok(k) => k.to_string(),
                     Err(_) => value.extract::<String>()?,
                 };
-                o.cloud_neighbors = text.parse::<CloudNeighbors>().map_err(|e| bad(&e))?;
+                o.basis.cloud_neighbors = text.parse::<CloudNeighbors>().map_err(|e| bad(&e))?;
             }
             "descriptors" => {
                 let list = match value.extract::<Vec<String>>() {
                     Ok(names) => names.join(","),
                     Err(_) => value.extract::<String>()?,
                 };
-                o.descriptors = parse_descriptor_list(&list).map_err(|e| bad(&e))?;
+                o.descriptors.kinds = parse_descriptor_list(&list).map_err(|e| bad(&e))?;
             }
             "recovery" => o.recovery = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
-            "refine" => o.refine = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
-            "orientation" => o.orientation = value.extract()?,
+            "refine" => o.refine.kind = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
+            "orientation" => o.energy.orientation = value.extract()?,
             "refine_samples" => {
-                o.refine_samples = Some(value.extract::<usize>()?).filter(|&n| n > 0)
+                o.refine.samples = Some(value.extract::<usize>()?).filter(|&n| n > 0)
             }
-            "zoomout_step" => o.zoomout_step = value.extract()?,
-            "landmarks" => o.landmarks = value.extract()?,
+            "zoomout_step" => o.refine.zoomout_step = value.extract()?,
+            "landmarks" => o.descriptors.landmarks = value.extract()?,
             "seed" => o.seed = value.extract()?,
             other => {
                 let names: Vec<&str> = OPTION_NAMES.iter().map(|(n, _)| *n).collect();
@@ -162,7 +164,7 @@ impl PreparedShape {
         format!(
             "PreparedShape({} vertices, {} eigenpairs)",
             self.n_vertices(),
-            self.options.k_basis
+            self.options.basis.k
         )
     }
 }
@@ -230,7 +232,7 @@ impl Matcher {
     fn __repr__(&self) -> String {
         format!(
             "Matcher(k={}, recovery={}, refine={})",
-            self.options.k_basis, self.options.recovery, self.options.refine
+            self.options.basis.k, self.options.recovery, self.options.refine.kind
         )
     }
 }

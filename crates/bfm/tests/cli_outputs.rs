@@ -156,3 +156,57 @@ fn every_command_takes_point_clouds() {
     .unwrap();
     assert_eq!(points.len(), n_a);
 }
+
+#[test]
+fn presets_and_config_files_choose_the_options_and_the_map() {
+    let dir = scratch("presets");
+    let pair = bfm::shapes::pose_pair(1000, 4).unwrap();
+    let (a, b) = (dir.join("a.off"), dir.join("b.off"));
+    bfm::io::write_mesh(&a, pair.a.mesh()).unwrap();
+    bfm::io::write_mesh(&b, pair.b.mesh()).unwrap();
+    let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+
+    // The paper's method, end to end: a complete map, its printed options those of the
+    // preset with the flag on top.
+    let paper = path("paper.map");
+    bfm(&[
+        "match", a_s, b_s, "--preset", "paper", "--k", "40", "--out", &paper, "--quiet",
+    ]);
+    let n_b = pair.b.mesh().n_vertices();
+    let map = bfm::io::read_map(&paper, bfm::io::IndexBase::Zero, Some(n_b)).unwrap();
+    assert_eq!(map.len(), pair.a.mesh().n_vertices());
+    let printed = bfm(&["match", "--preset", "paper", "--k", "40", "--print-config"]);
+    assert!(printed.contains("recovery = \"balanced\""), "{printed}");
+    assert!(
+        printed.contains("k = 40") && printed.contains("kind = \"none\""),
+        "{printed}"
+    );
+
+    // The printed file reproduces the run's map exactly.
+    let config = path("paper.toml");
+    std::fs::write(&config, &printed).unwrap();
+    let again = path("again.map");
+    bfm(&[
+        "match", a_s, b_s, "--config", &config, "--out", &again, "--quiet",
+    ]);
+    assert_eq!(
+        std::fs::read_to_string(&paper).unwrap(),
+        std::fs::read_to_string(&again).unwrap()
+    );
+
+    // A misspelt key fails at once, naming the file and the key.
+    let bad = path("bad.toml");
+    std::fs::write(&bad, "[search]\nkept = 3\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_bfm"))
+        .args(["match", a_s, b_s, "--config", &bad, "--out", &path("x.map")])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("bad.toml") && stderr.contains("kept"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

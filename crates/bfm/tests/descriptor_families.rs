@@ -6,7 +6,7 @@ use std::process::Command;
 
 use bfm::descriptors::DescriptorKind;
 use bfm::eval::TruthScorer;
-use bfm::pipeline::{match_shapes, MatchOptions, Silent};
+use bfm::pipeline::{match_shapes, BasisOptions, DescriptorOptions, MatchOptions, Silent};
 use bfm::shapes::PosePair;
 
 /// The mean geodesic error (÷ √area of B) of `map` on every 5th vertex of A.
@@ -20,9 +20,11 @@ fn mean_error(pair: &PosePair, map: &[u32]) -> f64 {
 
 fn small(descriptors: Vec<DescriptorKind>) -> MatchOptions {
     MatchOptions {
-        k_basis: 40,
-        k_fmap: 15,
-        descriptors,
+        basis: BasisOptions::sized(40, 15),
+        descriptors: DescriptorOptions {
+            kinds: descriptors,
+            ..DescriptorOptions::default()
+        },
         ..MatchOptions::default()
     }
 }

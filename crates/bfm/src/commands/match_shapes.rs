@@ -9,6 +9,7 @@ use bfm::io::write_map;
 use bfm::mesh::Shape;
 use bfm::pipeline::{match_shapes, MatchResult, COLLAPSE_COVERAGE};
 
+use super::config::config_text;
 use super::paths::{check_output_file, default_map_name, require_file};
 use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs, StageSpinner};
 use crate::error::CliError;
@@ -18,9 +19,11 @@ use crate::error::CliError;
 pub struct Args {
     /// Source shape A: a mesh (.off, .ply or .obj) or a point cloud (such a file without
     /// faces, .xyz, .pts, or an n×3 .npy).
-    a: PathBuf,
+    #[arg(required_unless_present = "print_config")]
+    a: Option<PathBuf>,
     /// Target shape B (a mesh or a point cloud).
-    b: PathBuf,
+    #[arg(required_unless_present = "print_config")]
+    b: Option<PathBuf>,
     /// Output map: line i = 0-based vertex (point) of B for vertex (point) i of A
     /// (default: A_B.map in the current directory, from the file stems). Its folder must
     /// exist, and it must not be one of the inputs.
@@ -32,6 +35,10 @@ pub struct Args {
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Print the options in effect (the preset, --config and the flags) as a TOML file
+    /// that --config reads, and match nothing.
+    #[arg(long)]
+    print_config: bool,
     #[command(flatten)]
     pipeline: PipelineArgs,
 }
@@ -41,9 +48,18 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     let mut options = args.pipeline.options()?;
-    require_file(&args.a, "mesh A")?;
-    require_file(&args.b, "mesh B")?;
-    let mut inputs = vec![args.a.as_path(), args.b.as_path()];
+    if args.print_config {
+        print!("{}", config_text(&options));
+        return Ok(());
+    }
+    let (Some(a_path), Some(b_path)) = (&args.a, &args.b) else {
+        return Err(CliError::Invalid(
+            "bfm match needs shapes A and B (or --print-config)".into(),
+        ));
+    };
+    require_file(a_path, "mesh A")?;
+    require_file(b_path, "mesh B")?;
+    let mut inputs = vec![a_path.as_path(), b_path.as_path()];
     if let Some(path) = &args.landmarks {
         require_file(path, "--landmarks")?;
         inputs.push(path);
@@ -54,42 +70,42 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             out.clone()
         }
         None => {
-            let out = default_map_name(&args.a, &args.b);
+            let out = default_map_name(a_path, b_path);
             check_output_file(&out, "the output map (default name; see --out)", &inputs)?;
             out
         }
     };
-    let a = bfm::io::read_shape(&args.a)?;
-    let b = bfm::io::read_shape(&args.b)?;
+    let a = bfm::io::read_shape(a_path)?;
+    let b = bfm::io::read_shape(b_path)?;
     if let Some(path) = &args.landmarks {
         let text = std::fs::read_to_string(path)
             .map_err(|e| CliError::Invalid(format!("--landmarks {}: {e}", path.display())))?;
-        options.landmarks = LandmarkPairs::parse(&text, a.n_vertices(), b.n_vertices())
+        options.descriptors.landmarks = LandmarkPairs::parse(&text, a.n_vertices(), b.n_vertices())
             .map_err(|e| CliError::Invalid(format!("--landmarks {}: {e}", path.display())))?
             .pairs;
     }
-    check_pipeline((&a, &args.a), (&b, &args.b), &options)?;
+    check_pipeline((&a, a_path), (&b, b_path), &options)?;
     if !args.quiet {
         eprintln!(
             "bfm match: {} ({}) → {} ({})",
-            args.a.display(),
+            a_path.display(),
             counted(&a),
-            args.b.display(),
+            b_path.display(),
             counted(&b)
         );
     }
     let result = match_shapes(&a, &b, &options, &mut StageSpinner::new(args.quiet))
-        .map_err(|e| pipeline_error(e, &args.a, &args.b))?;
+        .map_err(|e| pipeline_error(e, a_path, b_path))?;
     let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
     write_map(&out, &map)?;
     if !args.quiet {
-        report_repairs(args, &result);
+        report_repairs((a_path, b_path), &result);
     }
     if result.collapsed {
         eprintln!(
             "warning: the map has collapsed: it hits {:.1}% of the vertices of B ({}), fewer than {:.0}% of what a one-to-one map could reach; it is no correspondence (are A and B the same kind of shape?)",
             100.0 * result.coverage,
-            args.b.display(),
+            b_path.display(),
             100.0 * COLLAPSE_COVERAGE
         );
     }
@@ -114,16 +130,16 @@ fn counted(shape: &Shape) -> String {
 }
 
 /// One line on stderr per shape that the input conditioning repaired.
-fn report_repairs(args: &Args, result: &MatchResult) {
+fn report_repairs((a, b): (&PathBuf, &PathBuf), result: &MatchResult) {
     let repairs = &result.repairs;
     for (label, path, repair, fate) in [
         (
             'A',
-            &args.a,
+            a,
             &repairs.a,
             "they map to their nearest matched vertex",
         ),
-        ('B', &args.b, &repairs.b, "they are in no image"),
+        ('B', b, &repairs.b, "they are in no image"),
     ] {
         if repair.is_empty() {
             continue;

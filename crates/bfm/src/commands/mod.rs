@@ -1,5 +1,6 @@
 //! Subcommands of the `bfm` tool, one module each.
 
+mod config;
 mod demo;
 mod descriptors;
 mod eval;
@@ -32,6 +33,7 @@ enum Command {
     Info(info::Args),
     /// Generate the built-in pose pair of the articulated figure, write it with its ground
     /// truth, and print its statistics.
+    #[command(after_help = EXPERT_OPTIONS)]
     Demo(demo::Args),
     /// Laplace–Beltrami eigenpairs of a mesh or point cloud: eigenvalues, residual,
     /// timings; optionally the eigenvectors and eigenvalues as .npy.
@@ -40,14 +42,21 @@ enum Command {
     /// or point cloud.
     Geodesic(geodesic::Args),
     /// Match shape A to shape B fully automatically and write the point map A → B.
+    #[command(after_help = EXPERT_OPTIONS)]
     Match(match_shapes::Args),
     /// One descriptor family of a mesh or point cloud (HKS, WKS, keypoints, salient
     /// regions, shell detail).
     Descriptors(descriptors::Args),
     /// Run the pipeline (or score external maps) on a benchmark's test pairs: geodesic
     /// errors, matching rates, maps, CSV/JSON and an MR-curve plot.
+    #[command(after_help = EXPERT_OPTIONS)]
     Eval(eval::Args),
 }
+
+/// Where the options that `--help` does not list are documented.
+const EXPERT_OPTIONS: &str = "Every other option (the energy weights, the start search, the \
+refinement) is accepted as a flag or in a --config file: docs/options.md lists them, and \
+--print-config prints the value of each in effect.";
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {

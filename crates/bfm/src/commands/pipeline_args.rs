@@ -2,18 +2,18 @@
 //! errors in the words of the command line (flags for option fields, files for shapes A
 //! and B), and the progress display on stderr.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use bfm::laplace::CloudNeighbors;
 use bfm::mesh::ShapeRef;
 use bfm::pipeline::{
-    check_options, parse_descriptor_list, CandidateRank, EnergyWeights, FmapSolverKind,
-    LaplacianKind, MatchOptions, PipelineError, Progress, RecoveryKind, RefineKind, Stage,
-    StartSearch,
+    check_options, parse_descriptor_list, CandidateRank, FmapSolverKind, LaplacianKind,
+    MatchOptions, PipelineError, Preset, Progress, RecoveryKind, RefineKind, Stage,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::config::apply_config;
 use crate::error::CliError;
 
 /// `on` / `off`.
@@ -25,273 +25,253 @@ pub enum Switch {
     Off,
 }
 
-/// Every stage choice of the matching pipeline (defaults: docs/results.md).
+impl Switch {
+    fn on(self) -> bool {
+        self == Switch::On
+    }
+}
+
+/// The pipeline's options: a preset, a configuration file on top of it, and flags on top of
+/// both. The flags shown by `--help` are the main ones; the expert flags (hidden) are listed
+/// in docs/options.md, and `bfm match --print-config` prints every value in effect.
 #[derive(Debug, Clone, clap::Args)]
 pub struct PipelineArgs {
+    /// Options to start from: default (the best measured), fast (no start search), paper
+    /// (the paper's method: intrinsic descriptors, balanced recovery, no refinement), or
+    /// one of the variants of `bfm eval --methods` (docs/options.md).
+    #[arg(long, default_value_t = Preset::Default)]
+    pub preset: Preset,
+    /// TOML file of options applied on top of the preset (any subset of what
+    /// `bfm match --print-config` writes; docs/options.md).
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
     /// Eigenpairs per shape (the final size of ZoomOut).
-    #[arg(long, default_value_t = MatchOptions::default().k_basis)]
-    pub k: usize,
+    #[arg(long)]
+    pub k: Option<usize>,
     /// Size of the initial functional map.
-    #[arg(long, default_value_t = MatchOptions::default().k_fmap)]
-    pub k_fmap: usize,
+    #[arg(long, hide = true)]
+    pub k_fmap: Option<usize>,
     /// Laplace–Beltrami discretization of meshes: cws, ancws, intrinsic or robust (a
     /// point cloud always has the point-cloud Laplacian).
-    #[arg(long, default_value_t = MatchOptions::default().laplacian)]
-    pub laplacian: LaplacianKind,
+    #[arg(long)]
+    pub laplacian: Option<LaplacianKind>,
     /// Neighbours of each point in a point cloud's local triangulations: K, or MIN..MAX
     /// for the fewest in that range that settle each point's ring.
-    #[arg(long, default_value_t = MatchOptions::default().cloud_neighbors)]
-    pub cloud_neighbors: CloudNeighbors,
-    /// Constraint families, comma-separated: hks, wks, keypoints, regions.
-    #[arg(long, default_value_t = default_descriptors())]
-    pub descriptors: String,
-    /// Point-map recovery: balanced, nn or exact.
-    #[arg(long, default_value_t = MatchOptions::default().recovery)]
-    pub recovery: RecoveryKind,
-    /// Refinement: none, icp or zoomout.
-    #[arg(long, default_value_t = MatchOptions::default().refine)]
-    pub refine: RefineKind,
-    /// Orientation-preserving term (Ren et al. 2018).
-    #[arg(long, value_enum, default_value_t = Switch::On)]
-    pub orientation: Switch,
-    /// Seed of the randomized steps (results are deterministic for a fixed seed).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Weight of the descriptor-preservation term.
-    #[arg(long, default_value_t = EnergyWeights::default().descriptors)]
-    pub w_descr: f64,
-    /// Weight of the Laplacian-commutativity term.
-    #[arg(long, default_value_t = EnergyWeights::default().laplacian)]
-    pub w_lap: f64,
-    /// Weight of the descriptor-commutativity term.
-    #[arg(long, default_value_t = EnergyWeights::default().commutativity)]
-    pub w_dcomm: f64,
-    /// Weight of the orientation-preserving term (with `--orientation on`).
-    #[arg(long, default_value_t = EnergyWeights::default().orientation)]
-    pub w_orient: f64,
-    /// Start search: screen the lowest-energy distinct ones of the 2^N sign starts on the
-    /// first N eigenfunctions (--sign-starts) beside the descriptor solve and refine the
-    /// chosen candidate (0: off, the descriptor solve alone, ≈ 0.3 s faster a pair;
-    /// docs/experiments.md, "Start search").
-    #[arg(long, default_value_t = StartSearch::default().sign_functions)]
-    pub sign_functions: usize,
-    /// Farthest-point samples per shape on which the sign starts are upsampled and the
-    /// candidates screened.
-    #[arg(long, default_value_t = StartSearch::default().samples)]
-    pub start_samples: usize,
-    /// Functions the screening's ZoomOut grows the starts to (0: k_basis).
-    #[arg(long, default_value_t = StartSearch::default().screen_k.unwrap_or(0))]
-    pub screen_k: usize,
-    /// Distinct sign starts of lowest energy screened beside the descriptor solve.
-    #[arg(long, default_value_t = StartSearch::default().kept)]
-    pub sign_starts: usize,
-    /// Sign starts screened in all when the search widens (--widen-below).
-    #[arg(long, default_value_t = StartSearch::default().kept_widened)]
-    pub sign_starts_widened: usize,
-    /// Widen the search when the chosen candidate's orientation agreement lies below this
-    /// (0: never; docs/experiments.md, "Widening").
-    #[arg(long, default_value_t = StartSearch::default().widen_below)]
-    pub widen_below: f64,
-    /// When the search widens, also try the descriptor solve with the orientation term at
-    /// this weight (0: not tried).
-    #[arg(long, default_value_t = StartSearch::default().widen_orientation)]
-    pub widen_orientation: f64,
-    /// When the chosen candidate agrees below this (after the widening), refine the best
-    /// candidates fully and choose among their final maps (0: never; docs/experiments.md,
-    /// "Final round").
-    #[arg(long, default_value_t = StartSearch::default().final_below)]
-    pub final_below: f64,
-    /// Candidates refined fully in the final round.
-    #[arg(long, default_value_t = StartSearch::default().finalists)]
-    pub finalists: usize,
-    /// The descriptor solve and a sign start confirm the choice (no final round) when
-    /// their screened maps agree on at least this fraction of A.
-    #[arg(long, default_value_t = StartSearch::default().confirm_overlap)]
-    pub confirm_overlap: f64,
-    /// Every candidate competes (no overlap test against the descriptor solve) when the
-    /// best orientation agreement among those that pass the test lies more than this below
-    /// the best of all (1: never).
-    #[arg(long, default_value_t = StartSearch::default().overlap_waiver)]
-    pub overlap_waiver: f64,
-    /// A sign start competes only if it sends at least this fraction of A where the
-    /// descriptor solve's map does (0: every start competes; default 0.2, and 0 with
-    /// --start-rank extrinsic).
+    #[arg(long, hide = true)]
+    pub cloud_neighbors: Option<CloudNeighbors>,
+    /// Constraint families, comma-separated: hks, wks, keypoints, regions, detail.
     #[arg(long)]
+    pub descriptors: Option<String>,
+    /// Point-map recovery: balanced, nn or exact.
+    #[arg(long)]
+    pub recovery: Option<RecoveryKind>,
+    /// Refinement: none, icp, zoomout or bijective.
+    #[arg(long)]
+    pub refine: Option<RefineKind>,
+    /// Orientation-preserving term (Ren et al. 2018).
+    #[arg(long, value_enum)]
+    pub orientation: Option<Switch>,
+    /// Seed of the randomized steps (results are deterministic for a fixed seed).
+    #[arg(long, hide = true)]
+    pub seed: Option<u64>,
+    /// Weight of the descriptor-preservation term.
+    #[arg(long, hide = true)]
+    pub w_descr: Option<f64>,
+    /// Weight of the Laplacian-commutativity term.
+    #[arg(long, hide = true)]
+    pub w_lap: Option<f64>,
+    /// Weight of the descriptor-commutativity term.
+    #[arg(long, hide = true)]
+    pub w_dcomm: Option<f64>,
+    /// Weight of the orientation-preserving term (with `--orientation on`).
+    #[arg(long, hide = true)]
+    pub w_orient: Option<f64>,
+    /// Start search on the signs of the first N eigenfunctions (0: off).
+    #[arg(long, hide = true)]
+    pub sign_functions: Option<usize>,
+    /// Farthest-point samples per shape for the start search.
+    #[arg(long, hide = true)]
+    pub start_samples: Option<usize>,
+    /// Functions the screening's ZoomOut grows the starts to (0: --k).
+    #[arg(long, hide = true)]
+    pub screen_k: Option<usize>,
+    /// Distinct sign starts of lowest energy screened beside the descriptor solve.
+    #[arg(long, hide = true)]
+    pub sign_starts: Option<usize>,
+    /// Sign starts screened in all when the search widens.
+    #[arg(long, hide = true)]
+    pub sign_starts_widened: Option<usize>,
+    /// Widen the search below this orientation agreement (0: never).
+    #[arg(long, hide = true)]
+    pub widen_below: Option<f64>,
+    /// Orientation weight of the descriptor solve tried when the search widens (0: none).
+    #[arg(long, hide = true)]
+    pub widen_orientation: Option<f64>,
+    /// Final round below this orientation agreement (0: never).
+    #[arg(long, hide = true)]
+    pub final_below: Option<f64>,
+    /// Candidates refined fully in the final round.
+    #[arg(long, hide = true)]
+    pub finalists: Option<usize>,
+    /// Overlap at which the descriptor solve and a sign start confirm the choice.
+    #[arg(long, hide = true)]
+    pub confirm_overlap: Option<f64>,
+    /// Orientation gap beyond which the overlap test is waived (1: never).
+    #[arg(long, hide = true)]
+    pub overlap_waiver: Option<f64>,
+    /// Overlap with the descriptor solve a sign start needs to compete (0 with
+    /// --start-rank extrinsic unless given).
+    #[arg(long, hide = true)]
     pub min_overlap: Option<f64>,
-    /// In the final round, another candidate replaces the screened choice only when its
-    /// final map ranks lower by more than this fraction.
-    #[arg(long, default_value_t = StartSearch::default().final_margin)]
-    pub final_margin: f64,
-    /// Whether the final round also tries each finalist with its flipped parts repaired
-    /// through B's left/right symmetry.
-    #[arg(long, value_enum, default_value_t = Switch::On)]
-    pub repair: Switch,
-    /// Basis functions of A on which the final round's flip repair finds the flipped parts
-    /// (at most --k; used when --repair is on and --final-below above 0).
-    #[arg(long, default_value_t = StartSearch::default().repair_k)]
-    pub repair_k: usize,
-    /// What ranks the screened candidates that keep the orientation: detail-coverage (the
-    /// detail residual divided by the fraction of B the map covers; folds cover less),
-    /// detail (how well the map carries the extrinsic shell detail over; sees front/back
-    /// rotations), energy, or extrinsic (the residual of the map's extrinsic alignment on
-    /// the samples; sees animals turned head to tail; no overlap test unless --min-overlap
-    /// says so). For animals of
-    /// different species: --start-rank extrinsic --sign-starts 32 --sign-starts-widened 32
-    /// --final-below 0 (`bfm eval`'s method bfm-extrinsic).
-    #[arg(long, default_value_t = StartSearch::default().rank)]
-    pub start_rank: CandidateRank,
-    /// Weight of the shell detail in the nearest-neighbour steps that upsample the sign
-    /// starts (relative to one basis function; 0: the spectral embedding alone).
-    #[arg(long, default_value_t = StartSearch::default().detail_weight)]
-    pub start_detail_weight: f64,
-    /// Functions of the smooth shell of the extrinsic shell detail (--start-rank detail,
-    /// --start-detail-weight, --detail-weight).
-    #[arg(long, default_value_t = MatchOptions::default().detail_k)]
-    pub detail_k: usize,
-    /// Weight of the shell detail in ZoomOut's nearest-neighbour steps and the final
-    /// nearest-neighbour map (relative to one basis function; 0: the spectral embedding
-    /// alone).
-    #[arg(long, default_value_t = MatchOptions::default().detail_weight)]
-    pub detail_weight: f64,
-    /// Weight of the 3D positions in the last stage, the extrinsic alignment of the refined
-    /// map (spectral embedding beside the positions of both unit-area shapes, A carried
-    /// onto B by a rigid fit and a smooth deformation; 0: off).
-    #[arg(long, default_value_t = MatchOptions::default().extrinsic_weight)]
-    pub extrinsic_weight: f64,
-    /// Functional-map solver: direct (exact minimizer) or lbfgs.
-    #[arg(long, default_value_t = MatchOptions::default().fmap_method)]
-    pub fmap_solver: FmapSolverKind,
-    /// Refinement iterates on this many farthest-point samples per shape (0: all vertices).
-    #[arg(long, default_value_t = MatchOptions::default().refine_samples.unwrap_or(0))]
-    pub refine_samples: usize,
+    /// Margin by which a final-round candidate must rank lower to replace the choice.
+    #[arg(long, hide = true)]
+    pub final_margin: Option<f64>,
+    /// Whether the final round also tries each finalist with its flips repaired.
+    #[arg(long, value_enum, hide = true)]
+    pub repair: Option<Switch>,
+    /// Basis functions on which the flip repair finds the flipped parts.
+    #[arg(long, hide = true)]
+    pub repair_k: Option<usize>,
+    /// What ranks the screened candidates: detail-coverage, detail, energy or extrinsic.
+    #[arg(long, hide = true)]
+    pub start_rank: Option<CandidateRank>,
+    /// Weight of the shell detail in the sign starts' upsampling.
+    #[arg(long, hide = true)]
+    pub start_detail_weight: Option<f64>,
+    /// Functions of the smooth shell of the extrinsic shell detail.
+    #[arg(long, hide = true)]
+    pub detail_k: Option<usize>,
+    /// Weight of the shell detail in ZoomOut and the final nearest-neighbour map.
+    #[arg(long, hide = true)]
+    pub detail_weight: Option<f64>,
+    /// Weight of the 3D positions in the final extrinsic alignment (0: off).
+    #[arg(long, hide = true)]
+    pub extrinsic_weight: Option<f64>,
+    /// Functional-map solver: direct or lbfgs.
+    #[arg(long, hide = true)]
+    pub fmap_solver: Option<FmapSolverKind>,
+    /// Refinement samples per shape (0: all vertices).
+    #[arg(long, hide = true)]
+    pub refine_samples: Option<usize>,
     /// Functions added per ZoomOut iteration.
-    #[arg(long, default_value_t = MatchOptions::default().zoomout_step)]
-    pub zoomout_step: usize,
-    /// After a start search, the final ZoomOut resumes from the chosen start's screened map
-    /// and grows only its last N functions again ("off": from k_fmap).
-    #[arg(long, default_value_t = Regrow(MatchOptions::default().regrow), value_parser = parse_regrow)]
-    pub regrow: Regrow,
+    #[arg(long, hide = true)]
+    pub zoomout_step: Option<usize>,
+    /// Functions the final ZoomOut regrows from the chosen start's screened map ("off":
+    /// from --k-fmap).
+    #[arg(long, hide = true, value_parser = parse_regrow)]
+    pub regrow: Option<Regrow>,
 }
 
 /// The value of `--regrow`: a function count, or `off`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Regrow(pub Option<usize>);
 
-impl std::fmt::Display for Regrow {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.0 {
-            Some(n) => write!(f, "{n}"),
-            None => f.write_str("off"),
-        }
-    }
-}
-
 fn parse_regrow(value: &str) -> Result<Regrow, String> {
-    if value.eq_ignore_ascii_case("off") {
-        return Ok(Regrow(None));
-    }
-    value
-        .parse()
-        .map(|n| Regrow(Some(n)))
-        .map_err(|_| format!("expected a function count or \"off\", got {value:?}"))
+    bfm::pipeline::parse_count_or_off(value).map(Regrow)
 }
 
-fn default_descriptors() -> String {
-    MatchOptions::default()
-        .descriptors
-        .iter()
-        .map(|k| k.name())
-        .collect::<Vec<_>>()
-        .join(",")
+/// `*target = value` when the flag was given.
+fn set<T>(target: &mut T, value: Option<T>) {
+    if let Some(value) = value {
+        *target = value;
+    }
 }
 
 impl PipelineArgs {
-    /// The library options these arguments name.
+    /// The library options these arguments name: the preset, the configuration file on
+    /// top of it, the flags on top of both.
     pub fn options(&self) -> Result<MatchOptions, CliError> {
-        let descriptors = parse_descriptor_list(&self.descriptors)
-            .map_err(|e| CliError::Invalid(format!("--descriptors: {e}")))?;
-        Ok(MatchOptions {
-            k_basis: self.k,
-            k_fmap: self.k_fmap,
-            laplacian: self.laplacian,
-            cloud_neighbors: self.cloud_neighbors,
-            descriptors,
-            recovery: self.recovery,
-            refine: self.refine,
-            orientation: self.orientation == Switch::On,
-            seed: self.seed,
-            weights: EnergyWeights {
-                descriptors: self.w_descr,
-                laplacian: self.w_lap,
-                commutativity: self.w_dcomm,
-                orientation: self.w_orient,
-            },
-            fmap_method: self.fmap_solver,
-            start_search: StartSearch {
-                sign_functions: self.sign_functions,
-                samples: self.start_samples,
-                kept: self.sign_starts,
-                kept_widened: self.sign_starts_widened,
-                widen_below: self.widen_below,
-                widen_orientation: self.widen_orientation,
-                final_below: self.final_below,
-                finalists: self.finalists,
-                confirm_overlap: self.confirm_overlap,
-                overlap_waiver: self.overlap_waiver,
-                min_overlap: self.min_overlap.unwrap_or(match self.start_rank {
-                    CandidateRank::Extrinsic => 0.0,
-                    _ => StartSearch::default().min_overlap,
-                }),
-                final_margin: self.final_margin,
-                repair: self.repair == Switch::On,
-                repair_k: self.repair_k,
-                screen_k: (self.screen_k > 0).then_some(self.screen_k),
-                rank: self.start_rank,
-                detail_weight: self.start_detail_weight,
-                ..StartSearch::default()
-            },
-            refine_samples: (self.refine_samples > 0).then_some(self.refine_samples),
-            zoomout_step: self.zoomout_step,
-            regrow: self.regrow.0,
-            detail_k: self.detail_k,
-            detail_weight: self.detail_weight,
-            extrinsic_weight: self.extrinsic_weight,
-            ..MatchOptions::default()
-        })
+        let mut o = self.preset.apply(&MatchOptions::default());
+        if let Some(path) = &self.config {
+            o = apply_config(&o, path)?;
+        }
+        let basis = &mut o.basis;
+        set(&mut basis.k, self.k);
+        set(&mut basis.k_fmap, self.k_fmap);
+        set(&mut basis.laplacian, self.laplacian);
+        set(&mut basis.cloud_neighbors, self.cloud_neighbors);
+        if let Some(list) = &self.descriptors {
+            o.descriptors.kinds = parse_descriptor_list(list)
+                .map_err(|e| CliError::Invalid(format!("--descriptors: {e}")))?;
+        }
+        set(&mut o.descriptors.detail_k, self.detail_k);
+        let energy = &mut o.energy;
+        set(&mut energy.orientation, self.orientation.map(Switch::on));
+        set(&mut energy.solver, self.fmap_solver);
+        set(&mut energy.weights.descriptors, self.w_descr);
+        set(&mut energy.weights.laplacian, self.w_lap);
+        set(&mut energy.weights.commutativity, self.w_dcomm);
+        set(&mut energy.weights.orientation, self.w_orient);
+        let search = &mut o.search;
+        set(&mut search.sign_functions, self.sign_functions);
+        set(&mut search.samples, self.start_samples);
+        set(
+            &mut search.screen_k,
+            self.screen_k.map(|k| (k > 0).then_some(k)),
+        );
+        set(&mut search.sign_starts, self.sign_starts);
+        set(&mut search.sign_starts_widened, self.sign_starts_widened);
+        set(&mut search.widen_below, self.widen_below);
+        set(&mut search.widen_orientation, self.widen_orientation);
+        set(&mut search.final_below, self.final_below);
+        set(&mut search.finalists, self.finalists);
+        set(&mut search.confirm_overlap, self.confirm_overlap);
+        set(&mut search.overlap_waiver, self.overlap_waiver);
+        set(&mut search.final_margin, self.final_margin);
+        set(&mut search.repair, self.repair.map(Switch::on));
+        set(&mut search.repair_k, self.repair_k);
+        set(&mut search.rank, self.start_rank);
+        set(&mut search.detail_weight, self.start_detail_weight);
+        // The extrinsic rank keeps no overlap test unless one is asked for.
+        let extrinsic = (self.start_rank == Some(CandidateRank::Extrinsic)).then_some(0.0);
+        set(&mut search.min_overlap, self.min_overlap.or(extrinsic));
+        set(&mut o.recovery, self.recovery);
+        let refine = &mut o.refine;
+        set(&mut refine.kind, self.refine);
+        set(
+            &mut refine.samples,
+            self.refine_samples.map(|n| (n > 0).then_some(n)),
+        );
+        set(&mut refine.zoomout_step, self.zoomout_step);
+        set(&mut refine.regrow, self.regrow.map(|r| r.0));
+        set(&mut refine.detail_weight, self.detail_weight);
+        set(&mut refine.extrinsic_weight, self.extrinsic_weight);
+        set(&mut o.seed, self.seed);
+        Ok(o)
     }
 }
 
 /// The flag of every option field that the pipeline's messages name
 /// ([`bfm::pipeline::OPTION_FIELDS`]); the fields without a flag keep their defaults on
-/// the command line, except `landmarks` (the `--landmarks` file).
+/// the command line, except `descriptors.landmarks` (the `--landmarks` file).
 pub const FIELD_FLAGS: &[(&str, &str)] = &[
-    ("k_basis", "--k"),
-    ("cloud_neighbors", "--cloud-neighbors"),
-    ("k_fmap", "--k-fmap"),
-    ("descriptors", "--descriptors"),
-    ("landmarks", "--landmarks"),
-    ("zoomout_step", "--zoomout-step"),
-    ("refine_samples", "--refine-samples"),
-    ("detail_k", "--detail-k"),
-    ("detail_weight", "--detail-weight"),
-    ("extrinsic_weight", "--extrinsic-weight"),
-    ("weights.descriptors", "--w-descr"),
-    ("weights.laplacian", "--w-lap"),
-    ("weights.commutativity", "--w-dcomm"),
-    ("weights.orientation", "--w-orient"),
-    ("start_search.sign_functions", "--sign-functions"),
-    ("start_search.samples", "--start-samples"),
-    ("start_search.screen_k", "--screen-k"),
-    ("start_search.widen_below", "--widen-below"),
-    ("start_search.widen_orientation", "--widen-orientation"),
-    ("start_search.final_below", "--final-below"),
-    ("start_search.confirm_overlap", "--confirm-overlap"),
-    ("start_search.overlap_waiver", "--overlap-waiver"),
-    ("start_search.min_overlap", "--min-overlap"),
-    ("start_search.finalists", "--finalists"),
-    ("start_search.final_margin", "--final-margin"),
-    ("start_search.repair_k", "--repair-k"),
-    ("start_search.detail_weight", "--start-detail-weight"),
+    ("basis.k", "--k"),
+    ("basis.cloud_neighbors", "--cloud-neighbors"),
+    ("basis.k_fmap", "--k-fmap"),
+    ("descriptors.kinds", "--descriptors"),
+    ("descriptors.landmarks", "--landmarks"),
+    ("refine.zoomout_step", "--zoomout-step"),
+    ("refine.samples", "--refine-samples"),
+    ("descriptors.detail_k", "--detail-k"),
+    ("refine.detail_weight", "--detail-weight"),
+    ("refine.extrinsic_weight", "--extrinsic-weight"),
+    ("energy.weights.descriptors", "--w-descr"),
+    ("energy.weights.laplacian", "--w-lap"),
+    ("energy.weights.commutativity", "--w-dcomm"),
+    ("energy.weights.orientation", "--w-orient"),
+    ("search.sign_functions", "--sign-functions"),
+    ("search.samples", "--start-samples"),
+    ("search.screen_k", "--screen-k"),
+    ("search.widen_below", "--widen-below"),
+    ("search.widen_orientation", "--widen-orientation"),
+    ("search.final_below", "--final-below"),
+    ("search.confirm_overlap", "--confirm-overlap"),
+    ("search.overlap_waiver", "--overlap-waiver"),
+    ("search.min_overlap", "--min-overlap"),
+    ("search.finalists", "--finalists"),
+    ("search.final_margin", "--final-margin"),
+    ("search.repair_k", "--repair-k"),
+    ("search.detail_weight", "--start-detail-weight"),
 ];
 
 /// `message` of the pipeline with each `` `field` `` in its flag's name, and
@@ -401,13 +381,13 @@ mod tests {
     fn fields_become_flags_with_their_values() {
         assert_eq!(
             flag_message(
-                "`k_basis` = 2 is too small: the functional map needs `k_fmap` = 30 ≤ `k_basis`"
+                "`basis.k` = 2 is too small: the functional map needs `basis.k_fmap` = 30 ≤ `basis.k`"
             ),
             "--k 2 is too small: the functional map needs --k-fmap 30 ≤ --k"
         );
         assert_eq!(
-            flag_message("`start_search.step` = 0: at least 1"),
-            "`start_search.step` = 0: at least 1"
+            flag_message("`search.step` = 0: at least 1"),
+            "`search.step` = 0: at least 1"
         );
         assert_eq!(flag_message("no field, `unclosed"), "no field, `unclosed");
     }
@@ -419,6 +399,77 @@ mod tests {
                 bfm::pipeline::OPTION_FIELDS.contains(field),
                 "{field} ({flag}) is no field the pipeline names"
             );
+        }
+    }
+
+    /// docs/options.md: its tables, as (first cell, second cell, third cell) per row.
+    fn documented() -> Vec<(String, String, String)> {
+        let text = include_str!("../../../../docs/options.md");
+        text.lines()
+            .filter(|l| l.starts_with("| `"))
+            .map(|l| {
+                let cells: Vec<&str> = l.trim_matches('|').split(" | ").collect();
+                let cell = |i: usize| cells.get(i).map_or("", |c| c.trim()).to_string();
+                (cell(0), cell(1), cell(2))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_flag_and_key_is_documented_with_its_default() {
+        use clap::CommandFactory;
+        let rows = documented();
+        let cli = crate::commands::Cli::command();
+        let command = cli.find_subcommand("match").expect("bfm match");
+        for arg in command.get_arguments() {
+            let Some(long) = arg.get_long() else { continue };
+            if long == "help" {
+                continue;
+            }
+            let flag = format!("`--{long}");
+            assert!(
+                rows.iter().any(|(f, _, _)| f.starts_with(&flag)),
+                "--{long} is not in docs/options.md"
+            );
+        }
+        let config: toml::Table =
+            toml::from_str(&super::super::config::config_text(&MatchOptions::default())).unwrap();
+        let mut keys = Vec::new();
+        fn walk(prefix: &str, table: &toml::Table, keys: &mut Vec<(String, toml::Value)>) {
+            for (k, v) in table {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                match v {
+                    toml::Value::Table(t) if key != "energy.lbfgs" => walk(&key, t, keys),
+                    _ => keys.push((key, v.clone())),
+                }
+            }
+        }
+        walk("", &config, &mut keys);
+        for (key, value) in keys {
+            let (quoted, opening) = (format!("`{key}`"), format!("`{key}"));
+            let row = rows
+                .iter()
+                .find(|(a, b, _)| *b == quoted || a.starts_with(&opening))
+                .unwrap_or_else(|| panic!("{key} is not in docs/options.md"));
+            // The first number in parentheses is the default, where one is given.
+            let number = row.2.split('(').nth(1).and_then(|rest| {
+                rest.split([';', ')', ':', ' '])
+                    .next()
+                    .and_then(|n| n.parse::<f64>().ok())
+            });
+            if let (Some(documented), Some(actual)) = (
+                number,
+                value.as_float().or(value.as_integer().map(|i| i as f64)),
+            ) {
+                assert_eq!(
+                    documented, actual,
+                    "{key}: docs/options.md says {documented}"
+                );
+            }
         }
     }
 }
