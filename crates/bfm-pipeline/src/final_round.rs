@@ -7,15 +7,15 @@ use bfm_mesh::TriMesh;
 use ndarray::Array2;
 use rayon::prelude::*;
 
+use crate::candidate::{CandidateScore, Screened, Start};
 use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, StartSearch};
 use crate::pointmap::refine_chosen;
 use crate::recovery::Recovery;
+use crate::select::{eligible, map_overlap, overlap_waived};
 use crate::shape::PreparedShape;
-use crate::starts::{
-    candidate_score, eligible, map_overlap, overlap_waived, CandidateScore, Screened, Start,
-};
+use crate::starts::candidate_score;
 use crate::symmetry::{intrinsic_symmetry, repair_flips, repaired_start};
 
 /// What the final round chose.

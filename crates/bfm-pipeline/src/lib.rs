@@ -66,6 +66,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod candidate;
 mod constraints;
 mod coverage;
 mod detail;
@@ -79,6 +80,7 @@ mod orientation;
 mod pointmap;
 mod progress;
 mod recovery;
+mod select;
 mod shape;
 mod solve;
 mod starts;
@@ -86,6 +88,7 @@ mod surface;
 mod symmetry;
 mod validate;
 
+pub use candidate::{CandidateScore, Screened, Start, StartOrigin};
 pub use constraints::{
     build_constraints, build_constraints_with, ConstraintSummary, UserDescriptors,
 };
@@ -110,12 +113,10 @@ pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use recovery::Recovery;
+pub use select::{choose, eligible, map_overlap, overlap_waived};
 pub use shape::{Preparation, PreparedShape};
 pub use solve::{fmap_energy, fmap_problem, minimize, solve_fmap};
-pub use starts::{
-    candidate_score, choose, eligible, map_overlap, overlap_waived, screen, sign_starts,
-    CandidateScore, Screened, Start, StartOrigin, DUPLICATE_START_DISTANCE,
-};
+pub use starts::{candidate_score, screen, sign_starts, DUPLICATE_START_DISTANCE};
 pub use surface::{laplace_operator, Surface};
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,

@@ -10,6 +10,7 @@ use bfm_mesh::ShapeRef;
 use bfm_spectral::SpectralBasis;
 use ndarray::Array2;
 
+use crate::candidate::{CandidateScore, Screened, Start, StartOrigin};
 use crate::constraints::{build_constraints_with, ConstraintSummary, UserDescriptors};
 use crate::coverage::collapsed;
 use crate::error::PipelineError;
@@ -23,7 +24,7 @@ use crate::progress::{timed, Progress, Stage, Timings};
 use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
 use crate::solve::{fmap_problem, minimize};
-use crate::starts::{screen_and_choose, sign_starts, CandidateScore, Screened, Start, StartOrigin};
+use crate::starts::{screen_and_choose, sign_starts};
 use crate::validate::check_matcher;
 
 /// The result of matching A to B.

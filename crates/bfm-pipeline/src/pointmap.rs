@@ -5,12 +5,12 @@ use bfm_refine::{BijectiveZoomOut, Features, Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
 
+use crate::candidate::{Screened, Start};
 use crate::detail::{detail_features, nn_step};
 use crate::error::PipelineError;
 use crate::options::{MatchOptions, RefineKind};
 use crate::recovery::Recovery;
 use crate::shape::{subsample, PreparedShape};
-use crate::starts::{Screened, Start};
 
 /// The point map A → B of `c` (`k × k`, coefficients on B to coefficients on A).
 pub fn point_map(

@@ -14,6 +14,7 @@ use bfm_spectral::Basis;
 use ndarray::{s, Array2};
 use rayon::prelude::*;
 
+use crate::candidate::{Start, StartOrigin};
 use crate::detail::detail_residual;
 use crate::error::PipelineError;
 use crate::options::MatchOptions;
@@ -21,7 +22,7 @@ use crate::orientation::{face_orientations, orientation_agreement};
 use crate::pointmap::{point_map, refine};
 use crate::recovery::Recovery;
 use crate::shape::PreparedShape;
-use crate::starts::{SignUpsampler, Start, StartOrigin};
+use crate::starts::SignUpsampler;
 
 /// A self-map counts as orientation-reversing when its [`orientation_agreement`] lies
 /// below this.
