@@ -27,7 +27,7 @@ use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
     CandidateRank, CandidateScore, DescriptorOptions, ExtrinsicScore, MatchOptions, PreparedShape,
-    Recovery, Start, StartOrigin, StartSearch,
+    Recovery, SelectionRule, Start, StartOrigin, StartSearch,
 };
 use clap::Parser;
 
@@ -54,7 +54,7 @@ struct Args {
     screened_only: bool,
     /// What ranks the candidates that keep the orientation: detail-coverage, detail,
     /// energy or extrinsic.
-    #[arg(long, default_value_t = StartSearch::default().rank)]
+    #[arg(long, default_value_t = StartSearch::default().rule.rank)]
     rank: CandidateRank,
     /// Also screen every candidate repaired through B's intrinsic symmetry.
     #[arg(long)]
@@ -88,7 +88,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         search: StartSearch {
             sign_starts: args.kept,
             sign_starts_widened: args.kept,
-            rank: args.rank,
+            rule: SelectionRule {
+                rank: args.rank,
+                ..StartSearch::default().rule
+            },
             ..StartSearch::default()
         },
         ..MatchOptions::default()
@@ -203,11 +206,11 @@ fn report(pairs: &[(String, Vec<Candidate>)], kept: usize, rank: CandidateRank) 
     let chosen = |k: usize, tolerance: f64, min_overlap: f64| {
         let value = mean(pairs.iter().map(|p| {
             let scores: Vec<CandidateScore> = p.1[..=k].iter().map(|c| c.screened).collect();
-            let rule = StartSearch {
+            let rule = SelectionRule {
                 orientation_tolerance: tolerance,
                 min_overlap,
                 rank,
-                ..StartSearch::default()
+                ..SelectionRule::default()
             };
             p.1[choose(&scores, &rule).unwrap_or(0)].full_error
         }));

@@ -129,7 +129,7 @@ impl ExtrinsicScore {
         options: &MatchOptions,
     ) -> Result<Option<Self>, PipelineError> {
         let search = &options.search;
-        if search.is_on() && search.rank.uses_extrinsic() {
+        if search.is_on() && search.rule.rank.uses_extrinsic() {
             Ok(Some(Self::new(a, b, options)?))
         } else {
             Ok(None)

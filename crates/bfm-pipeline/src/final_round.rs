@@ -45,8 +45,8 @@ pub struct FinalRound {
 /// map is scored like a screened one ([`candidate_score`], the overlap against the
 /// descriptor solve's screened map) and [`crate::choose`] picks one, which replaces the
 /// screening's choice only if its rank is lower by more than
-/// [`crate::StartSearch::final_margin`] and its orientation agreement at most half the
-/// [`crate::StartSearch::orientation_tolerance`] lower.
+/// [`crate::SelectionRule::final_margin`] and its orientation agreement at most half the
+/// [`crate::SelectionRule::orientation_tolerance`] lower.
 ///
 /// The screening refines on 500 samples and compares candidates before the last
 /// refinement has settled them: on the FAUST pairs the screening gets wrong, the best
@@ -64,9 +64,9 @@ pub fn final_round(
     recovery: &Recovery,
 ) -> Result<FinalRound, PipelineError> {
     let search = &options.search;
-    let rank = search.rank;
+    let rank = search.rule.rank;
     let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
-    let eligible = eligible(&scores, search);
+    let eligible = eligible(&scores, &search.rule);
     let mut order: Vec<usize> = (0..screened.len()).filter(|&i| eligible[i]).collect();
     order.sort_by(|&i, &j| {
         rank.key(&screened[i].score)
@@ -152,8 +152,8 @@ pub fn final_round(
     let winner = search.choose(&competing_scores).map_or(0, |w| competing[w]);
     let replaces = |i: usize| {
         let (new, old) = (&scores[i], &scores[0]);
-        rank.key(new) < (1.0 - search.final_margin) * rank.key(old)
-            && new.agreement >= old.agreement - search.orientation_tolerance / 2.0
+        rank.key(new) < (1.0 - search.rule.final_margin) * rank.key(old)
+            && new.agreement >= old.agreement - search.rule.orientation_tolerance / 2.0
     };
     let chosen = if replaces(winner) { winner } else { 0 };
     let finalists: Vec<(Start, CandidateScore)> = entrants
@@ -205,9 +205,9 @@ pub fn repair_competes(repaired: &CandidateScore, original: &CandidateScore) -> 
 
 /// Whether the screening's choice `chosen` among `screened` (the descriptor solve first)
 /// goes to the final round: its orientation agreement lies below
-/// [`StartSearch::final_below`] and the two independent kinds of start do not confirm each
+/// [`crate::SelectionRule::final_below`] and the two independent kinds of start do not confirm each
 /// other there — the descriptor solve's screened map and every other candidate's overlap
-/// the chosen one on less than [`StartSearch::confirm_overlap`] of A (for the descriptor
+/// the chosen one on less than [`crate::SelectionRule::confirm_overlap`] of A (for the descriptor
 /// solve chosen, every other candidate; for another chosen, the descriptor solve). Never
 /// when the overlap test was waived ([`crate::overlap_waived`]): the confirmation and the
 /// final round's rule lean on the descriptor solve, which the waiver has found turned.
@@ -220,20 +220,21 @@ pub fn needs_final_round(
     let Some(choice) = screened.get(chosen) else {
         return false;
     };
-    if !search.is_on() || screened.len() < 2 || choice.score.agreement >= search.final_below {
+    if !search.is_on() || screened.len() < 2 || choice.score.agreement >= search.rule.final_below {
         return false;
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
-    if overlap_waived(&scores, search) {
+    if overlap_waived(&scores, &search.rule) {
         return false;
     }
-    let overlap = |other: &Screened| map_overlap(b, &choice.map, &other.map, search.overlap_radius);
+    let overlap =
+        |other: &Screened| map_overlap(b, &choice.map, &other.map, search.rule.overlap_radius);
     let confirmed = if chosen == 0 {
         screened[1..]
             .iter()
-            .any(|other| overlap(other) >= search.confirm_overlap)
+            .any(|other| overlap(other) >= search.rule.confirm_overlap)
     } else {
-        overlap(&screened[0]) >= search.confirm_overlap
+        overlap(&screened[0]) >= search.rule.confirm_overlap
     };
     !confirmed
 }
@@ -241,7 +242,7 @@ pub fn needs_final_round(
 /// Whether two point maps A → B send at least [`DUPLICATE_MAP_OVERLAP`] of A within the
 /// overlap radius of each other ([`map_overlap`]).
 fn same_map(b: &PreparedShape, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
-    map_overlap(b.mesh(), x, y, search.overlap_radius) >= DUPLICATE_MAP_OVERLAP
+    map_overlap(b.mesh(), x, y, search.rule.overlap_radius) >= DUPLICATE_MAP_OVERLAP
 }
 
 /// Overlap from which two screened maps count as one finalist.
@@ -300,7 +301,7 @@ mod tests {
     fn an_unconfirmed_choice_below_the_agreement_goes_to_the_final_round() {
         let (b, here, elsewhere) = grid_and_two_maps();
         let search = StartSearch::default();
-        let low = search.final_below - 0.1;
+        let low = search.rule.final_below - 0.1;
         // The descriptor solve chosen, a sign start elsewhere: unconfirmed.
         let split = [
             screened(here.clone(), low),
@@ -341,15 +342,13 @@ mod tests {
         turned.score.overlap = 0.0;
         let waived = [screened(here, 0.5), turned];
         let scores: Vec<CandidateScore> = waived.iter().map(|s| s.score).collect();
-        assert!(overlap_waived(&scores, &search));
+        assert!(overlap_waived(&scores, &search.rule));
         assert_eq!(search.choose(&scores), Some(1));
         assert!(!needs_final_round(&b, &waived, 1, &search));
         // Without the waiver the same choice would go to the final round.
-        let kept = StartSearch {
-            overlap_waiver: 1.0,
-            ..search
-        };
-        assert!(!overlap_waived(&scores, &kept));
+        let mut kept = search.clone();
+        kept.rule.overlap_waiver = 1.0;
+        assert!(!overlap_waived(&scores, &kept.rule));
         assert!(needs_final_round(&b, &waived, 1, &kept));
     }
 }

@@ -31,10 +31,10 @@
 //!    which the intrinsic energy does not) per fraction of B its map covers
 //!    ([`bfm_assign::coverage`]: folds cover less); [`choose`] keeps one
 //!    ([`StartSearch`]). When
-//!    the chosen map agrees below [`StartSearch::widen_below`], more sign starts and the
+//!    the chosen map agrees below [`SelectionRule::widen_below`], more sign starts and the
 //!    descriptor solve with a stronger orientation term ([`StartOrigin::Oriented`]) are
 //!    screened too, and the choice is made again. When the choice still agrees below
-//!    [`StartSearch::final_below`] and no independent start confirms it
+//!    [`SelectionRule::final_below`] and no independent start confirms it
 //!    ([`needs_final_round`]), the [`final_round`] refines the best candidates fully, each
 //!    also with its left/right flips repaired through B's intrinsic symmetry
 //!    ([`repair_flips`], [`intrinsic_symmetry`]; a repaired map competes only if it covers
@@ -80,6 +80,7 @@ mod orientation;
 mod pointmap;
 mod progress;
 mod recovery;
+mod result;
 mod select;
 mod shape;
 mod solve;
@@ -101,18 +102,17 @@ pub use final_round::{
     REPAIR_COVERAGE_SLACK,
 };
 pub use input::{ConditionedMesh, Repairs};
-pub use matcher::{
-    match_prepared, match_shapes, oriented_start, MatchResult, Matcher, MatcherBuilder,
-};
+pub use matcher::{match_prepared, match_shapes, oriented_start, Matcher, MatcherBuilder};
 pub use options::{
     descriptor_list, parse_count_or_off, parse_descriptor_list, BasisOptions, CandidateRank,
     DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    Preset, RecoveryKind, RefineKind, RefineOptions, StartSearch, UnknownChoice,
+    Preset, RecoveryKind, RefineKind, RefineOptions, SelectionRule, StartSearch, UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use pointmap::{point_map, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use recovery::Recovery;
+pub use result::MatchResult;
 pub use select::{choose, eligible, map_overlap, overlap_waived};
 pub use shape::{Preparation, PreparedShape};
 pub use solve::{fmap_energy, fmap_problem, minimize, solve_fmap};

@@ -1,10 +1,10 @@
 //! The rule that chooses among screened candidates: the overlap test against the
-//! descriptor solve, the orientation tolerance, and the rank ([`StartSearch`]).
+//! descriptor solve, the orientation tolerance, and the rank ([`SelectionRule`]).
 
 use bfm_mesh::TriMesh;
 
 use crate::candidate::CandidateScore;
-use crate::options::StartSearch;
+use crate::options::SelectionRule;
 
 /// The fraction of A's vertices that the point maps `x` and `y` (A → B) send within
 /// `radius · √area(B)` of each other (straight-line distance on B).
@@ -20,11 +20,11 @@ pub fn map_overlap(b: &TriMesh, x: &[usize], y: &[usize], radius: f64) -> f64 {
 }
 
 /// The index of the chosen candidate. Candidates that overlap the descriptor solve's map
-/// on less than `search.min_overlap` of A are out ([`eligible`]: unless the test is waived
+/// on less than `rule.min_overlap` of A are out ([`eligible`]: unless the test is waived
 /// because everything it admits is poorly oriented; `min_overlap = 0` turns the test off, as
-/// [`StartSearch::extrinsic`] does: its rank sees the turned maps the test keeps out);
+/// [`crate::StartSearch::extrinsic`] does: its rank sees the turned maps the test keeps out);
 /// among the rest, those whose orientation agreement is within
-/// `search.orientation_tolerance` of the best one compete, and the lowest `search.rank`
+/// `rule.orientation_tolerance` of the best one compete, and the lowest `rule.rank`
 /// wins (energy, detail residual, detail residual per covered fraction of B, or extrinsic
 /// residual; the first on ties). `None` when no candidate is left.
 ///
@@ -39,44 +39,44 @@ pub fn map_overlap(b: &TriMesh, x: &[usize], y: &[usize], radius: f64) -> f64 {
 /// partial flip can carry the detail as well as the correct map (one leg onto the other);
 /// it folds, though, and covers less of B, which [`crate::CandidateRank::DetailPerCoverage`]
 /// counts.
-pub fn choose(scores: &[CandidateScore], search: &StartSearch) -> Option<usize> {
-    let rank = search.rank;
-    let eligible = eligible(scores, search);
+pub fn choose(scores: &[CandidateScore], rule: &SelectionRule) -> Option<usize> {
+    let rank = rule.rank;
+    let eligible = eligible(scores, rule);
     let best = best_agreement(scores, &eligible);
     let key = |s: &CandidateScore| rank.key(s);
     scores
         .iter()
         .enumerate()
-        .filter(|&(i, s)| eligible[i] && s.agreement >= best - search.orientation_tolerance)
+        .filter(|&(i, s)| eligible[i] && s.agreement >= best - rule.orientation_tolerance)
         .min_by(|x, y| key(x.1).total_cmp(&key(y.1)))
         .map(|(i, _)| i)
 }
 
 /// Which of `scores` may compete at all: those that pass the overlap test
-/// ([`StartSearch::min_overlap`]; none when none does), or every one when the test is
-/// waived ([`StartSearch::overlap_waiver`]).
-pub fn eligible(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
-    if overlap_waived(scores, search) {
+/// ([`SelectionRule::min_overlap`]; none when none does), or every one when the test is
+/// waived ([`SelectionRule::overlap_waiver`]).
+pub fn eligible(scores: &[CandidateScore], rule: &SelectionRule) -> Vec<bool> {
+    if overlap_waived(scores, rule) {
         vec![true; scores.len()]
     } else {
-        overlap_passes(scores, search)
+        overlap_passes(scores, rule)
     }
 }
 
-/// Whether the overlap test is waived for `scores` ([`StartSearch::overlap_waiver`]): some
+/// Whether the overlap test is waived for `scores` ([`SelectionRule::overlap_waiver`]): some
 /// candidate passes it, and the best orientation agreement among those that do lies more
 /// than the waiver below the best of all.
-pub fn overlap_waived(scores: &[CandidateScore], search: &StartSearch) -> bool {
-    let best_passing = best_agreement(scores, &overlap_passes(scores, search));
+pub fn overlap_waived(scores: &[CandidateScore], rule: &SelectionRule) -> bool {
+    let best_passing = best_agreement(scores, &overlap_passes(scores, rule));
     let best = best_agreement(scores, &vec![true; scores.len()]);
-    best_passing.is_finite() && best_passing < best - search.overlap_waiver
+    best_passing.is_finite() && best_passing < best - rule.overlap_waiver
 }
 
-/// Which of `scores` pass the overlap test ([`StartSearch::min_overlap`]; all when it is 0).
-fn overlap_passes(scores: &[CandidateScore], search: &StartSearch) -> Vec<bool> {
+/// Which of `scores` pass the overlap test ([`SelectionRule::min_overlap`]; all when it is 0).
+fn overlap_passes(scores: &[CandidateScore], rule: &SelectionRule) -> Vec<bool> {
     scores
         .iter()
-        .map(|s| s.overlap >= search.min_overlap)
+        .map(|s| s.overlap >= rule.min_overlap)
         .collect()
 }
 
@@ -93,16 +93,16 @@ fn best_agreement(scores: &[CandidateScore], among: &[bool]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::options::CandidateRank;
+    use crate::options::{CandidateRank, StartSearch};
 
     /// The rule with this tolerance, minimum overlap and rank, the overlap never waived.
-    fn rule(tolerance: f64, min_overlap: f64, rank: CandidateRank) -> StartSearch {
-        StartSearch {
+    fn rule(tolerance: f64, min_overlap: f64, rank: CandidateRank) -> SelectionRule {
+        SelectionRule {
             orientation_tolerance: tolerance,
             min_overlap,
             rank,
             overlap_waiver: 1.0,
-            ..StartSearch::default()
+            ..SelectionRule::default()
         }
     }
 
@@ -155,9 +155,9 @@ mod tests {
             with(0.9, 0.0, 1e-3),
             with(0.5, 0.0, 1e-4),
         ];
-        let search = |tolerance: f64| StartSearch {
+        let search = |tolerance: f64| SelectionRule {
             orientation_tolerance: tolerance,
-            ..StartSearch::default().extrinsic()
+            ..StartSearch::default().extrinsic().rule
         };
         assert_eq!(search(0.1).min_overlap, 0.0);
         assert_eq!(choose(&scores, &search(0.1)), Some(1));
@@ -178,7 +178,7 @@ mod tests {
         // The descriptor solve (first) is partly turned inside out; the well-oriented
         // start overlaps it nowhere.
         let scores = [score(0.55, 1.0, 0.3, 1.0), score(0.90, 1.0, 0.2, 0.0)];
-        let waived = |waiver: f64| StartSearch {
+        let waived = |waiver: f64| SelectionRule {
             overlap_waiver: waiver,
             ..rule(0.1, 0.2, CandidateRank::Detail)
         };

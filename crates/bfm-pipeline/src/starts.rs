@@ -21,7 +21,7 @@ use crate::shape::{subsample, PreparedShape};
 
 /// The `max(search.sign_starts, search.sign_starts_widened)` sign starts of lowest energy, distinct
 /// from each other (the pipeline screens the first `search.sign_starts`, and the rest when the
-/// search widens, [`StartSearch::widen_below`]).
+/// search widens, [`crate::SelectionRule::widen_below`]).
 ///
 /// Near-isometric shapes have nearly equal low eigenfunctions up to sign, so the map is
 /// close to `diag(±1)` on the first `m = search.sign_functions` of them (after the
@@ -205,7 +205,7 @@ pub fn candidate_score(
     let (k_a, k_b) = problem.shape();
     let c = fmap_from_pointmap(&b.basis, &a.basis, map, k_a, k_b)?;
     let overlap = reference.map_or(1.0, |r| {
-        map_overlap(b.mesh(), r, map, options.search.overlap_radius)
+        map_overlap(b.mesh(), r, map, options.search.rule.overlap_radius)
     });
     Ok(CandidateScore {
         agreement: crate::orientation_agreement(a.mesh(), b.mesh(), map),
@@ -219,7 +219,7 @@ pub fn candidate_score(
 
 /// Screens `starts` in order (the descriptor solve first, the reference of the overlaps)
 /// and [`choose`]s among them; when the chosen candidate's orientation agreement lies
-/// below [`StartSearch::widen_below`], screens `reserve` too (appended to `starts`) and
+/// below [`crate::SelectionRule::widen_below`], screens `reserve` too (appended to `starts`) and
 /// chooses again among all. Returns the screened candidates, in the order of `starts`,
 /// and the index of the chosen one (0 when no candidate passes the rule).
 pub(crate) fn screen_and_choose(
@@ -283,7 +283,7 @@ pub(crate) fn screen_and_choose(
     let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
     screen_all(starts, &mut screened)?;
     let mut index = chosen(&screened);
-    if screened[index].score.agreement < search.widen_below {
+    if screened[index].score.agreement < search.rule.widen_below {
         let mut more = reserve()?;
         screen_all(&more, &mut screened)?;
         starts.append(&mut more);

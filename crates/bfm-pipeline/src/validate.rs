@@ -34,18 +34,18 @@ pub const OPTION_FIELDS: &[&str] = &[
     "search.samples",
     "search.step",
     "search.screen_k",
-    "search.widen_below",
+    "search.rule.widen_below",
     "search.widen_orientation",
-    "search.final_below",
-    "search.confirm_overlap",
+    "search.rule.final_below",
+    "search.rule.confirm_overlap",
     "search.finalists",
-    "search.final_margin",
+    "search.rule.final_margin",
     "search.repair_k",
-    "search.orientation_tolerance",
+    "search.rule.orientation_tolerance",
     "search.detail_weight",
-    "search.overlap_radius",
-    "search.min_overlap",
-    "search.overlap_waiver",
+    "search.rule.overlap_radius",
+    "search.rule.min_overlap",
+    "search.rule.overlap_waiver",
 ];
 
 /// Rejects options that cannot work on meshes `a` and `b` before any work is done: sizes
@@ -154,7 +154,7 @@ fn check_sizes(n_a: usize, n_b: usize, options: &MatchOptions) -> Result<(), Pip
         ));
     }
     // The flip repair runs in the final round only.
-    let repairs = search.is_on() && search.repair && search.final_below > 0.0;
+    let repairs = search.is_on() && search.repair && search.rule.final_below > 0.0;
     if repairs && (search.repair_k == 0 || search.repair_k > k) {
         return invalid(format!(
             "`search.repair_k` = {} is outside 1..={k} (1..=`basis.k`): the flip repair \
@@ -205,27 +205,30 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
         }
     }
     for (name, value) in [
-        ("search.orientation_tolerance", search.orientation_tolerance),
-        ("search.min_overlap", search.min_overlap),
-        ("search.overlap_waiver", search.overlap_waiver),
-        ("search.widen_below", search.widen_below),
-        ("search.final_below", search.final_below),
-        ("search.confirm_overlap", search.confirm_overlap),
+        (
+            "search.rule.orientation_tolerance",
+            search.rule.orientation_tolerance,
+        ),
+        ("search.rule.min_overlap", search.rule.min_overlap),
+        ("search.rule.overlap_waiver", search.rule.overlap_waiver),
+        ("search.rule.widen_below", search.rule.widen_below),
+        ("search.rule.final_below", search.rule.final_below),
+        ("search.rule.confirm_overlap", search.rule.confirm_overlap),
     ] {
         if !(0.0..=1.0).contains(&value) {
             return invalid(format!("`{name}` = {value} must lie in [0, 1]"));
         }
     }
-    if !(search.overlap_radius > 0.0 && search.overlap_radius <= 1.0) {
+    if !(search.rule.overlap_radius > 0.0 && search.rule.overlap_radius <= 1.0) {
         return invalid(format!(
-            "`search.overlap_radius` = {} must lie in (0, 1]",
-            search.overlap_radius
+            "`search.rule.overlap_radius` = {} must lie in (0, 1]",
+            search.rule.overlap_radius
         ));
     }
-    if !(0.0..1.0).contains(&search.final_margin) {
+    if !(0.0..1.0).contains(&search.rule.final_margin) {
         return invalid(format!(
-            "`search.final_margin` = {} must lie in [0, 1)",
-            search.final_margin
+            "`search.rule.final_margin` = {} must lie in [0, 1)",
+            search.rule.final_margin
         ));
     }
     if search.sign_functions > 16 {

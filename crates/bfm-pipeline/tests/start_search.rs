@@ -6,7 +6,7 @@ use bfm_pipeline::{
     build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
     orientation_agreement, refine_chosen, screen, sign_starts, BasisOptions, CandidateRank,
     DescriptorOptions, ExtrinsicScore, MatchOptions, PipelineError, PreparedShape, Recovery,
-    RefineOptions, Screened, Silent, Stage, Start, StartOrigin, StartSearch,
+    RefineOptions, Screened, SelectionRule, Silent, Stage, Start, StartOrigin, StartSearch,
     DUPLICATE_START_DISTANCE,
 };
 
@@ -76,8 +76,11 @@ fn results_report_the_screened_candidates_and_the_chosen_start() {
                 ..options.clone().refine
             },
             search: StartSearch {
-                rank: CandidateRank::Energy,
                 detail_weight: 0.0,
+                rule: SelectionRule {
+                    rank: CandidateRank::Energy,
+                    ..options.search.clone().rule
+                },
                 ..options.search.clone()
             },
             ..options.clone()
@@ -101,7 +104,10 @@ fn a_widened_search_screens_more_starts_and_chooses_among_all() {
                 search: StartSearch {
                     sign_starts: 1,
                     sign_starts_widened: 3,
-                    widen_below,
+                    rule: SelectionRule {
+                        widen_below,
+                        ..options.search.clone().rule
+                    },
                     ..options.search.clone()
                 },
                 ..options.clone()
@@ -226,7 +232,10 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
             // With an unreachable margin the screened choice stays.
             let strict = MatchOptions {
                 search: StartSearch {
-                    final_margin: 0.99,
+                    rule: SelectionRule {
+                        final_margin: 0.99,
+                        ..options.search.clone().rule
+                    },
                     ..options.search.clone()
                 },
                 ..options.clone()
@@ -303,17 +312,23 @@ fn impossible_search_options_are_rejected() {
         let cases = [
             (
                 StartSearch {
-                    orientation_tolerance: 1.5,
+                    rule: SelectionRule {
+                        orientation_tolerance: 1.5,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.orientation_tolerance`",
+                "`search.rule.orientation_tolerance`",
             ),
             (
                 StartSearch {
-                    orientation_tolerance: f64::NAN,
+                    rule: SelectionRule {
+                        orientation_tolerance: f64::NAN,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.orientation_tolerance`",
+                "`search.rule.orientation_tolerance`",
             ),
             (
                 StartSearch {
@@ -359,10 +374,13 @@ fn impossible_search_options_are_rejected() {
             ),
             (
                 StartSearch {
-                    widen_below: 1.5,
+                    rule: SelectionRule {
+                        widen_below: 1.5,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.widen_below`",
+                "`search.rule.widen_below`",
             ),
             (
                 StartSearch {
@@ -373,24 +391,33 @@ fn impossible_search_options_are_rejected() {
             ),
             (
                 StartSearch {
-                    final_below: -0.1,
+                    rule: SelectionRule {
+                        final_below: -0.1,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.final_below`",
+                "`search.rule.final_below`",
             ),
             (
                 StartSearch {
-                    confirm_overlap: 2.0,
+                    rule: SelectionRule {
+                        confirm_overlap: 2.0,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.confirm_overlap`",
+                "`search.rule.confirm_overlap`",
             ),
             (
                 StartSearch {
-                    final_margin: 1.0,
+                    rule: SelectionRule {
+                        final_margin: 1.0,
+                        ..base.clone().rule
+                    },
                     ..base.clone()
                 },
-                "`search.final_margin`",
+                "`search.rule.final_margin`",
             ),
             (
                 StartSearch {

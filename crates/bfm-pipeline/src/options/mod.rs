@@ -15,7 +15,7 @@ pub use choice::{
     RecoveryKind, RefineKind, UnknownChoice,
 };
 pub use preset::Preset;
-pub use search::{CandidateRank, StartSearch};
+pub use search::{CandidateRank, SelectionRule, StartSearch};
 
 use bfm_descriptors::{DescriptorKind, ShellDetail};
 use bfm_fmap::LbfgsOptions;

@@ -22,7 +22,7 @@ pub enum Preset {
     /// The default without its most expensive stages: no start search and no final round
     /// (the descriptor solve refined by ZoomOut and aligned).
     Fast,
-    /// Every sign start, ranked by the extrinsic residual ([`StartSearch::extrinsic`]): for
+    /// Every sign start, ranked by the extrinsic residual ([`crate::StartSearch::extrinsic`]): for
     /// animals of different species.
     Extrinsic,
     /// No orientation term.

@@ -6,16 +6,23 @@ use serde::{Deserialize, Serialize};
 use super::choice::named_choice;
 
 /// Starting maps tried besides the descriptor solve ([`crate::sign_starts`]), and the
-/// rule that picks one of them ([`crate::choose`]).
+/// rule that picks one of them ([`StartSearch::rule`], [`crate::choose`]).
+///
+/// The search runs in up to three rounds, each a set of candidates made here and chosen
+/// among by the rule: the descriptor solve and the first `sign_starts` sign starts; when the
+/// choice is poorly oriented ([`SelectionRule::widen_below`]), up to `sign_starts_widened`
+/// sign starts and the descriptor solve with the orientation term at `widen_orientation`;
+/// when it is still poorly oriented and unconfirmed ([`SelectionRule::final_below`]), the
+/// `finalists` best refined fully, each also with its flips repaired (`repair`).
 ///
 /// The descriptor solve leaves some pairs partially flipped (limbs or sides swapped),
 /// because intrinsic descriptors are symmetric and its orientation term is the only
 /// left/right cue. The sign search starts from descriptor-free guesses instead. Every
 /// start is *screened* — refined like the final map but on `samples` points and `step`
 /// functions at a time — and scored by orientation agreement, overlap with the descriptor
-/// solve's map, and shell-detail residual (or energy, [`StartSearch::rank`]); only the
+/// solve's map, and shell-detail residual (or energy, [`SelectionRule::rank`]); only the
 /// chosen start gets the full refinement. `sign_functions = 0` turns the search off. How
-/// each threshold was chosen: docs/experiments.md.
+/// each value was chosen: docs/experiments.md.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct StartSearch {
@@ -35,38 +42,16 @@ pub struct StartSearch {
     /// each other ([`crate::DUPLICATE_START_DISTANCE`]).
     pub sign_starts: usize,
     /// Sign starts screened in all when the search widens (see
-    /// [`StartSearch::widen_below`]; at most `sign_starts` of them otherwise).
+    /// [`SelectionRule::widen_below`]; at most `sign_starts` of them otherwise).
     pub sign_starts_widened: usize,
-    /// When the chosen candidate's orientation agreement lies below this (a map partly
-    /// turned inside out), the next sign starts by energy are screened too, up to
-    /// [`StartSearch::sign_starts_widened`], and the choice is made again among all (in
-    /// `[0, 1]`; 0: never).
-    pub widen_below: f64,
     /// When the search widens, the descriptor solve is tried again with the
     /// orientation-preserving term at this weight ([`crate::StartOrigin::Oriented`]; ≥ 0,
     /// 0: not tried; ignored when [`crate::EnergyOptions::orientation`] is off; 1 weighs it
     /// like the descriptor term).
     pub widen_orientation: f64,
-    /// When the chosen candidate's orientation agreement lies below this (after the
-    /// widening), no independent start confirms it ([`StartSearch::confirm_overlap`]) and
-    /// the overlap test was not waived ([`StartSearch::overlap_waiver`];
-    /// [`crate::needs_final_round`]), the choice goes to a **final round**
-    /// ([`crate::final_round`]): the
-    /// [`StartSearch::finalists`] best eligible screened candidates, and each of them
-    /// repaired through B's intrinsic symmetry ([`StartSearch::repair`]), are refined
-    /// fully, and the rule chooses among their final maps (in `[0, 1]`; 0: never).
-    pub final_below: f64,
-    /// The descriptor solve and a sign start confirm each other when their screened maps
-    /// send at least this fraction of A to the same place ([`crate::map_overlap`]; in
-    /// `[0, 1]`); a confirmed choice skips the final round.
-    pub confirm_overlap: f64,
     /// Screened candidates refined fully in the final round: those that pass the overlap
-    /// test, lowest [`StartSearch::rank`] first (≥ 1).
+    /// test, lowest [`SelectionRule::rank`] first (≥ 1).
     pub finalists: usize,
-    /// In the final round, another candidate replaces the screened choice only when its
-    /// final map ranks lower by more than this fraction (in `[0, 1)`; 0, the default: any
-    /// lower rank).
-    pub final_margin: f64,
     /// Whether the final round also refines each finalist's screened map with its flipped
     /// parts composed with B's left/right symmetry ([`crate::repair_flips`],
     /// [`crate::intrinsic_symmetry`]; [`crate::StartOrigin::Repaired`]).
@@ -74,37 +59,21 @@ pub struct StartSearch {
     /// Basis functions of A to which the per-vertex orientation is low-passed to find the
     /// flipped parts ([`crate::repair_flips`]; ≥ 1).
     pub repair_k: usize,
-    /// Screened candidates whose orientation agreement lies within this of the best one
-    /// compete by [`StartSearch::rank`] (in `[0, 1]`).
-    pub orientation_tolerance: f64,
-    /// What the competing candidates are ranked by.
-    pub rank: CandidateRank,
     /// Weight of the shell detail ([`crate::DescriptorOptions::detail_k`]) in the nearest-neighbour
     /// steps of the sign starts' upsampling (relative to one basis function; 0: the
     /// spectral embedding alone). It steers the upsampled maps away from front/back
     /// rotations of a body.
     pub detail_weight: f64,
-    /// Two maps send a vertex to the same place when their images lie within this
-    /// fraction of `√area(B)` ([`crate::map_overlap`]; in `(0, 1]`).
-    pub overlap_radius: f64,
-    /// A sign start competes only if it sends at least this fraction of A to the same
-    /// place as the descriptor solve (in `[0, 1]`), unless the test is waived
-    /// ([`StartSearch::overlap_waiver`]).
-    pub min_overlap: f64,
-    /// The overlap test is waived, and every candidate competes, when the best orientation
-    /// agreement among the candidates it admits lies more than this below the best of all
-    /// (in `[0, 1]`; 1: never waived). The test assumes the descriptor solve is right up to
-    /// local errors; when every candidate near it is partly turned inside out while another
-    /// keeps the orientation, the descriptor solve itself is the turned map (animals of
-    /// different species, head to tail), and the test would keep the correct starts out.
-    pub overlap_waiver: f64,
+    /// The thresholds and the rank by which the screened candidates are chosen, and when
+    /// the search widens or goes to its final round.
+    pub rule: SelectionRule,
 }
 
 impl StartSearch {
     /// This search made for pairs of different species (animals of several kinds): every
     /// distinct sign start screened ([`StartSearch::sign_starts`] and
     /// [`StartSearch::sign_starts_widened`] 32, all of the default 2⁵), ranked by
-    /// [`CandidateRank::Extrinsic`] with the overlap test off ([`StartSearch::min_overlap`]
+    /// [`CandidateRank::Extrinsic`] with the overlap test off ([`SelectionRule::min_overlap`]
     /// 0: the test keeps the correct starts out where the descriptor solve is turned, and
     /// the waiver alone does not let all of them back), no final round. It repairs animals
     /// turned head to tail, and turns some humans around (docs/results.md).
@@ -114,9 +83,12 @@ impl StartSearch {
         Self {
             sign_starts: 32,
             sign_starts_widened: 32,
-            final_below: 0.0,
-            rank: CandidateRank::Extrinsic,
-            min_overlap: 0.0,
+            rule: SelectionRule {
+                final_below: 0.0,
+                rank: CandidateRank::Extrinsic,
+                min_overlap: 0.0,
+                ..self.rule
+            },
             ..self
         }
     }
@@ -136,12 +108,12 @@ impl StartSearch {
 
     /// Whether the search uses the shell detail ([`crate::PreparedShape::detail`]).
     pub fn uses_detail(&self) -> bool {
-        self.is_on() && (self.rank.uses_detail() || self.detail_weight > 0.0)
+        self.is_on() && (self.rule.rank.uses_detail() || self.detail_weight > 0.0)
     }
 
     /// The candidate these options choose among `scores` ([`crate::choose`]).
     pub fn choose(&self, scores: &[crate::CandidateScore]) -> Option<usize> {
-        crate::choose(scores, self)
+        crate::choose(scores, &self.rule)
     }
 }
 
@@ -154,20 +126,77 @@ impl Default for StartSearch {
             screen_k: None,
             sign_starts: 2,
             sign_starts_widened: 6,
-            widen_below: 0.85,
             widen_orientation: 1.0,
-            final_below: 0.95,
-            confirm_overlap: 0.8,
             finalists: 8,
-            final_margin: 0.0,
             repair: true,
             repair_k: 20,
-            orientation_tolerance: 0.1,
-            rank: CandidateRank::DetailPerCoverage,
             detail_weight: 6.0,
-            overlap_radius: 0.1,
+            rule: SelectionRule::default(),
+        }
+    }
+}
+
+/// How the start search chooses: which screened candidates compete, what ranks them, and
+/// when it widens or goes to a final round. Every threshold of the choice is a field here;
+/// how the candidates are made is [`StartSearch`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SelectionRule {
+    /// What the competing candidates are ranked by.
+    pub rank: CandidateRank,
+    /// Screened candidates whose orientation agreement lies within this of the best one
+    /// compete by [`SelectionRule::rank`] (in `[0, 1]`).
+    pub orientation_tolerance: f64,
+    /// A sign start competes only if it sends at least this fraction of A to the same
+    /// place as the descriptor solve (in `[0, 1]`), unless the test is waived
+    /// ([`SelectionRule::overlap_waiver`]).
+    pub min_overlap: f64,
+    /// The overlap test is waived, and every candidate competes, when the best orientation
+    /// agreement among the candidates it admits lies more than this below the best of all
+    /// (in `[0, 1]`; 1: never waived). The test assumes the descriptor solve is right up to
+    /// local errors; when every candidate near it is partly turned inside out while another
+    /// keeps the orientation, the descriptor solve itself is the turned map (animals of
+    /// different species, head to tail), and the test would keep the correct starts out.
+    pub overlap_waiver: f64,
+    /// Two maps send a vertex to the same place when their images lie within this
+    /// fraction of `√area(B)` ([`crate::map_overlap`]; in `(0, 1]`).
+    pub overlap_radius: f64,
+    /// When the chosen candidate's orientation agreement lies below this (a map partly
+    /// turned inside out), the next sign starts by energy are screened too, up to
+    /// [`StartSearch::sign_starts_widened`], and the choice is made again among all (in
+    /// `[0, 1]`; 0: never).
+    pub widen_below: f64,
+    /// When the chosen candidate's orientation agreement lies below this (after the
+    /// widening), no independent start confirms it ([`SelectionRule::confirm_overlap`]) and
+    /// the overlap test was not waived ([`SelectionRule::overlap_waiver`];
+    /// [`crate::needs_final_round`]), the choice goes to a **final round**
+    /// ([`crate::final_round`]): the
+    /// [`StartSearch::finalists`] best eligible screened candidates, and each of them
+    /// repaired through B's intrinsic symmetry ([`StartSearch::repair`]), are refined
+    /// fully, and the rule chooses among their final maps (in `[0, 1]`; 0: never).
+    pub final_below: f64,
+    /// The descriptor solve and a sign start confirm each other when their screened maps
+    /// send at least this fraction of A to the same place ([`crate::map_overlap`]; in
+    /// `[0, 1]`); a confirmed choice skips the final round.
+    pub confirm_overlap: f64,
+    /// In the final round, another candidate replaces the screened choice only when its
+    /// final map ranks lower by more than this fraction (in `[0, 1)`; 0, the default: any
+    /// lower rank).
+    pub final_margin: f64,
+}
+
+impl Default for SelectionRule {
+    fn default() -> Self {
+        Self {
+            rank: CandidateRank::DetailPerCoverage,
+            orientation_tolerance: 0.1,
             min_overlap: 0.2,
             overlap_waiver: 0.2,
+            overlap_radius: 0.1,
+            widen_below: 0.85,
+            final_below: 0.95,
+            confirm_overlap: 0.8,
+            final_margin: 0.0,
         }
     }
 }
@@ -196,7 +225,7 @@ pub enum CandidateRank {
     /// human body turned around, though, fits about as well as the correct map (its front
     /// and back are alike at low frequency, and a change of pose costs the correct map
     /// more): not the default, see [`StartSearch::extrinsic`], which also turns the overlap
-    /// test off ([`StartSearch::min_overlap`] 0).
+    /// test off ([`SelectionRule::min_overlap`] 0).
     Extrinsic,
 }
 

@@ -211,20 +211,20 @@ impl PipelineArgs {
         );
         set(&mut search.sign_starts, self.sign_starts);
         set(&mut search.sign_starts_widened, self.sign_starts_widened);
-        set(&mut search.widen_below, self.widen_below);
+        set(&mut search.rule.widen_below, self.widen_below);
         set(&mut search.widen_orientation, self.widen_orientation);
-        set(&mut search.final_below, self.final_below);
+        set(&mut search.rule.final_below, self.final_below);
         set(&mut search.finalists, self.finalists);
-        set(&mut search.confirm_overlap, self.confirm_overlap);
-        set(&mut search.overlap_waiver, self.overlap_waiver);
-        set(&mut search.final_margin, self.final_margin);
+        set(&mut search.rule.confirm_overlap, self.confirm_overlap);
+        set(&mut search.rule.overlap_waiver, self.overlap_waiver);
+        set(&mut search.rule.final_margin, self.final_margin);
         set(&mut search.repair, self.repair.map(Switch::on));
         set(&mut search.repair_k, self.repair_k);
-        set(&mut search.rank, self.start_rank);
+        set(&mut search.rule.rank, self.start_rank);
         set(&mut search.detail_weight, self.start_detail_weight);
         // The extrinsic rank keeps no overlap test unless one is asked for.
         let extrinsic = (self.start_rank == Some(CandidateRank::Extrinsic)).then_some(0.0);
-        set(&mut search.min_overlap, self.min_overlap.or(extrinsic));
+        set(&mut search.rule.min_overlap, self.min_overlap.or(extrinsic));
         set(&mut o.recovery, self.recovery);
         let refine = &mut o.refine;
         set(&mut refine.kind, self.refine);
@@ -262,14 +262,14 @@ pub const FIELD_FLAGS: &[(&str, &str)] = &[
     ("search.sign_functions", "--sign-functions"),
     ("search.samples", "--start-samples"),
     ("search.screen_k", "--screen-k"),
-    ("search.widen_below", "--widen-below"),
+    ("search.rule.widen_below", "--widen-below"),
     ("search.widen_orientation", "--widen-orientation"),
-    ("search.final_below", "--final-below"),
-    ("search.confirm_overlap", "--confirm-overlap"),
-    ("search.overlap_waiver", "--overlap-waiver"),
-    ("search.min_overlap", "--min-overlap"),
+    ("search.rule.final_below", "--final-below"),
+    ("search.rule.confirm_overlap", "--confirm-overlap"),
+    ("search.rule.overlap_waiver", "--overlap-waiver"),
+    ("search.rule.min_overlap", "--min-overlap"),
     ("search.finalists", "--finalists"),
-    ("search.final_margin", "--final-margin"),
+    ("search.rule.final_margin", "--final-margin"),
     ("search.repair_k", "--repair-k"),
     ("search.detail_weight", "--start-detail-weight"),
 ];
