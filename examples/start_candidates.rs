@@ -27,7 +27,7 @@ use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
     CandidateRank, CandidateScore, DescriptorOptions, ExtrinsicScore, MatchOptions, PreparedShape,
-    Recovery, SelectionRule, Start, StartOrigin, StartSearch,
+    Recovery, SelectionRule, Start, StartOrigin, StartSearch, UserTerms,
 };
 use clap::Parser;
 
@@ -109,7 +109,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             origin: StartOrigin::Descriptors,
         }];
         starts.extend(sign_starts(&pa, &pb, &problem, &options.search)?);
-        starts.extend(oriented_start(&pa, &pb, &constraints, &options)?);
+        let none = UserTerms::default();
+        starts.extend(oriented_start(&pa, &pb, &constraints, &options, &none)?);
         let extrinsic = ExtrinsicScore::for_rank(&pa, &pb, &options)?;
         let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
             let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();

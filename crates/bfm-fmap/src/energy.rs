@@ -34,6 +34,30 @@ pub trait Energy: Send + Sync {
     }
 }
 
+/// A boxed term is a term (so that terms built at run time, `Box<dyn Energy>`, go into an
+/// [`crate::FmapProblem`] like any other).
+impl<E: Energy + ?Sized> Energy for Box<E> {
+    fn shape(&self) -> (usize, usize) {
+        (**self).shape()
+    }
+
+    fn value(&self, c: ArrayView2<'_, f64>) -> f64 {
+        (**self).value(c)
+    }
+
+    fn gradient(&self, c: ArrayView2<'_, f64>) -> Array2<f64> {
+        (**self).gradient(c)
+    }
+
+    fn row_quadratic(&self) -> Option<RowQuadratic> {
+        (**self).row_quadratic()
+    }
+
+    fn add_quadratic(&self, weight: f64, form: &mut Quadratic) -> bool {
+        (**self).add_quadratic(weight, form)
+    }
+}
+
 /// A quadratic energy in the entries of `C` (`k_n × k_m`), `xᵀ H x − 2 bᵀ x + const` with
 /// `x` the row-major vector of `C` (`x[i·k_m + j] = C[i, j]`).
 #[derive(Debug, Clone, PartialEq)]

@@ -63,8 +63,8 @@ pub fn build_constraints_with(
     options: &MatchOptions,
     user: &UserDescriptors,
 ) -> Result<(ConstraintSet, ConstraintSummary), PipelineError> {
-    let ca = ShapeContext::new(a.mesh(), &a.basis)?.with_geodesic(&a.geodesic)?;
-    let cb = ShapeContext::new(b.mesh(), &b.basis)?.with_geodesic(&b.geodesic)?;
+    let ca = ShapeContext::new(a.mesh(), &a.basis)?.with_geodesic(a.geodesic.as_ref())?;
+    let cb = ShapeContext::new(b.mesh(), &b.basis)?.with_geodesic(b.geodesic.as_ref())?;
     let mut set = ConstraintSet::new(a.mesh().n_vertices(), b.mesh().n_vertices());
     let mut summary = ConstraintSummary::default();
     for &kind in &options.descriptors.kinds {

@@ -77,6 +77,7 @@ mod input;
 mod matcher;
 mod options;
 mod orientation;
+mod parts;
 mod pointmap;
 mod progress;
 mod recovery;
@@ -109,13 +110,16 @@ pub use options::{
     Preset, RecoveryKind, RefineKind, RefineOptions, SelectionRule, StartSearch, UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
+pub use parts::{BuiltinDistances, DistanceMethod, Distances, ShapeParts};
 pub use pointmap::{point_map, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use recovery::Recovery;
 pub use result::MatchResult;
 pub use select::{choose, eligible, map_overlap, overlap_waived};
 pub use shape::{Preparation, PreparedShape};
-pub use solve::{fmap_energy, fmap_problem, minimize, solve_fmap};
+pub use solve::{
+    fmap_energy, fmap_problem, fmap_problem_with, minimize, solve_fmap, EnergyTerm, UserTerms,
+};
 pub use starts::{candidate_score, screen, sign_starts, DUPLICATE_START_DISTANCE};
 pub use surface::{laplace_operator, Surface};
 pub use symmetry::{

@@ -6,8 +6,9 @@ use std::sync::Arc;
 
 use bfm_assign::{coverage, many_to_one, PointMapRecovery};
 use bfm_descriptors::{ConstraintSet, Descriptor};
+use bfm_laplace::Discretization;
 use bfm_mesh::ShapeRef;
-use bfm_spectral::SpectralBasis;
+use bfm_spectral::{Eigensolver, SpectralBasis};
 
 use crate::candidate::{CandidateScore, Screened, Start, StartOrigin};
 use crate::constraints::{build_constraints_with, UserDescriptors};
@@ -18,12 +19,13 @@ use crate::final_round::{final_round, needs_final_round};
 use crate::input::{conditioned_landmarks, Repairs};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
+use crate::parts::{DistanceMethod, ShapeParts};
 use crate::pointmap::{point_map, refine_chosen};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::recovery::Recovery;
 use crate::result::MatchResult;
 use crate::shape::PreparedShape;
-use crate::solve::{fmap_problem, minimize};
+use crate::solve::{fmap_problem_with, minimize, EnergyTerm, UserTerms};
 use crate::starts::{screen_and_choose, sign_starts};
 use crate::validate::check_matcher;
 
@@ -50,6 +52,8 @@ pub struct Matcher {
     options: MatchOptions,
     recovery: Recovery,
     descriptors: UserDescriptors,
+    terms: UserTerms,
+    parts: ShapeParts,
 }
 
 impl Matcher {
@@ -68,6 +72,11 @@ impl Matcher {
         &self.recovery
     }
 
+    /// The eigensolver and distance method every shape is prepared with.
+    pub fn shape_parts(&self) -> &ShapeParts {
+        &self.parts
+    }
+
     /// The descriptor families of one's own appended to the options' built-in ones.
     pub fn descriptors(&self) -> &UserDescriptors {
         &self.descriptors
@@ -80,7 +89,7 @@ impl Matcher {
         shape: impl Into<ShapeRef<'s>>,
         label: char,
     ) -> Result<PreparedShape, PipelineError> {
-        PreparedShape::new(shape, &self.options, label)
+        PreparedShape::with_parts(shape, &self.options, &self.parts, label)
     }
 
     /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it
@@ -92,7 +101,7 @@ impl Matcher {
         basis: &SpectralBasis,
         label: char,
     ) -> Result<PreparedShape, PipelineError> {
-        PreparedShape::with_basis(shape, basis, &self.options, label)
+        PreparedShape::with_basis(shape, basis, &self.options, &self.parts, label)
     }
 
     /// Matches two shapes fully automatically: conditions and prepares both
@@ -111,7 +120,7 @@ impl Matcher {
         check_matcher(a, b, options, self.descriptors.0.len())?;
         let mut timings = Timings::default();
         let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
-            PreparedShape::pair(a, b, options)
+            PreparedShape::pair_with(a, b, options, &self.parts)
         })?;
         let mut result = self.match_prepared(&pa, &pb, progress)?;
         timings.stages.append(&mut result.timings.stages);
@@ -164,6 +173,8 @@ impl From<MatchOptions> for Matcher {
             options,
             recovery,
             descriptors: UserDescriptors::default(),
+            terms: UserTerms::default(),
+            parts: ShapeParts::default(),
         }
     }
 }
@@ -182,6 +193,8 @@ pub struct MatcherBuilder {
     options: MatchOptions,
     recovery: Option<Recovery>,
     descriptors: UserDescriptors,
+    terms: UserTerms,
+    parts: ShapeParts,
 }
 
 impl MatcherBuilder {
@@ -207,6 +220,40 @@ impl MatcherBuilder {
         self
     }
 
+    /// The discretization of both shapes' Laplacians when they are meshes, in place of the
+    /// one [`crate::BasisOptions::laplacian`] names ([`ShapeParts::discretization`]; a point
+    /// cloud keeps the point-cloud Laplacian). Shapes prepared with it record no Laplacian
+    /// ([`crate::Preparation::laplacian`]).
+    pub fn discretization(
+        mut self,
+        discretization: impl Discretization + Send + Sync + 'static,
+    ) -> Self {
+        self.parts.discretization = Some(Arc::new(discretization));
+        self
+    }
+
+    /// The eigensolver of both shapes' Laplacians, in place of the built-in shift-invert
+    /// Lanczos ([`ShapeParts::eigensolver`]): it must return the `k` smallest eigenpairs,
+    /// orthonormal for the operator's mass.
+    pub fn eigensolver(mut self, solver: impl Eigensolver + Send + Sync + 'static) -> Self {
+        self.parts.eigensolver = Some(Arc::new(solver));
+        self
+    }
+
+    /// The geodesic distances of both shapes, in place of fast marching
+    /// ([`ShapeParts::distances`]; the built-in others are [`crate::BuiltinDistances`]).
+    pub fn distances(mut self, method: impl DistanceMethod + 'static) -> Self {
+        self.parts.distances = Arc::new(method);
+        self
+    }
+
+    /// A term of one's own in the functional-map energy, added to the built-in terms at its
+    /// own weight ([`EnergyTerm`]); call it once per term.
+    pub fn energy(mut self, term: impl EnergyTerm + 'static) -> Self {
+        self.terms.0.push(Arc::new(term));
+        self
+    }
+
     /// The matcher.
     pub fn build(self) -> Matcher {
         let mut matcher = Matcher::from(self.options);
@@ -214,6 +261,8 @@ impl MatcherBuilder {
             matcher.recovery = recovery;
         }
         matcher.descriptors = self.descriptors;
+        matcher.terms = self.terms;
+        matcher.parts = self.parts;
         matcher
     }
 }
@@ -263,7 +312,7 @@ fn match_conditioned(
         build_constraints_with(a, b, options, &parts.descriptors)
     })?;
     let (problem, c) = timed(Stage::FunctionalMap, progress, &mut timings, || {
-        let problem = fmap_problem(a, b, &constraints, options)?;
+        let problem = fmap_problem_with(a, b, &constraints, options, &parts.terms)?;
         let c = minimize(&problem, options)?;
         Ok::<_, PipelineError>((problem, c))
     })?;
@@ -286,7 +335,7 @@ fn match_conditioned(
         timed(Stage::Screening, progress, &mut timings, || {
             let widened = || {
                 let mut more = reserve;
-                more.extend(oriented_start(a, b, &constraints, options)?);
+                more.extend(oriented_start(a, b, &constraints, options, &parts.terms)?);
                 Ok(more)
             };
             (screened, index) =
@@ -344,13 +393,14 @@ fn match_conditioned(
 }
 
 /// The start of [`StartOrigin::Oriented`]: the descriptor solve again with the
-/// orientation-preserving term at [`crate::StartSearch::widen_orientation`] (`None` when
-/// that is 0 or the orientation term is off).
+/// orientation-preserving term at [`crate::StartSearch::widen_orientation`], the terms of
+/// `user` included (`None` when that weight is 0 or the orientation term is off).
 pub fn oriented_start(
     a: &PreparedShape,
     b: &PreparedShape,
     constraints: &ConstraintSet,
     options: &MatchOptions,
+    user: &UserTerms,
 ) -> Result<Option<Start>, PipelineError> {
     let weight = options.search.widen_orientation;
     if weight <= 0.0 || !options.energy.orientation {
@@ -358,7 +408,7 @@ pub fn oriented_start(
     }
     let mut oriented = options.clone();
     oriented.energy.weights.orientation = weight;
-    let problem = fmap_problem(a, b, constraints, &oriented)?;
+    let problem = fmap_problem_with(a, b, constraints, &oriented, user)?;
     Ok(Some(Start {
         c: minimize(&problem, &oriented)?,
         origin: StartOrigin::Oriented,

@@ -1,19 +1,19 @@
 //! One shape made ready for matching: its conditioned mesh, eigenbasis and geodesic solver.
 
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
-use bfm_geodesic::FastMarching;
 use bfm_mesh::{ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
-use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
+use bfm_spectral::{Basis, SpectralBasis};
 
 use crate::error::PipelineError;
 use crate::input::ConditionedMesh;
 use crate::options::{LaplacianKind, MatchOptions, RefineKind};
+use crate::parts::{Distances, ShapeParts};
 use crate::surface::laplace_operator;
 
 /// A mesh conditioned for matching ([`ConditionedMesh`]: repaired, centred, unit area)
-/// with its spectral basis (`basis.k` eigenpairs), fast-marching solver and farthest-point
-/// samples, all on the conditioned mesh ([`PreparedShape::mesh`]); vertex indices of the
+/// with its spectral basis (`basis.k` eigenpairs), geodesic distance solver and
+/// farthest-point samples, all on the conditioned mesh ([`PreparedShape::mesh`]); vertex indices of the
 /// stages that take a `PreparedShape` are its vertices.
 /// Computing it is the pipeline's main fixed cost; an evaluation over many pairs can
 /// prepare each shape once.
@@ -22,8 +22,9 @@ pub struct PreparedShape {
     pub input: ConditionedMesh,
     /// The Laplace–Beltrami eigenbasis.
     pub basis: SpectralBasis,
-    /// Geodesic distances (keypoint distance functions and their matching).
-    pub geodesic: FastMarching,
+    /// Geodesic distances (keypoint distance functions and their matching; fast marching
+    /// unless the shape was prepared with another [`crate::DistanceMethod`]).
+    pub geodesic: Distances,
     /// Euclidean farthest-point samples, in order ([`euclidean_farthest_points`]): as many
     /// as the refinement and the start search of the options use.
     pub samples: Vec<usize>,
@@ -39,8 +40,9 @@ pub struct PreparedShape {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Preparation {
     /// The mesh's Laplacian (`None` for a point cloud, always the point-cloud Laplacian of
-    /// its neighbourhoods, [`crate::ConditionedMesh::cloud_neighbors`], and for a basis
-    /// computed elsewhere, [`PreparedShape::with_basis`]).
+    /// its neighbourhoods, [`crate::ConditionedMesh::cloud_neighbors`], for a basis
+    /// computed elsewhere, [`PreparedShape::with_basis`], and for a discretization of
+    /// one's own, [`crate::ShapeParts::discretization`]).
     pub laplacian: Option<LaplacianKind>,
     /// How many eigenpairs the basis holds.
     pub k_basis: usize,
@@ -89,35 +91,44 @@ impl PreparedShape {
     /// `options.basis.cloud_neighbors`), assembles the chosen Laplacian of the conditioned mesh
     /// (of a cloud: the point-cloud Laplacian of its conditioned points, whatever
     /// `options.basis.laplacian` says) and solves its first `options.basis.k` eigenpairs. `label`
-    /// (`'A'` or `'B'`) names the shape in errors.
+    /// (`'A'` or `'B'`) names the shape in errors. The built-in parts: the shift-invert
+    /// Lanczos eigensolver and fast marching ([`PreparedShape::with_parts`] takes others).
     pub fn new<'s>(
         shape: impl Into<ShapeRef<'s>>,
         options: &MatchOptions,
         label: char,
     ) -> Result<Self, PipelineError> {
+        Self::with_parts(shape, options, &ShapeParts::default(), label)
+    }
+
+    /// [`PreparedShape::new`] with the eigensolver and the distance method of `parts`.
+    pub fn with_parts<'s>(
+        shape: impl Into<ShapeRef<'s>>,
+        options: &MatchOptions,
+        parts: &ShapeParts,
+        label: char,
+    ) -> Result<Self, PipelineError> {
         let input = ConditionedMesh::of_shape(shape, options.basis.cloud_neighbors, label)?;
         let mesh = &input.mesh;
-        let operator = laplace_operator(mesh, input.cloud_neighbors, options.basis.laplacian)
-            .map_err(|source| PipelineError::Laplace {
+        let operator = match (&parts.discretization, input.cloud_neighbors) {
+            (Some(discretization), None) => discretization.assemble(mesh),
+            (_, cloud) => laplace_operator(mesh, cloud, options.basis.laplacian),
+        }
+        .map_err(|source| PipelineError::Laplace {
+            shape: label,
+            source,
+        })?;
+        let basis = parts
+            .solver(options.seed)
+            .solve(&operator, options.basis.k)
+            .map_err(|source| PipelineError::Spectral {
                 shape: label,
                 source,
             })?;
-        let solver = ShiftInvertLanczos {
-            seed: options.seed,
-            ..Default::default()
-        };
-        let basis =
-            solver
-                .solve(&operator, options.basis.k)
-                .map_err(|source| PipelineError::Spectral {
-                    shape: label,
-                    source,
-                })?;
-        let laplacian = input
-            .cloud_neighbors
-            .is_none()
+        // A discretization of one's own is recorded as none: any options' is accepted.
+        let laplacian = (input.cloud_neighbors.is_none() && parts.discretization.is_none())
             .then_some(options.basis.laplacian);
-        Self::complete(input, basis, laplacian, options)
+        Self::complete(input, basis, laplacian, options, parts)
     }
 
     /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it (another tool, a
@@ -132,10 +143,12 @@ impl PreparedShape {
     /// wrong); a basis of another size or with fewer eigenpairs than `options.basis.k`.
     /// [`PreparedShape::prepared`] records no Laplacian: any discretization's basis is
     /// accepted.
+    /// The distance method is that of `parts`.
     pub fn with_basis<'s>(
         shape: impl Into<ShapeRef<'s>>,
         basis: &SpectralBasis,
         options: &MatchOptions,
+        parts: &ShapeParts,
         label: char,
     ) -> Result<Self, PipelineError> {
         let shape = shape.into();
@@ -178,7 +191,7 @@ impl PreparedShape {
                     source,
                 }
             })?;
-        Self::complete(input, conditioned, None, options)
+        Self::complete(input, conditioned, None, options, parts)
     }
 
     /// The rest of a preparation once the basis is known: the geodesic solver, the samples
@@ -188,9 +201,10 @@ impl PreparedShape {
         basis: SpectralBasis,
         laplacian: Option<LaplacianKind>,
         options: &MatchOptions,
+        parts: &ShapeParts,
     ) -> Result<Self, PipelineError> {
         let mesh = &input.mesh;
-        let geodesic = FastMarching::from_mesh(mesh)?;
+        let geodesic = parts.distances.build(mesh)?;
         // As many as the refinement and the start search take (none for what is off).
         let refined = options
             .refine
@@ -251,16 +265,26 @@ impl PreparedShape {
         &self.input.mesh
     }
 
-    /// Both shapes (meshes or clouds), prepared in parallel.
+    /// Both shapes (meshes or clouds), prepared in parallel with the built-in parts.
     pub fn pair<'a, 'b>(
         a: impl Into<ShapeRef<'a>>,
         b: impl Into<ShapeRef<'b>>,
         options: &MatchOptions,
     ) -> Result<(PreparedShape, PreparedShape), PipelineError> {
+        Self::pair_with(a, b, options, &ShapeParts::default())
+    }
+
+    /// Both shapes, prepared in parallel with `parts`.
+    pub fn pair_with<'a, 'b>(
+        a: impl Into<ShapeRef<'a>>,
+        b: impl Into<ShapeRef<'b>>,
+        options: &MatchOptions,
+        parts: &ShapeParts,
+    ) -> Result<(PreparedShape, PreparedShape), PipelineError> {
         let (a, b) = (a.into(), b.into());
         let (pa, pb) = rayon::join(
-            || PreparedShape::new(a, options, 'A'),
-            || PreparedShape::new(b, options, 'B'),
+            || PreparedShape::with_parts(a, options, parts, 'A'),
+            || PreparedShape::with_parts(b, options, parts, 'B'),
         );
         Ok((pa?, pb?))
     }

@@ -1,9 +1,12 @@
 //! The initial functional map from the constraint functions.
 
+use std::fmt;
+use std::sync::Arc;
+
 use bfm_descriptors::ConstraintSet;
 use bfm_fmap::{
     multiplication_operator, orientation_operator, DescriptorPreservation, EigenvalueScaling,
-    FmapProblem, LaplacianCommutativity, OperatorCommutativity,
+    Energy, FmapProblem, LaplacianCommutativity, OperatorCommutativity,
 };
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
@@ -13,6 +16,39 @@ use rayon::prelude::*;
 use crate::error::PipelineError;
 use crate::options::{EnergyWeights, FmapSolverKind, MatchOptions};
 use crate::shape::PreparedShape;
+
+/// A term of one's own in the functional-map energy ([`crate::MatcherBuilder::energy`]),
+/// built for each pair beside the built-in terms of [`crate::EnergyWeights`].
+pub trait EnergyTerm: Send + Sync {
+    /// Short name, for reports.
+    fn name(&self) -> &'static str;
+
+    /// The term's weight in the energy (≥ 0).
+    fn weight(&self) -> f64;
+
+    /// The term on `k × k` maps `C` from coefficients on B to coefficients on A, for the
+    /// prepared shapes `a`, `b` (their conditioned meshes and bases) and their normalized
+    /// `constraints`.
+    fn build(
+        &self,
+        a: &PreparedShape,
+        b: &PreparedShape,
+        constraints: &ConstraintSet,
+        k: usize,
+    ) -> Result<Box<dyn Energy>, PipelineError>;
+}
+
+/// The energy terms of one's own a matcher adds ([`EnergyTerm`]).
+#[derive(Clone, Default)]
+pub struct UserTerms(pub Vec<Arc<dyn EnergyTerm>>);
+
+impl fmt::Debug for UserTerms {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list()
+            .entries(self.0.iter().map(|t| t.name()))
+            .finish()
+    }
+}
 
 /// The `k_fmap × k_fmap` map `C` from coefficients on B to coefficients on A (the spectral
 /// form of the point map A → B) minimizing the energy of [`fmap_problem`].
@@ -47,14 +83,29 @@ pub fn fmap_problem(
     constraints: &ConstraintSet,
     options: &MatchOptions,
 ) -> Result<FmapProblem, PipelineError> {
+    fmap_problem_with(a, b, constraints, options, &UserTerms::default())
+}
+
+/// [`fmap_problem`] with the terms of `user` added, each at its own weight.
+pub fn fmap_problem_with(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+    user: &UserTerms,
+) -> Result<FmapProblem, PipelineError> {
     let meshes = options.energy.orientation.then(|| (a.mesh(), b.mesh()));
-    let problem = fmap_energy(
+    let mut problem = fmap_energy(
         (&a.basis, &b.basis),
         (constraints.a.view(), constraints.b.view()),
         meshes,
         options.basis.k_fmap,
         options.energy.weights,
     )?;
+    let k = options.basis.k_fmap;
+    for term in &user.0 {
+        problem.add(term.weight(), term.build(a, b, constraints, k)?)?;
+    }
     Ok(problem)
 }
 

@@ -1,15 +1,17 @@
 //! The matcher built from parts, from outside the crate: a plugged-in point-map recovery
-//! is the one used (whatever its name), and the free functions equal the matcher of their
-//! options.
+//! is the one used (whatever its name), as are a plugged-in eigensolver, distance method
+//! and energy term, and the free functions equal the matcher of their options.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use bfm_assign::ndarray::{s, ArrayView2};
+use bfm_assign::ndarray::{s, Array2, ArrayView2};
 use bfm_assign::{AssignError, NearestNeighbor, PointMapRecovery};
+use bfm_descriptors::DescriptorKind;
 use bfm_pipeline::{
-    match_prepared, match_shapes, BasisOptions, MatchOptions, Matcher, MatcherBuilder, Recovery,
-    RecoveryKind, RefineOptions, Silent,
+    build_constraints, fmap_problem_with, match_prepared, match_shapes, minimize, BasisOptions,
+    BuiltinDistances, DistanceMethod, EnergyTerm, MatchOptions, Matcher, MatcherBuilder,
+    PreparedShape, Recovery, RecoveryKind, RefineOptions, Silent, UserTerms,
 };
 use bfm_spectral::Basis;
 
@@ -227,4 +229,193 @@ fn a_basis_computed_on_the_input_is_carried_to_the_unit_area_mesh() {
         message.contains("eigenpairs, the options ask for"),
         "{message}"
     );
+}
+
+/// The built-in eigensolver, counting its solves.
+struct CountingSolver(Arc<AtomicUsize>);
+
+impl bfm_spectral::Eigensolver for CountingSolver {
+    fn solve(
+        &self,
+        operator: &bfm_laplace::LaplaceOperator,
+        k: usize,
+    ) -> Result<bfm_spectral::SpectralBasis, bfm_spectral::SpectralError> {
+        self.0.fetch_add(1, Ordering::Relaxed);
+        bfm_spectral::ShiftInvertLanczos::default().solve(operator, k)
+    }
+}
+
+/// A built-in distance method, counting the solvers it builds.
+struct CountingDistances(BuiltinDistances, Arc<AtomicUsize>);
+
+impl DistanceMethod for CountingDistances {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+
+    fn build(
+        &self,
+        mesh: &bfm_mesh::TriMesh,
+    ) -> Result<bfm_pipeline::Distances, bfm_geodesic::GeodesicError> {
+        self.1.fetch_add(1, Ordering::Relaxed);
+        self.0.build(mesh)
+    }
+}
+
+#[test]
+fn a_plugged_in_eigensolver_and_distance_method_prepare_both_shapes() {
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    // The keypoints use the geodesic distances.
+    let options = MatchOptions {
+        descriptors: bfm_pipeline::DescriptorOptions {
+            kinds: vec![DescriptorKind::Wks, DescriptorKind::Keypoints],
+            ..small().descriptors
+        },
+        ..small()
+    };
+    let builtin = match_shapes(a, b, &options, &mut Silent).unwrap();
+    let (solves, builds) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+    let matcher = MatcherBuilder::default()
+        .options(options.clone())
+        .eigensolver(CountingSolver(solves.clone()))
+        .distances(CountingDistances(
+            BuiltinDistances::FastMarching,
+            builds.clone(),
+        ))
+        .build();
+    let same = matcher.match_shapes(a, b, &mut Silent).unwrap();
+    assert_eq!(solves.load(Ordering::Relaxed), 2);
+    assert_eq!(builds.load(Ordering::Relaxed), 2);
+    // The same solver (seed 0) and the same distances: the same map.
+    assert_eq!(same.map, builtin.map);
+    // Another distance method gives another, still complete, map.
+    for method in [BuiltinDistances::Dijkstra, BuiltinDistances::Heat] {
+        let other = MatcherBuilder::default()
+            .options(options.clone())
+            .distances(method)
+            .build();
+        assert_eq!(other.shape_parts().distances.name(), method.name());
+        let result = other.match_shapes(a, b, &mut Silent).unwrap();
+        assert_eq!(result.map.len(), a.n_vertices());
+        assert!(result
+            .constraints
+            .columns
+            .iter()
+            .any(|(f, _)| *f == "keypoints"));
+    }
+}
+
+/// `weight · ‖C − target‖²`, a term of one's own.
+struct Towards {
+    target: Array2<f64>,
+    weight: f64,
+    builds: Arc<AtomicUsize>,
+}
+
+struct TowardsTerm(Array2<f64>);
+
+impl bfm_fmap::Energy for TowardsTerm {
+    fn shape(&self) -> (usize, usize) {
+        self.0.dim()
+    }
+
+    fn value(&self, c: ArrayView2<'_, f64>) -> f64 {
+        (&c - &self.0).mapv(|x| x * x).sum()
+    }
+
+    fn gradient(&self, c: ArrayView2<'_, f64>) -> Array2<f64> {
+        (&c - &self.0) * 2.0
+    }
+}
+
+impl EnergyTerm for Towards {
+    fn name(&self) -> &'static str {
+        "towards"
+    }
+
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(
+        &self,
+        _a: &PreparedShape,
+        _b: &PreparedShape,
+        _constraints: &bfm_descriptors::ConstraintSet,
+        k: usize,
+    ) -> Result<Box<dyn bfm_fmap::Energy>, bfm_pipeline::PipelineError> {
+        self.builds.fetch_add(1, Ordering::Relaxed);
+        assert_eq!(self.target.dim(), (k, k));
+        Ok(Box::new(TowardsTerm(self.target.clone())))
+    }
+}
+
+#[test]
+fn a_plugged_in_energy_term_enters_the_functional_map() {
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let options = MatchOptions {
+        search: bfm_pipeline::StartSearch::off(),
+        ..small()
+    };
+    let (pa, pb) = PreparedShape::pair(a, b, &options).unwrap();
+    let (constraints, _) = build_constraints(&pa, &pb, &options).unwrap();
+    let k = options.basis.k_fmap;
+    // A heavy pull towards a target: the minimizer is the target.
+    let target = Array2::from_shape_fn((k, k), |(i, j)| if i == j { 0.5 } else { 0.0 });
+    let builds = Arc::new(AtomicUsize::new(0));
+    let towards = |weight: f64| Towards {
+        target: target.clone(),
+        weight,
+        builds: builds.clone(),
+    };
+    let user = UserTerms(vec![Arc::new(towards(1e9))]);
+    let problem = fmap_problem_with(&pa, &pb, &constraints, &options, &user).unwrap();
+    let c = minimize(&problem, &options).unwrap();
+    let off = (&c - &target)
+        .mapv(f64::abs)
+        .fold(0.0_f64, |m, &x| m.max(x));
+    assert!(off < 1e-3, "the minimizer is {off} away from the target");
+    // The matcher builds the term once per pair and it changes the descriptor solve.
+    let plain = Matcher::from(options.clone())
+        .match_prepared(&pa, &pb, &mut Silent)
+        .unwrap();
+    let pulled = MatcherBuilder::default()
+        .options(options)
+        .energy(towards(1e3))
+        .build()
+        .match_prepared(&pa, &pb, &mut Silent)
+        .unwrap();
+    assert_eq!(builds.load(Ordering::Relaxed), 2);
+    assert_ne!(plain.initial_map, pulled.initial_map);
+}
+
+#[test]
+fn a_plugged_in_discretization_assembles_both_meshes() {
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let options = small();
+    // The discretization the options name, plugged in as a part: the same map, and the
+    // shapes record no Laplacian of the options'.
+    let ancws = bfm_laplace::AreaNormalizedCotangent {
+        areas: bfm_mesh::VertexAreaKind::MixedVoronoi,
+    };
+    assert_eq!(options.basis.laplacian, bfm_pipeline::LaplacianKind::Ancws);
+    let matcher = MatcherBuilder::default()
+        .options(options.clone())
+        .discretization(ancws)
+        .build();
+    let pa = matcher.prepare(a, 'A').unwrap();
+    assert_eq!(pa.prepared.laplacian, None);
+    let plugged = matcher.match_shapes(a, b, &mut Silent).unwrap();
+    let builtin = match_shapes(a, b, &options, &mut Silent).unwrap();
+    assert_eq!(plugged.map, builtin.map);
+    // Another discretization gives another basis.
+    let cws = MatcherBuilder::default()
+        .options(options)
+        .discretization(bfm_laplace::Cotangent)
+        .build();
+    let pc = cws.prepare(a, 'A').unwrap();
+    assert_ne!(pc.basis.eigenvalues(), pa.basis.eigenvalues());
 }
