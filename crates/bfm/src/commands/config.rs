@@ -90,4 +90,99 @@ mod tests {
         assert!(e.contains("balanced, nn, exact"), "{e}");
         assert!(apply_config_text(&o, "[basis\n").is_err());
     }
+
+    /// A small deterministic generator (xorshift64*), for the seeded fuzz run.
+    struct Rng(u64);
+
+    impl Rng {
+        fn below(&mut self, n: usize) -> usize {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 33) as usize % n.max(1)
+        }
+    }
+
+    /// Whatever the file says, reading it never panics; what it accepts prints back to the
+    /// same options, and the pipeline's own check takes it without panicking either.
+    fn check(text: &str) {
+        let base = MatchOptions::default();
+        let Ok(options) = apply_config_text(&base, text) else {
+            return;
+        };
+        let printed = config_text(&options);
+        let again = apply_config_text(&base, &printed).expect("a printed file reads back");
+        // NaN is no value of its own: compare the printed forms.
+        assert_eq!(config_text(&again), printed, "{text:?}");
+        let sphere = bfm::shapes::icosphere(3);
+        let _ = bfm::pipeline::check_options(&sphere, &sphere, &options);
+    }
+
+    #[test]
+    fn seeded_fuzz_of_configuration_files() {
+        let seed = config_text(&MatchOptions::paper());
+        let lines: Vec<&str> = seed.lines().collect();
+        let tokens = [
+            "0",
+            "-1",
+            "1e999",
+            "nan",
+            "inf",
+            "-0.0",
+            "\"x\"",
+            "\"\"",
+            "[]",
+            "{}",
+            "true",
+            "[1, 2]",
+            "[[1, 2]]",
+            "\"8..3\"",
+            "\"off\"",
+            "18446744073709551616",
+            "=",
+            "[",
+            "\"hks,,wks\"",
+            "\"WKS\"",
+        ];
+        // Every truncation at a character boundary.
+        for (i, _) in seed.char_indices() {
+            check(&seed[..i]);
+        }
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..3000 {
+            let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            for _ in 0..1 + rng.below(3) {
+                let i = rng.below(edited.len());
+                match rng.below(4) {
+                    // A value replaced by a token.
+                    0 => {
+                        if let Some((key, _)) = edited[i].split_once(" = ") {
+                            edited[i] = format!("{key} = {}", tokens[rng.below(tokens.len())]);
+                        }
+                    }
+                    // A line deleted or duplicated.
+                    1 => {
+                        edited.remove(i);
+                    }
+                    2 => {
+                        let line = edited[i].clone();
+                        edited.insert(i, line);
+                    }
+                    // A byte of the line changed.
+                    _ => {
+                        let mut bytes = edited[i].clone().into_bytes();
+                        if !bytes.is_empty() {
+                            let j = rng.below(bytes.len());
+                            bytes[j] = b" =[]\".,0aZ\n#"[rng.below(12)];
+                        }
+                        edited[i] = String::from_utf8_lossy(&bytes).into_owned();
+                    }
+                }
+                if edited.is_empty() {
+                    break;
+                }
+            }
+            check(&edited.join("\n"));
+        }
+    }
 }
