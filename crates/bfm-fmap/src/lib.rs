@@ -8,7 +8,10 @@
 //! (`n_N × n_M`, `Π[i, T(i)] = 1`) of a point map `T: N → M`, stored as a slice `t` with
 //! `t[i] = T(i)`: `Φ_N C ≈ Π Φ_M`. [`fmap_from_pointmap`] computes the least-squares `C`
 //! of any point map (ground truth included): `C = Φ_Nᵀ M_N Π Φ_M`. `k_M` and `k_N` may
-//! differ.
+//! differ. **Argument order**, in every public function of this crate and of `bfm-refine` and
+//! `bfm-assign`: what belongs to M comes before what belongs to N (`basis_m, basis_n`,
+//! `m_vertices, n_vertices`), and sizes come in the order of `C`'s shape, `k_n` (rows)
+//! before `k_m` (columns).
 //!
 //! **Energies.** Terms implement [`Energy`] (value, gradient, and a [`RowQuadratic`] closed
 //! form where one exists); [`FmapProblem`] sums weighted terms:

@@ -31,14 +31,15 @@ impl DescriptorPreservation {
     }
 
     /// Projects descriptor values (`n_M × d` and `n_N × d`, column `j` of both being
-    /// corresponding functions) onto the first `k_m` / `k_n` functions of the bases.
+    /// corresponding functions) onto the first `k_m` / `k_n` functions of the bases (the
+    /// sizes in the order of `C`'s shape, `k_n × k_m`).
     pub fn from_descriptors<BM: Basis + ?Sized, BN: Basis + ?Sized>(
         basis_m: &BM,
         basis_n: &BN,
         f_m: ArrayView2<'_, f64>,
         f_n: ArrayView2<'_, f64>,
-        k_m: usize,
         k_n: usize,
+        k_m: usize,
     ) -> Result<Self, FmapError> {
         let a = basis_m.project(f_m)?;
         let b = basis_n.project(f_n)?;
@@ -128,12 +129,13 @@ impl LaplacianCommutativity {
         Ok(Self { weights })
     }
 
-    /// From the first `k_m` / `k_n` eigenvalues of two bases.
+    /// From the first `k_m` / `k_n` eigenvalues of two bases (the sizes in the order of
+    /// `C`'s shape, `k_n × k_m`).
     pub fn from_bases<BM: Basis + ?Sized, BN: Basis + ?Sized>(
         basis_m: &BM,
         basis_n: &BN,
-        k_m: usize,
         k_n: usize,
+        k_m: usize,
         scaling: EigenvalueScaling,
     ) -> Result<Self, FmapError> {
         check_k(k_m, basis_m.k(), "M")?;

@@ -105,8 +105,8 @@ fn closed_form_and_lbfgs_agree() {
             LaplacianCommutativity::from_bases(
                 &basis_m,
                 &basis_n,
-                k_m,
                 k_n,
+                k_m,
                 EigenvalueScaling::MaxEigenvalue,
             )
             .unwrap(),

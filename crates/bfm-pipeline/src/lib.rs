@@ -50,7 +50,10 @@
 //! ([`COLLAPSE_COVERAGE`]). Every stage reports to a [`Progress`] and is timed. Defaults
 //! ([`MatchOptions`]) are chosen by measurement on the benchmarks (docs/experiments.md;
 //! current numbers in docs/results.md). The output map goes from A to B: `map[v]` is the
-//! vertex of B for vertex `v` of A.
+//! vertex of B for vertex `v` of A. In the terms of the lower crates (`bfm-fmap`,
+//! `bfm-refine`, `bfm-assign`: a point map `N → M`, a functional map `C` of `k_N × k_M`
+//! from M to N), **B is M and A is N**: the pipeline's `C` takes coefficients on B to
+//! coefficients on A, and its calls pass B's basis first.
 //!
 //! ```
 //! use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, Silent, Stage};
