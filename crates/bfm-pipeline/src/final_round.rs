@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::candidate::{CandidateScore, Screened, Start};
 use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
-use crate::options::{MatchOptions, StartSearch};
+use crate::options::{MatchOptions, SelectionRule, StartSearch};
 use crate::pointmap::refine_chosen;
 use crate::recovery::Recovery;
 use crate::select::{eligible, map_overlap, overlap_waived};
@@ -37,7 +37,7 @@ pub struct FinalRound {
 ///
 /// The finalists are the screening's choice and, up to [`crate::StartSearch::finalists`]
 /// in all, the candidates of lowest rank among those that pass the overlap test, skipping
-/// any whose screened map nearly coincides with one before it ([`DUPLICATE_MAP_OVERLAP`]). With
+/// any whose screened map nearly coincides with one before it ([`SelectionRule::duplicate_overlap`]). With
 /// [`crate::StartSearch::repair`], each finalist's screened map is also repaired through
 /// B's intrinsic symmetry ([`crate::repair_flips`]) and refined from there; a repaired
 /// final map competes only if it covers about as much of B as its finalist's
@@ -140,9 +140,9 @@ pub fn final_round(
         .collect::<Result<Vec<_>, PipelineError>>()?;
     let competing: Vec<usize> = (0..entrants.len())
         .filter(|&i| {
-            entrants[i]
-                .original
-                .map_or(true, |o| repair_competes(&scores[i], &scores[o]))
+            entrants[i].original.map_or(true, |o| {
+                repair_competes(&scores[i], &scores[o], &search.rule)
+            })
         })
         .collect();
     let competing_scores: Vec<CandidateScore> = competing.iter().map(|&i| scores[i]).collect();
@@ -153,7 +153,7 @@ pub fn final_round(
     let replaces = |i: usize| {
         let (new, old) = (&scores[i], &scores[0]);
         rank.key(new) < (1.0 - search.rule.final_margin) * rank.key(old)
-            && new.agreement >= old.agreement - search.rule.orientation_tolerance / 2.0
+            && new.agreement >= old.agreement - search.rule.final_orientation_slack
     };
     let chosen = if replaces(winner) { winner } else { 0 };
     let finalists: Vec<(Start, CandidateScore)> = entrants
@@ -184,23 +184,21 @@ struct Entrant {
     original: Option<usize>,
 }
 
-/// How much less of B a repaired finalist's final map may cover than the final map of the
-/// finalist it was repaired from and still compete ([`repair_competes`]). Refinements of
-/// nearly the same map differ in coverage by at most about 0.003 on FAUST, so a drop
-/// beyond this is a fold, not noise.
-pub const REPAIR_COVERAGE_SLACK: f64 = 0.01;
-
 /// Whether a repaired finalist's final map (score `repaired`) competes in the final round
 /// against the final map of the finalist it was repaired from (score `original`): only if
-/// it covers at least as much of B, up to [`REPAIR_COVERAGE_SLACK`].
+/// it covers at least as much of B, up to [`SelectionRule::repair_coverage_slack`].
 ///
 /// A correct repair unfolds a part that was mapped onto its mirror image, so the map
 /// covers more of B. Composing a correct part with the symmetry folds it onto the image
 /// of its twin instead (one hand onto the other), and the coverage drops — while the
 /// orientation agreement, which the repair raises by construction, and the detail
 /// residual can both improve (docs/experiments.md, "Coverage guard").
-pub fn repair_competes(repaired: &CandidateScore, original: &CandidateScore) -> bool {
-    repaired.coverage >= original.coverage - REPAIR_COVERAGE_SLACK
+pub fn repair_competes(
+    repaired: &CandidateScore,
+    original: &CandidateScore,
+    rule: &SelectionRule,
+) -> bool {
+    repaired.coverage >= original.coverage - rule.repair_coverage_slack
 }
 
 /// Whether the screening's choice `chosen` among `screened` (the descriptor solve first)
@@ -239,14 +237,11 @@ pub fn needs_final_round(
     !confirmed
 }
 
-/// Whether two point maps A → B send at least [`DUPLICATE_MAP_OVERLAP`] of A within the
+/// Whether two point maps A → B send at least [`SelectionRule::duplicate_overlap`] of A within the
 /// overlap radius of each other ([`map_overlap`]).
 fn same_map(b: &PreparedShape, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
-    map_overlap(b.mesh(), x, y, search.rule.overlap_radius) >= DUPLICATE_MAP_OVERLAP
+    map_overlap(b.mesh(), x, y, search.rule.overlap_radius) >= search.rule.duplicate_overlap
 }
-
-/// Overlap from which two screened maps count as one finalist.
-pub const DUPLICATE_MAP_OVERLAP: f64 = 0.9;
 
 #[cfg(test)]
 mod tests {
@@ -285,16 +280,12 @@ mod tests {
             detail: 0.05,
             ..original
         };
-        assert!(repair_competes(&with(0.55), &original));
-        assert!(repair_competes(&with(0.5), &original));
-        assert!(repair_competes(
-            &with(0.5 - REPAIR_COVERAGE_SLACK / 2.0),
-            &original
-        ));
-        assert!(!repair_competes(
-            &with(0.5 - 2.0 * REPAIR_COVERAGE_SLACK),
-            &original
-        ));
+        let rule = SelectionRule::default();
+        let slack = rule.repair_coverage_slack;
+        assert!(repair_competes(&with(0.55), &original, &rule));
+        assert!(repair_competes(&with(0.5), &original, &rule));
+        assert!(repair_competes(&with(0.5 - slack / 2.0), &original, &rule));
+        assert!(!repair_competes(&with(0.5 - 2.0 * slack), &original, &rule));
     }
 
     #[test]

@@ -101,10 +101,7 @@ pub use coverage::{collapsed, COLLAPSE_COVERAGE};
 pub use detail::detail_residual;
 pub use error::PipelineError;
 pub use extrinsic::{extrinsic_alignment, ExtrinsicScore};
-pub use final_round::{
-    final_round, needs_final_round, repair_competes, FinalRound, DUPLICATE_MAP_OVERLAP,
-    REPAIR_COVERAGE_SLACK,
-};
+pub use final_round::{final_round, needs_final_round, repair_competes, FinalRound};
 pub use input::{ConditionedMesh, Repairs};
 pub use matcher::{match_prepared, match_shapes, oriented_start, Matcher, MatcherBuilder};
 pub use options::{

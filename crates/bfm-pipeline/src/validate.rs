@@ -40,6 +40,9 @@ pub const OPTION_FIELDS: &[&str] = &[
     "search.rule.confirm_overlap",
     "search.finalists",
     "search.rule.final_margin",
+    "search.rule.final_orientation_slack",
+    "search.rule.repair_coverage_slack",
+    "search.rule.duplicate_overlap",
     "search.repair_k",
     "search.rule.orientation_tolerance",
     "search.detail_weight",
@@ -214,6 +217,18 @@ fn check_values(options: &MatchOptions) -> Result<(), PipelineError> {
         ("search.rule.widen_below", search.rule.widen_below),
         ("search.rule.final_below", search.rule.final_below),
         ("search.rule.confirm_overlap", search.rule.confirm_overlap),
+        (
+            "search.rule.final_orientation_slack",
+            search.rule.final_orientation_slack,
+        ),
+        (
+            "search.rule.repair_coverage_slack",
+            search.rule.repair_coverage_slack,
+        ),
+        (
+            "search.rule.duplicate_overlap",
+            search.rule.duplicate_overlap,
+        ),
     ] {
         if !(0.0..=1.0).contains(&value) {
             return invalid(format!("`{name}` = {value} must lie in [0, 1]"));

@@ -183,6 +183,20 @@ pub struct SelectionRule {
     /// final map ranks lower by more than this fraction (in `[0, 1)`; 0, the default: any
     /// lower rank).
     pub final_margin: f64,
+    /// In the final round, another candidate replaces the screened choice only when its
+    /// final map's orientation agreement lies at most this below the choice's (in
+    /// `[0, 1]`).
+    pub final_orientation_slack: f64,
+    /// A repaired finalist competes in the final round only when its final map covers at
+    /// least the fraction of B that the finalist it was repaired from covers, less this
+    /// ([`crate::repair_competes`]; in `[0, 1]`). A correct repair unfolds a part and
+    /// covers more; a wrong one folds a part onto its twin and covers less, while its
+    /// orientation agreement and detail residual can both improve. Refinements of nearly
+    /// the same map differ in coverage by about 0.003, so a larger drop is a fold.
+    pub repair_coverage_slack: f64,
+    /// Two screened maps count as one finalist when they send at least this fraction of A
+    /// within [`SelectionRule::overlap_radius`] of each other (in `[0, 1]`).
+    pub duplicate_overlap: f64,
 }
 
 impl Default for SelectionRule {
@@ -197,6 +211,9 @@ impl Default for SelectionRule {
             final_below: 0.95,
             confirm_overlap: 0.8,
             final_margin: 0.0,
+            final_orientation_slack: 0.05,
+            repair_coverage_slack: 0.01,
+            duplicate_overlap: 0.9,
         }
     }
 }
