@@ -56,7 +56,7 @@ enum Command {
 /// Where the options that `--help` does not list are documented.
 const EXPERT_OPTIONS: &str = "Every other option (the energy weights, the start search, the \
 refinement) is accepted as a flag or in a --config file: docs/options.md lists them, and \
---print-config prints the value of each in effect.";
+`bfm match --print-config` prints the value of each in effect.";
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
