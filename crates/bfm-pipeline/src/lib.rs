@@ -106,8 +106,9 @@ pub use input::{ConditionedMesh, Repairs};
 pub use matcher::{match_prepared, match_shapes, oriented_start, Matcher, MatcherBuilder};
 pub use options::{
     descriptor_list, parse_count_or_off, parse_descriptor_list, BasisOptions, CandidateRank,
-    DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind, MatchOptions,
-    Preset, RecoveryKind, RefineKind, RefineOptions, SelectionRule, StartSearch, UnknownChoice,
+    ConfigError, DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind,
+    MatchOptions, Preset, RecoveryKind, RefineKind, RefineOptions, SelectionRule, StartSearch,
+    UnknownChoice,
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use parts::{BuiltinDistances, DistanceMethod, Distances, ShapeParts};

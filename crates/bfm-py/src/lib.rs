@@ -40,6 +40,7 @@ fn _bfm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(stages::point_map, m)?)?;
     m.add_function(wrap_pyfunction!(stages::zoomout, m)?)?;
     m.add_function(wrap_pyfunction!(matching::match_pair, m)?)?;
+    m.add_function(wrap_pyfunction!(matching::config_text, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::pose_pair, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::icosphere, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::grid, m)?)?;

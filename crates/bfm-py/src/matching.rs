@@ -15,6 +15,10 @@ use crate::arrays::{map_array, shape, value_error};
 
 /// The keyword options `match` and `Matcher` take, with what they set.
 pub const OPTION_NAMES: &[(&str, &str)] = &[
+    (
+        "config",
+        "path of a TOML options file (any subset of config_text()), applied before the others",
+    ),
     ("k", "eigenpairs per shape, the final ZoomOut size (int)"),
     ("k_fmap", "size of the initial functional map (int)"),
     ("laplacian", "cws, ancws, intrinsic or robust (meshes)"),
@@ -35,17 +39,27 @@ pub const OPTION_NAMES: &[(&str, &str)] = &[
     ("seed", "random seed (int)"),
 ];
 
-/// `preset` with the keyword `options` applied on top.
+/// `preset` with the keyword `options` applied on top: first the TOML file of `config`,
+/// then the others.
 pub fn options(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<MatchOptions> {
     let preset = preset.parse::<Preset>().map_err(value_error)?;
     let mut o = preset.apply(&MatchOptions::default());
     let Some(options) = options else {
         return Ok(o);
     };
+    if let Some(path) = options.get_item("config")? {
+        let path: std::path::PathBuf = path.extract()?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| value_error(format!("config {}: {e}", path.display())))?;
+        o = o
+            .with_toml(&text)
+            .map_err(|e| value_error(format!("config {}: {e}", path.display())))?;
+    }
     for (key, value) in options.iter() {
         let key: String = key.extract()?;
         let bad = |e: &dyn std::fmt::Display| value_error(format!("option {key}: {e}"));
         match key.as_str() {
+            "config" => {}
             "k" => o.basis.k = value.extract()?,
             "k_fmap" => o.basis.k_fmap = value.extract()?,
             "laplacian" => {
@@ -84,6 +98,14 @@ pub fn options(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<Ma
         }
     }
     Ok(o)
+}
+
+/// The options of `preset` and the keyword `options` as a complete TOML file (what
+/// `bfm match --print-config` prints; `config=` reads it back).
+#[pyfunction]
+#[pyo3(signature = (preset="default", **options))]
+pub fn config_text(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
+    Ok(self::options(preset, options)?.to_toml())
 }
 
 /// What `full=True` returns: the map and what the matcher measured of it.

@@ -32,6 +32,31 @@ def test_full_results_and_presets(pose_pair):
         bfm.match(va, fa, vb, fb, recovery="hungarian")
 
 
+def test_a_config_file_gives_the_options_it_prints(tmp_path, pose_pair):
+    va, fa, vb, fb, _ = pose_pair
+    text = bfm.config_text(preset="init", k=40)
+    assert 'kind = "none"' in text and "k = 40" in text
+    config = tmp_path / "init40.toml"
+    config.write_text(text)
+    direct = bfm.match(va, fa, vb, fb, preset="init", k=40)
+    np.testing.assert_array_equal(bfm.match(va, fa, vb, fb, config=config), direct)
+    # The keyword options go on top of the file, as flags go on top of --config.
+    assert "k = 30" in bfm.config_text(config=str(config), k=30)
+    # The CLI reads the same file to the same map.
+    a, b, out = tmp_path / "a.off", tmp_path / "b.off", tmp_path / "a_b.map"
+    bfm.write_mesh(a, va, fa)
+    bfm.write_mesh(b, vb, fb)
+    cmd = [str(cli()), "match", str(a), str(b), "--config", str(config), "--out", str(out)]
+    subprocess.run(cmd + ["--quiet"], check=True)
+    (va2, fa2), (vb2, fb2) = bfm.read_mesh(a), bfm.read_mesh(b)
+    from_cli = np.loadtxt(out, dtype=np.int64)
+    np.testing.assert_array_equal(bfm.match(va2, fa2, vb2, fb2, config=config), from_cli)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[search]\nkept = 3\n")
+    with pytest.raises(ValueError, match="kept"):
+        bfm.match(va, fa, vb, fb, config=bad)
+
+
 def test_the_cli_and_python_give_the_same_map(tmp_path, pose_pair):
     va, fa, vb, fb, _ = pose_pair
     a, b, out = tmp_path / "a.off", tmp_path / "b.off", tmp_path / "a_b.map"

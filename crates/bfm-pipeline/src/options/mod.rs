@@ -6,6 +6,7 @@
 //! field paths that the pipeline's messages use ([`crate::OPTION_FIELDS`]).
 
 mod choice;
+mod config;
 mod preset;
 mod search;
 pub(crate) mod text;
@@ -14,6 +15,7 @@ pub use choice::{
     descriptor_list, parse_count_or_off, parse_descriptor_list, FmapSolverKind, LaplacianKind,
     RecoveryKind, RefineKind, UnknownChoice,
 };
+pub use config::ConfigError;
 pub use preset::Preset;
 pub use search::{CandidateRank, SelectionRule, StartSearch};
 

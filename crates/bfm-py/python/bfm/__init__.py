@@ -41,6 +41,7 @@ __all__ = [
     "PRESETS",
     "PreparedShape",
     "batch",
+    "config_text",
     "fmap",
     "geodesic",
     "grid",
@@ -300,6 +301,14 @@ def zoomout(
     )
 
 
+def config_text(preset: str = "default", **options) -> str:
+    """The options of ``preset`` with ``options`` on top (see ``OPTIONS``; ``config=`` a
+    TOML file) as a complete TOML file: what ``bfm match --print-config`` prints, and what
+    ``config=`` of ``match`` and ``Matcher`` reads back. Every key: docs/options.md.
+    """
+    return _bfm.config_text(preset, **options)
+
+
 def match(
     vertices_a: ArrayLike,
     faces_a: Optional[ArrayLike],
@@ -316,7 +325,8 @@ def match(
     ``full=True`` a dict with ``map``, ``initial_map``, ``fmap``, ``orientation_agreement``,
     ``coverage``, ``collapsed``, ``many_to_one``, ``start`` and ``timings``. ``preset``:
     one of ``PRESETS`` (``"extrinsic"`` for animals of different species); ``options``:
-    see ``OPTIONS``. A uniform scale, translation or rigid motion of either shape leaves
+    see ``OPTIONS`` (``config=PATH``: a TOML file of any options, as ``bfm match --config``
+    reads and ``config_text`` writes). A uniform scale, translation or rigid motion of either shape leaves
     the map unchanged.
     """
     return _bfm.match(

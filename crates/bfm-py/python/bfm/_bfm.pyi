@@ -78,6 +78,7 @@ def zoomout(
     step: int = 1,
     method: str = "nn",
 ) -> Tuple[np.ndarray, np.ndarray]: ...
+def config_text(preset: str = "default", **options: Any) -> str: ...
 def match(
     vertices_a: np.ndarray,
     faces_a: Optional[np.ndarray],

@@ -2,54 +2,23 @@
 //! [`bfm::pipeline::MatchOptions`] (one table per stage: `[basis]`, `[descriptors]`,
 //! `[energy]`, `[search]`, `[refine]`, and `recovery` and `seed` at the top). Every key is
 //! optional: the file changes the options of the preset it is applied to. `bfm match
-//! --print-config` writes a complete file.
+//! --print-config` writes a complete file ([`MatchOptions::to_toml`]).
 
 use std::path::Path;
 
 use bfm::pipeline::MatchOptions;
-use serde::Deserialize;
 
 use crate::error::CliError;
 
-/// `base` with the options of the TOML file at `path` in place of its own.
+/// `base` with the options of the TOML file at `path` in place of its own
+/// ([`MatchOptions::with_toml`]); errors name the file.
 pub fn apply_config(base: &MatchOptions, path: &Path) -> Result<MatchOptions, CliError> {
     let bad = |message: String| CliError::InFile {
         path: path.to_path_buf(),
         message,
     };
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("reading: {e}")))?;
-    apply_config_text(base, &text).map_err(bad)
-}
-
-/// `base` with the options of the TOML `text` in place of its own; the error says what is
-/// wrong and where.
-pub fn apply_config_text(base: &MatchOptions, text: &str) -> Result<MatchOptions, String> {
-    // Read alone first, so that a misspelt key or a bad value is reported at its line.
-    toml::from_str::<MatchOptions>(text).map_err(|e| e.to_string())?;
-    let given: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
-    let mut merged = match toml::Value::try_from(base).map_err(|e| e.to_string())? {
-        toml::Value::Table(table) => table,
-        _ => unreachable!("options serialize as a table"),
-    };
-    merge(&mut merged, given);
-    MatchOptions::deserialize(toml::Value::Table(merged)).map_err(|e| e.to_string())
-}
-
-/// `options` as a complete TOML file.
-pub fn config_text(options: &MatchOptions) -> String {
-    toml::to_string(options).expect("options serialize as TOML")
-}
-
-/// `into` with every key of `from` in its place, tables merged key by key.
-fn merge(into: &mut toml::Table, from: toml::Table) {
-    for (key, value) in from {
-        match (into.get_mut(&key), value) {
-            (Some(toml::Value::Table(inner)), toml::Value::Table(value)) => merge(inner, value),
-            (_, value) => {
-                into.insert(key, value);
-            }
-        }
-    }
+    base.with_toml(&text).map_err(|e| bad(e.to_string()))
 }
 
 #[cfg(test)]
@@ -57,10 +26,15 @@ mod tests {
     use super::*;
     use bfm::pipeline::{Preset, RecoveryKind};
 
+    /// `base` with the TOML `text` applied, the error as text.
+    fn with_toml(base: &MatchOptions, text: &str) -> Result<MatchOptions, String> {
+        base.with_toml(text).map_err(|e| e.to_string())
+    }
+
     #[test]
     fn a_file_changes_only_the_keys_it_names() {
         let paper = MatchOptions::paper();
-        let o = apply_config_text(&paper, "seed = 7\n[basis]\nk = 60\n").unwrap();
+        let o = with_toml(&paper, "seed = 7\n[basis]\nk = 60\n").unwrap();
         assert_eq!((o.seed, o.basis.k), (7, 60));
         assert_eq!(o.basis.k_fmap, paper.basis.k_fmap);
         assert_eq!(o.recovery, RecoveryKind::Balanced);
@@ -71,24 +45,21 @@ mod tests {
     fn a_printed_config_reads_back_as_the_same_options() {
         for &preset in Preset::ALL {
             let options = preset.apply(&MatchOptions::default());
-            let text = config_text(&options);
-            assert_eq!(
-                apply_config_text(&MatchOptions::default(), &text).unwrap(),
-                options
-            );
+            let text = options.to_toml();
+            assert_eq!(with_toml(&MatchOptions::default(), &text).unwrap(), options);
         }
     }
 
     #[test]
     fn bad_files_say_what_and_where() {
         let o = MatchOptions::default();
-        let e = apply_config_text(&o, "[basis]\nk = 60\nk_fmap = \"thirty\"\n").unwrap_err();
+        let e = with_toml(&o, "[basis]\nk = 60\nk_fmap = \"thirty\"\n").unwrap_err();
         assert!(e.contains("line 3") && e.contains("k_fmap"), "{e}");
-        let e = apply_config_text(&o, "[search]\nkept = 2\n").unwrap_err();
+        let e = with_toml(&o, "[search]\nkept = 2\n").unwrap_err();
         assert!(e.contains("kept") && e.contains("sign_starts"), "{e}");
-        let e = apply_config_text(&o, "recovery = \"hungarian\"\n").unwrap_err();
+        let e = with_toml(&o, "recovery = \"hungarian\"\n").unwrap_err();
         assert!(e.contains("balanced, nn, exact"), "{e}");
-        assert!(apply_config_text(&o, "[basis\n").is_err());
+        assert!(with_toml(&o, "[basis\n").is_err());
     }
 
     /// A small deterministic generator (xorshift64*), for the seeded fuzz run.
@@ -107,20 +78,20 @@ mod tests {
     /// same options, and the pipeline's own check takes it without panicking either.
     fn check(text: &str) {
         let base = MatchOptions::default();
-        let Ok(options) = apply_config_text(&base, text) else {
+        let Ok(options) = with_toml(&base, text) else {
             return;
         };
-        let printed = config_text(&options);
-        let again = apply_config_text(&base, &printed).expect("a printed file reads back");
+        let printed = options.to_toml();
+        let again = with_toml(&base, &printed).expect("a printed file reads back");
         // NaN is no value of its own: compare the printed forms.
-        assert_eq!(config_text(&again), printed, "{text:?}");
+        assert_eq!(again.to_toml(), printed, "{text:?}");
         let sphere = bfm::shapes::icosphere(3);
         let _ = bfm::pipeline::check_options(&sphere, &sphere, &options);
     }
 
     #[test]
     fn seeded_fuzz_of_configuration_files() {
-        let seed = config_text(&MatchOptions::paper());
+        let seed = MatchOptions::paper().to_toml();
         let lines: Vec<&str> = seed.lines().collect();
         let tokens = [
             "0",

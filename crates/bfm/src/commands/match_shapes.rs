@@ -9,7 +9,6 @@ use bfm::io::write_map;
 use bfm::mesh::Shape;
 use bfm::pipeline::{match_shapes, MatchResult, COLLAPSE_COVERAGE};
 
-use super::config::config_text;
 use super::paths::{check_output_file, default_map_name, require_file};
 use super::pipeline_args::{check_pipeline, pipeline_error, PipelineArgs, StageSpinner};
 use crate::error::CliError;
@@ -49,7 +48,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let start = Instant::now();
     let mut options = args.pipeline.options()?;
     if args.print_config {
-        print!("{}", config_text(&options));
+        print!("{}", options.to_toml());
         return Ok(());
     }
     let (Some(a_path), Some(b_path)) = (&args.a, &args.b) else {

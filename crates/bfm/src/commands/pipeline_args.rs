@@ -432,8 +432,7 @@ mod tests {
                 "--{long} is not in docs/options.md"
             );
         }
-        let config: toml::Table =
-            toml::from_str(&super::super::config::config_text(&MatchOptions::default())).unwrap();
+        let config: toml::Table = toml::from_str(&MatchOptions::default().to_toml()).unwrap();
         let mut keys = Vec::new();
         fn walk(prefix: &str, table: &toml::Table, keys: &mut Vec<(String, toml::Value)>) {
             for (k, v) in table {
