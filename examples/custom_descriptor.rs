@@ -22,7 +22,6 @@
 use std::collections::HashMap;
 
 use bfm_descriptors::{Descriptor, DescriptorError, ShapeContext};
-use bfm_eval::TruthScorer;
 use bfm_mesh::{TriMesh, VertexAreaKind};
 use bfm_pipeline::{MatchOptions, MatchResult, Matcher, Silent};
 use bfm_spectral::ndarray::{s, Array2};
@@ -109,9 +108,8 @@ fn gaussian_curvature(mesh: &TriMesh) -> Vec<f64> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let pair = figure::figure_pair_from_args()?;
+    let (pair, scorer) = figure::scored_figure_pair("")?;
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    let scorer = TruthScorer::new(a, b, &pair.a_to_b, 1)?;
     let report = |name: &str, result: &MatchResult| -> Result<(), Box<dyn std::error::Error>> {
         let error = scorer.mean_error(&result.map, name)?;
         let initial = scorer.mean_error(&result.initial_map, name)?;
@@ -127,12 +125,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         Ok(())
     };
-    println!(
-        "built-in figure pair: {} → {} vertices; mean geodesic error / √area(B) over {} points",
-        a.n_vertices(),
-        b.n_vertices(),
-        scorer.n_points()
-    );
     let curvature = || SmoothedCurvature {
         scales: vec![10, 20, 40, 80],
     };

@@ -22,7 +22,6 @@
 
 use bfm_assign::ndarray::{s, Array1, Array2, ArrayView2, Axis};
 use bfm_assign::{many_to_one, target_embedding, AssignError, PointMapRecovery};
-use bfm_eval::TruthScorer;
 use bfm_pipeline::{MatchOptions, MatchResult, Matcher, Silent};
 use rayon::prelude::*;
 
@@ -96,9 +95,8 @@ fn blocked_rows<T: Send>(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let pair = figure::figure_pair_from_args()?;
+    let (pair, scorer) = figure::scored_figure_pair("")?;
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    let scorer = TruthScorer::new(a, b, &pair.a_to_b, 1)?;
     let options = MatchOptions::default();
     let report = |name: &str, result: &MatchResult| -> Result<(), Box<dyn std::error::Error>> {
         let error = scorer.mean_error(&result.map, name)?;
@@ -110,12 +108,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         Ok(())
     };
-    println!(
-        "built-in figure pair: {} → {} vertices; mean geodesic error / √area(B) over {} points",
-        a.n_vertices(),
-        b.n_vertices(),
-        scorer.n_points()
-    );
     let default = Matcher::from(options.clone()).match_shapes(a, b, &mut Silent)?;
     report("nearest neighbour (default)", &default)?;
     let csls = Matcher::builder()

@@ -18,7 +18,6 @@
 
 use std::path::{Path, PathBuf};
 
-use bfm_eval::TruthScorer;
 use bfm_io::{read_npy, write_npy, DenseMatrix, NpyDtype};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization, Mass};
 use bfm_mesh::{TriMesh, VertexAreaKind};
@@ -74,9 +73,9 @@ fn import_basis(dir: &Path, name: &str) -> Result<SpectralBasis, Error> {
 }
 
 fn main() -> Result<(), Error> {
-    let pair = figure::figure_pair_from_args()?;
-    let (a, b) = (pair.a.mesh(), pair.b.mesh());
     let options = MatchOptions::default();
+    let (pair, scorer) = figure::scored_figure_pair(&format!(", k = {}", options.basis.k))?;
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
     let dir: PathBuf =
         std::env::temp_dir().join(format!("bfm-precomputed-basis-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
@@ -90,13 +89,6 @@ fn main() -> Result<(), Error> {
     let imported = matcher.match_prepared(&pa, &pb, &mut Silent)?;
     let default = matcher.match_shapes(a, b, &mut Silent)?;
 
-    let scorer = TruthScorer::new(a, b, &pair.a_to_b, 1)?;
-    println!(
-        "built-in figure pair: {} → {} vertices, k = {}; mean geodesic error / √area(B)",
-        a.n_vertices(),
-        b.n_vertices(),
-        matcher.options().basis.k
-    );
     for (name, result) in [
         ("the pipeline's own basis", &default),
         ("basis read from .npy", &imported),

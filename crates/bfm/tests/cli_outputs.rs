@@ -1,6 +1,8 @@
 //! The subcommands' outputs on generated shapes: files of the documented layout.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use bfm::shapes::PosePair;
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
@@ -22,13 +24,19 @@ fn bfm(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The built-in pose pair (1000 vertices) written into `dir` as the files `a` and `b`.
+fn written_pair(dir: &Path, a: &str, b: &str) -> (PosePair, PathBuf, PathBuf) {
+    let pair = bfm::shapes::pose_pair(1000, 4).unwrap();
+    let (a, b) = (dir.join(a), dir.join(b));
+    bfm::io::write_mesh(&a, pair.a.mesh()).unwrap();
+    bfm::io::write_mesh(&b, pair.b.mesh()).unwrap();
+    (pair, a, b)
+}
+
 #[test]
 fn descriptors_and_match_write_their_files() {
     let dir = scratch("outputs");
-    let pair = bfm::shapes::pose_pair(1000, 4).unwrap();
-    let (a, b) = (dir.join("a.off"), dir.join("b.ply"));
-    bfm::io::write_mesh(&a, pair.a.mesh()).unwrap();
-    bfm::io::write_mesh(&b, pair.b.mesh()).unwrap();
+    let (pair, a, b) = written_pair(&dir, "a.off", "b.ply");
     let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
     let n_a = pair.a.mesh().n_vertices();
 
@@ -160,10 +168,7 @@ fn every_command_takes_point_clouds() {
 #[test]
 fn presets_and_config_files_choose_the_options_and_the_map() {
     let dir = scratch("presets");
-    let pair = bfm::shapes::pose_pair(1000, 4).unwrap();
-    let (a, b) = (dir.join("a.off"), dir.join("b.off"));
-    bfm::io::write_mesh(&a, pair.a.mesh()).unwrap();
-    bfm::io::write_mesh(&b, pair.b.mesh()).unwrap();
+    let (pair, a, b) = written_pair(&dir, "a.off", "b.off");
     let (a_s, b_s) = (a.to_str().unwrap(), b.to_str().unwrap());
     let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
 
