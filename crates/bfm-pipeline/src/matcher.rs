@@ -51,6 +51,13 @@ use crate::validate::check_matcher;
 pub struct Matcher {
     options: MatchOptions,
     recovery: Recovery,
+    plugged: Plugged,
+}
+
+/// The parts of one's own a matcher runs with besides the recovery (each empty or built-in
+/// by default).
+#[derive(Debug, Clone, Default)]
+struct Plugged {
     descriptors: UserDescriptors,
     terms: UserTerms,
     parts: ShapeParts,
@@ -74,12 +81,12 @@ impl Matcher {
 
     /// The eigensolver and distance method every shape is prepared with.
     pub fn shape_parts(&self) -> &ShapeParts {
-        &self.parts
+        &self.plugged.parts
     }
 
     /// The descriptor families of one's own appended to the options' built-in ones.
     pub fn descriptors(&self) -> &UserDescriptors {
-        &self.descriptors
+        &self.plugged.descriptors
     }
 
     /// Prepares one shape for [`Matcher::match_prepared`] ([`PreparedShape::new`] with the
@@ -89,7 +96,7 @@ impl Matcher {
         shape: impl Into<ShapeRef<'s>>,
         label: char,
     ) -> Result<PreparedShape, PipelineError> {
-        PreparedShape::with_parts(shape, &self.options, &self.parts, label)
+        PreparedShape::with_parts(shape, &self.options, &self.plugged.parts, label)
     }
 
     /// Prepares the mesh `shape` with eigenpairs computed elsewhere on it
@@ -101,7 +108,7 @@ impl Matcher {
         basis: &SpectralBasis,
         label: char,
     ) -> Result<PreparedShape, PipelineError> {
-        PreparedShape::with_basis(shape, basis, &self.options, &self.parts, label)
+        PreparedShape::with_basis(shape, basis, &self.options, &self.plugged.parts, label)
     }
 
     /// Matches two shapes fully automatically: conditions and prepares both
@@ -117,10 +124,10 @@ impl Matcher {
     ) -> Result<MatchResult, PipelineError> {
         let (a, b) = (a.into(), b.into());
         let options = &self.options;
-        check_matcher(a, b, options, self.descriptors.0.len())?;
+        check_matcher(a, b, options, self.plugged.descriptors.0.len())?;
         let mut timings = Timings::default();
         let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
-            PreparedShape::pair_with(a, b, options, &self.parts)
+            PreparedShape::pair_with(a, b, options, &self.plugged.parts)
         })?;
         let mut result = self.match_prepared(&pa, &pb, progress)?;
         timings.stages.append(&mut result.timings.stages);
@@ -172,9 +179,7 @@ impl From<MatchOptions> for Matcher {
         Matcher {
             options,
             recovery,
-            descriptors: UserDescriptors::default(),
-            terms: UserTerms::default(),
-            parts: ShapeParts::default(),
+            plugged: Plugged::default(),
         }
     }
 }
@@ -192,9 +197,7 @@ impl From<MatchOptions> for Matcher {
 pub struct MatcherBuilder {
     options: MatchOptions,
     recovery: Option<Recovery>,
-    descriptors: UserDescriptors,
-    terms: UserTerms,
-    parts: ShapeParts,
+    plugged: Plugged,
 }
 
 impl MatcherBuilder {
@@ -216,7 +219,7 @@ impl MatcherBuilder {
     /// [`crate::DescriptorOptions::kinds`] as constraint columns ([`UserDescriptors`]);
     /// call it once per family.
     pub fn descriptor(mut self, descriptor: impl Descriptor + Send + Sync + 'static) -> Self {
-        self.descriptors.0.push(Arc::new(descriptor));
+        self.plugged.descriptors.0.push(Arc::new(descriptor));
         self
     }
 
@@ -228,7 +231,7 @@ impl MatcherBuilder {
         mut self,
         discretization: impl Discretization + Send + Sync + 'static,
     ) -> Self {
-        self.parts.discretization = Some(Arc::new(discretization));
+        self.plugged.parts.discretization = Some(Arc::new(discretization));
         self
     }
 
@@ -236,21 +239,21 @@ impl MatcherBuilder {
     /// Lanczos ([`ShapeParts::eigensolver`]): it must return the `k` smallest eigenpairs,
     /// orthonormal for the operator's mass.
     pub fn eigensolver(mut self, solver: impl Eigensolver + Send + Sync + 'static) -> Self {
-        self.parts.eigensolver = Some(Arc::new(solver));
+        self.plugged.parts.eigensolver = Some(Arc::new(solver));
         self
     }
 
     /// The geodesic distances of both shapes, in place of fast marching
     /// ([`ShapeParts::distances`]; the built-in others are [`crate::BuiltinDistances`]).
     pub fn distances(mut self, method: impl DistanceMethod + 'static) -> Self {
-        self.parts.distances = Arc::new(method);
+        self.plugged.parts.distances = Arc::new(method);
         self
     }
 
     /// A term of one's own in the functional-map energy, added to the built-in terms at its
     /// own weight ([`EnergyTerm`]); call it once per term.
     pub fn energy(mut self, term: impl EnergyTerm + 'static) -> Self {
-        self.terms.0.push(Arc::new(term));
+        self.plugged.terms.0.push(Arc::new(term));
         self
     }
 
@@ -260,9 +263,7 @@ impl MatcherBuilder {
         if let Some(recovery) = self.recovery {
             matcher.recovery = recovery;
         }
-        matcher.descriptors = self.descriptors;
-        matcher.terms = self.terms;
-        matcher.parts = self.parts;
+        matcher.plugged = self.plugged;
         matcher
     }
 }
@@ -295,24 +296,24 @@ fn match_conditioned(
     a: &PreparedShape,
     b: &PreparedShape,
     options: &MatchOptions,
-    parts: &Matcher,
+    matcher: &Matcher,
     progress: &mut dyn Progress,
 ) -> Result<MatchResult, PipelineError> {
-    let recovery = &parts.recovery;
+    let recovery = &matcher.recovery;
     check_matcher(
         a.mesh().into(),
         b.mesh().into(),
         options,
-        parts.descriptors.0.len(),
+        matcher.plugged.descriptors.0.len(),
     )?;
     a.check(options, 'A')?;
     b.check(options, 'B')?;
     let mut timings = Timings::default();
     let (constraints, summary) = timed(Stage::Descriptors, progress, &mut timings, || {
-        build_constraints_with(a, b, options, &parts.descriptors)
+        build_constraints_with(a, b, options, &matcher.plugged.descriptors)
     })?;
     let (problem, c) = timed(Stage::FunctionalMap, progress, &mut timings, || {
-        let problem = fmap_problem_with(a, b, &constraints, options, &parts.terms)?;
+        let problem = fmap_problem_with(a, b, &constraints, options, &matcher.plugged.terms)?;
         let c = minimize(&problem, options)?;
         Ok::<_, PipelineError>((problem, c))
     })?;
@@ -335,7 +336,13 @@ fn match_conditioned(
         timed(Stage::Screening, progress, &mut timings, || {
             let widened = || {
                 let mut more = reserve;
-                more.extend(oriented_start(a, b, &constraints, options, &parts.terms)?);
+                more.extend(oriented_start(
+                    a,
+                    b,
+                    &constraints,
+                    options,
+                    &matcher.plugged.terms,
+                )?);
                 Ok(more)
             };
             (screened, index) =
