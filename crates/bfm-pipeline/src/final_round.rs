@@ -215,24 +215,36 @@ pub fn needs_final_round(
     chosen: usize,
     search: &StartSearch,
 ) -> bool {
+    search.is_on() && unconfirmed(b, screened, chosen, &search.rule, search.rule.final_below)
+}
+
+/// Whether the choice `chosen` among `screened` has an orientation agreement below
+/// `below`, no independent start confirms it and the overlap test was not waived
+/// ([`needs_final_round`] with another threshold).
+pub(crate) fn unconfirmed(
+    b: &TriMesh,
+    screened: &[Screened],
+    chosen: usize,
+    rule: &SelectionRule,
+    below: f64,
+) -> bool {
     let Some(choice) = screened.get(chosen) else {
         return false;
     };
-    if !search.is_on() || screened.len() < 2 || choice.score.agreement >= search.rule.final_below {
+    if screened.len() < 2 || choice.score.agreement >= below {
         return false;
     }
     let scores: Vec<CandidateScore> = screened.iter().map(|s| s.score).collect();
-    if overlap_waived(&scores, &search.rule) {
+    if overlap_waived(&scores, rule) {
         return false;
     }
-    let overlap =
-        |other: &Screened| map_overlap(b, &choice.map, &other.map, search.rule.overlap_radius);
+    let overlap = |other: &Screened| map_overlap(b, &choice.map, &other.map, rule.overlap_radius);
     let confirmed = if chosen == 0 {
         screened[1..]
             .iter()
-            .any(|other| overlap(other) >= search.rule.confirm_overlap)
+            .any(|other| overlap(other) >= rule.confirm_overlap)
     } else {
-        overlap(&screened[0]) >= search.rule.confirm_overlap
+        overlap(&screened[0]) >= rule.confirm_overlap
     };
     !confirmed
 }

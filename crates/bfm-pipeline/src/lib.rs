@@ -38,7 +38,9 @@
 //!    ([`needs_final_round`]), the [`final_round`] refines the best candidates fully, each
 //!    also with its left/right flips repaired through B's intrinsic symmetry
 //!    ([`repair_flips`], [`intrinsic_symmetry`]; a repaired map competes only if it covers
-//!    as much of B, [`repair_competes`]), and chooses among the final maps;
+//!    as much of B, [`repair_competes`]), and chooses among the final maps. These are the
+//!    search's [`Round`]s, plain data ([`rounds`] writes them down from the options;
+//!    [`MatcherBuilder::rounds`] runs others);
 //! 5. **point map** — balanced, nearest-neighbour or exact recovery of the chosen start;
 //! 6. **refinement** — none, ICP, or ZoomOut up to `basis.k`;
 //! 7. **extrinsic alignment** — the refined map in the spectral embedding beside the 3D
@@ -69,6 +71,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod builder;
 mod candidate;
 mod constraints;
 mod coverage;
@@ -85,6 +88,8 @@ mod pointmap;
 mod progress;
 mod recovery;
 mod result;
+mod round;
+mod search;
 mod select;
 mod shape;
 mod solve;
@@ -93,6 +98,7 @@ mod surface;
 mod symmetry;
 mod validate;
 
+pub use builder::MatcherBuilder;
 pub use candidate::{CandidateScore, Screened, Start, StartOrigin};
 pub use constraints::{
     build_constraints, build_constraints_with, ConstraintSummary, UserDescriptors,
@@ -103,7 +109,7 @@ pub use error::PipelineError;
 pub use extrinsic::{extrinsic_alignment, ExtrinsicScore};
 pub use final_round::{final_round, needs_final_round, repair_competes, FinalRound};
 pub use input::{ConditionedMesh, Repairs};
-pub use matcher::{match_prepared, match_shapes, oriented_start, Matcher, MatcherBuilder};
+pub use matcher::{match_prepared, match_shapes, Matcher};
 pub use options::{
     descriptor_list, parse_count_or_off, parse_descriptor_list, BasisOptions, CandidateRank,
     ConfigError, DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind,
@@ -116,12 +122,13 @@ pub use pointmap::{point_map, refine, refine_chosen};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use recovery::Recovery;
 pub use result::MatchResult;
+pub use round::{check_rounds, rounds, CandidateSource, Round, RoundRefinement, RoundTrigger};
 pub use select::{choose, eligible, map_overlap, overlap_waived};
 pub use shape::{Preparation, PreparedShape};
 pub use solve::{
     fmap_energy, fmap_problem, fmap_problem_with, minimize, solve_fmap, EnergyTerm, UserTerms,
 };
-pub use starts::{candidate_score, screen, sign_starts, DUPLICATE_START_DISTANCE};
+pub use starts::{candidate_score, oriented_start, screen, sign_starts, DUPLICATE_START_DISTANCE};
 pub use surface::{laplace_operator, Surface};
 pub use symmetry::{
     intrinsic_symmetry, repair_flips, repaired_start, FlipRepair, REVERSING_AGREEMENT,

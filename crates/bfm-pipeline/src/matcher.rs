@@ -2,35 +2,31 @@
 //! map → refinement → the map on the input's vertices; [`Matcher`] holds the options and
 //! the plugged-in parts, the free functions run it with the built-in parts.
 
-use std::sync::Arc;
-
-use bfm_assign::{coverage, many_to_one, PointMapRecovery};
-use bfm_descriptors::{ConstraintSet, Descriptor};
-use bfm_laplace::Discretization;
+use bfm_assign::{coverage, many_to_one};
 use bfm_mesh::ShapeRef;
-use bfm_spectral::{Eigensolver, SpectralBasis};
+use bfm_spectral::SpectralBasis;
 
-use crate::candidate::{CandidateScore, Screened, Start, StartOrigin};
+use crate::candidate::{CandidateScore, Start, StartOrigin};
 use crate::constraints::{build_constraints_with, UserDescriptors};
 use crate::coverage::collapsed;
 use crate::error::PipelineError;
 use crate::extrinsic::extrinsic_alignment;
-use crate::final_round::{final_round, needs_final_round};
 use crate::input::{conditioned_landmarks, Repairs};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
-use crate::parts::{DistanceMethod, ShapeParts};
+use crate::parts::ShapeParts;
 use crate::pointmap::{point_map, refine_chosen};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::recovery::Recovery;
 use crate::result::MatchResult;
+use crate::round::{check_rounds, rounds, Round};
+use crate::search::{Search, SearchOutcome};
 use crate::shape::PreparedShape;
-use crate::solve::{fmap_problem_with, minimize, EnergyTerm, UserTerms};
-use crate::starts::{screen_and_choose, sign_starts};
+use crate::solve::{fmap_problem_with, minimize, UserTerms};
 use crate::validate::check_matcher;
 
 /// The end-to-end matcher: the options and the parts plugged into the stages. Built by
-/// [`MatcherBuilder`] (`Matcher::builder()`), or from options alone
+/// [`crate::MatcherBuilder`] (`Matcher::builder()`), or from options alone
 /// (`Matcher::from(options)`: the built-in parts they name).
 ///
 /// ```
@@ -49,26 +45,23 @@ use crate::validate::check_matcher;
 /// ```
 #[derive(Debug, Clone)]
 pub struct Matcher {
-    options: MatchOptions,
-    recovery: Recovery,
-    plugged: Plugged,
+    pub(crate) options: MatchOptions,
+    pub(crate) recovery: Recovery,
+    pub(crate) plugged: Plugged,
 }
 
 /// The parts of one's own a matcher runs with besides the recovery (each empty or built-in
 /// by default).
 #[derive(Debug, Clone, Default)]
-struct Plugged {
-    descriptors: UserDescriptors,
-    terms: UserTerms,
-    parts: ShapeParts,
+pub(crate) struct Plugged {
+    pub(crate) descriptors: UserDescriptors,
+    pub(crate) terms: UserTerms,
+    pub(crate) parts: ShapeParts,
+    /// The start search's rounds, in place of those the options describe.
+    pub(crate) rounds: Option<Vec<Round>>,
 }
 
 impl Matcher {
-    /// A builder starting from the default options and the built-in parts.
-    pub fn builder() -> MatcherBuilder {
-        MatcherBuilder::default()
-    }
-
     /// The options every match uses.
     pub fn options(&self) -> &MatchOptions {
         &self.options
@@ -82,6 +75,25 @@ impl Matcher {
     /// The eigensolver and distance method every shape is prepared with.
     pub fn shape_parts(&self) -> &ShapeParts {
         &self.plugged.parts
+    }
+
+    /// The rounds of the start search every match runs: those plugged in
+    /// ([`crate::MatcherBuilder::rounds`]) or those the options describe ([`rounds`]); an error
+    /// when they cannot run ([`check_rounds`]).
+    pub fn rounds(&self) -> Result<Vec<Round>, PipelineError> {
+        let plan = match &self.plugged.rounds {
+            Some(plugged) => plugged.clone(),
+            None => rounds(&self.options),
+        };
+        check_rounds(&plan)?;
+        if !plan.is_empty() && !self.options.search.is_on() {
+            return Err(PipelineError::InvalidOption(
+                "start search rounds were given but the search is off (`search.sign_functions` \
+                 or `search.sign_starts` is 0)"
+                    .into(),
+            ));
+        }
+        Ok(plan)
     }
 
     /// The descriptor families of one's own appended to the options' built-in ones.
@@ -125,6 +137,7 @@ impl Matcher {
         let (a, b) = (a.into(), b.into());
         let options = &self.options;
         check_matcher(a, b, options, self.plugged.descriptors.0.len())?;
+        self.rounds()?;
         let mut timings = Timings::default();
         let (pa, pb) = timed(Stage::Spectra, progress, &mut timings, || {
             PreparedShape::pair_with(a, b, options, &self.plugged.parts)
@@ -184,90 +197,6 @@ impl From<MatchOptions> for Matcher {
     }
 }
 
-/// Builds a [`Matcher`]: the options, then any part to replace.
-///
-/// ```
-/// use bfm_assign::NearestNeighbor;
-/// use bfm_pipeline::MatcherBuilder;
-///
-/// let matcher = MatcherBuilder::default().recovery(NearestNeighbor::default()).build();
-/// assert_eq!(matcher.recovery().method().name(), "nn");
-/// ```
-#[derive(Debug, Clone, Default)]
-pub struct MatcherBuilder {
-    options: MatchOptions,
-    recovery: Option<Recovery>,
-    plugged: Plugged,
-}
-
-impl MatcherBuilder {
-    /// The options (default: [`MatchOptions::default`]); the built-in parts they name are
-    /// used where no part is plugged in.
-    pub fn options(mut self, options: MatchOptions) -> Self {
-        self.options = options;
-        self
-    }
-
-    /// The point-map recovery, in place of [`MatchOptions::recovery`]'s: it recovers the
-    /// initial, screened and final point maps ([`Recovery::Method`]).
-    pub fn recovery(mut self, method: impl PointMapRecovery + Send + 'static) -> Self {
-        self.recovery = Some(Recovery::custom(method));
-        self
-    }
-
-    /// A descriptor family of one's own, appended to the built-in families of
-    /// [`crate::DescriptorOptions::kinds`] as constraint columns ([`UserDescriptors`]);
-    /// call it once per family.
-    pub fn descriptor(mut self, descriptor: impl Descriptor + Send + Sync + 'static) -> Self {
-        self.plugged.descriptors.0.push(Arc::new(descriptor));
-        self
-    }
-
-    /// The discretization of both shapes' Laplacians when they are meshes, in place of the
-    /// one [`crate::BasisOptions::laplacian`] names ([`ShapeParts::discretization`]; a point
-    /// cloud keeps the point-cloud Laplacian). Shapes prepared with it record no Laplacian
-    /// ([`crate::Preparation::laplacian`]).
-    pub fn discretization(
-        mut self,
-        discretization: impl Discretization + Send + Sync + 'static,
-    ) -> Self {
-        self.plugged.parts.discretization = Some(Arc::new(discretization));
-        self
-    }
-
-    /// The eigensolver of both shapes' Laplacians, in place of the built-in shift-invert
-    /// Lanczos ([`ShapeParts::eigensolver`]): it must return the `k` smallest eigenpairs,
-    /// orthonormal for the operator's mass.
-    pub fn eigensolver(mut self, solver: impl Eigensolver + Send + Sync + 'static) -> Self {
-        self.plugged.parts.eigensolver = Some(Arc::new(solver));
-        self
-    }
-
-    /// The geodesic distances of both shapes, in place of fast marching
-    /// ([`ShapeParts::distances`]; the built-in others are [`crate::BuiltinDistances`]).
-    pub fn distances(mut self, method: impl DistanceMethod + 'static) -> Self {
-        self.plugged.parts.distances = Arc::new(method);
-        self
-    }
-
-    /// A term of one's own in the functional-map energy, added to the built-in terms at its
-    /// own weight ([`EnergyTerm`]); call it once per term.
-    pub fn energy(mut self, term: impl EnergyTerm + 'static) -> Self {
-        self.plugged.terms.0.push(Arc::new(term));
-        self
-    }
-
-    /// The matcher.
-    pub fn build(self) -> Matcher {
-        let mut matcher = Matcher::from(self.options);
-        if let Some(recovery) = self.recovery {
-            matcher.recovery = recovery;
-        }
-        matcher.plugged = self.plugged;
-        matcher
-    }
-}
-
 /// Matches two shapes fully automatically with the built-in parts `options` names
 /// ([`Matcher::match_shapes`] of `Matcher::from(options)`).
 pub fn match_shapes<'a, 'b>(
@@ -317,51 +246,33 @@ fn match_conditioned(
         let c = minimize(&problem, options)?;
         Ok::<_, PipelineError>((problem, c))
     })?;
-    let mut starts = vec![Start {
+    let descriptor = Start {
         c,
         origin: StartOrigin::Descriptors,
-    }];
-    let search = &options.search;
-    let mut reserve = Vec::new();
-    if search.is_on() {
-        let mut signs = timed(Stage::StartSearch, progress, &mut timings, || {
-            sign_starts(a, b, &problem, search)
-        })?;
-        reserve = signs.split_off(search.sign_starts.min(signs.len()));
-        starts.extend(signs);
-    }
-    let mut screened: Vec<Screened> = Vec::new();
-    let mut index = 0;
-    if starts.len() > 1 {
-        timed(Stage::Screening, progress, &mut timings, || {
-            let widened = || {
-                let mut more = reserve;
-                more.extend(oriented_start(
-                    a,
-                    b,
-                    &constraints,
-                    options,
-                    &matcher.plugged.terms,
-                )?);
-                Ok(more)
-            };
-            (screened, index) =
-                screen_and_choose(a, b, &problem, &mut starts, widened, options, recovery)?;
-            Ok::<_, PipelineError>(())
-        })?;
-    }
+    };
+    let search = Search {
+        a,
+        b,
+        problem: &problem,
+        constraints: &constraints,
+        options,
+        recovery,
+        terms: &matcher.plugged.terms,
+    };
+    let SearchOutcome {
+        mut starts,
+        screened,
+        chosen: index,
+        full,
+    } = search.run(descriptor, &matcher.rounds()?, progress, &mut timings)?;
     let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
     let candidates = starts.iter().map(|s| s.origin).zip(scores).collect();
-    let uncertain = needs_final_round(b.mesh(), &screened, index, search);
     let initial = |start: &Start, progress: &mut dyn Progress, timings: &mut Timings| {
         timed(Stage::PointMap, progress, timings, || {
             point_map(a, b, start.c.view(), recovery.method())
         })
     };
-    let (chosen, initial_map, fmap, map, finalists) = if uncertain {
-        let round = timed(Stage::Refinement, progress, &mut timings, || {
-            final_round(a, b, &problem, &starts, &screened, index, options, recovery)
-        })?;
+    let (chosen, initial_map, fmap, map, finalists) = if let Some(round) = full {
         let initial_map = initial(&round.start, progress, &mut timings)?;
         let finalists = round
             .finalists
@@ -397,27 +308,4 @@ fn match_conditioned(
         constraints: summary,
         timings,
     })
-}
-
-/// The start of [`StartOrigin::Oriented`]: the descriptor solve again with the
-/// orientation-preserving term at [`crate::StartSearch::widen_orientation`], the terms of
-/// `user` included (`None` when that weight is 0 or the orientation term is off).
-pub fn oriented_start(
-    a: &PreparedShape,
-    b: &PreparedShape,
-    constraints: &ConstraintSet,
-    options: &MatchOptions,
-    user: &UserTerms,
-) -> Result<Option<Start>, PipelineError> {
-    let weight = options.search.widen_orientation;
-    if weight <= 0.0 || !options.energy.orientation {
-        return Ok(None);
-    }
-    let mut oriented = options.clone();
-    oriented.energy.weights.orientation = weight;
-    let problem = fmap_problem_with(a, b, constraints, &oriented, user)?;
-    Ok(Some(Start {
-        c: minimize(&problem, &oriented)?,
-        origin: StartOrigin::Oriented,
-    }))
 }

@@ -1,8 +1,9 @@
-//! Starting maps besides the descriptor solve: the sign search over the first
-//! eigenfunctions, and the screening that scores each candidate ([`crate::choose`] picks
-//! one).
+//! Starting maps besides the descriptor solve — the sign search over the first
+//! eigenfunctions and the oriented solve — and the screening that scores each candidate
+//! ([`crate::choose`] picks one).
 
 use bfm_assign::{coverage, PointMapRecovery};
+use bfm_descriptors::ConstraintSet;
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
 use bfm_refine::ZoomOut;
 use bfm_spectral::{Basis, SpectralBasis};
@@ -18,6 +19,7 @@ use crate::pointmap::refine;
 use crate::recovery::Recovery;
 use crate::select::map_overlap;
 use crate::shape::{subsample, PreparedShape};
+use crate::solve::{fmap_problem_with, minimize, UserTerms};
 
 /// The `max(search.sign_starts, search.sign_starts_widened)` sign starts of lowest energy, distinct
 /// from each other (the pipeline screens the first `search.sign_starts`, and the rest when the
@@ -37,6 +39,18 @@ pub fn sign_starts(
     problem: &FmapProblem,
     search: &StartSearch,
 ) -> Result<Vec<Start>, PipelineError> {
+    let wanted = search.sign_starts.max(search.sign_starts_widened);
+    lowest_sign_starts(a, b, problem, search, wanted)
+}
+
+/// The `wanted` sign starts of lowest energy, distinct from each other ([`sign_starts`]).
+pub(crate) fn lowest_sign_starts(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    problem: &FmapProblem,
+    search: &StartSearch,
+    wanted: usize,
+) -> Result<Vec<Start>, PipelineError> {
     let (k, _) = problem.shape();
     let m = search.sign_functions.min(k.saturating_sub(1));
     if m == 0 || !search.is_on() {
@@ -53,7 +67,6 @@ pub fn sign_starts(
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     scored.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let wanted = search.sign_starts.max(search.sign_starts_widened);
     let mut kept: Vec<Start> = Vec::with_capacity(wanted);
     for (_, signs, c) in scored {
         if kept.len() == wanted {
@@ -176,7 +189,7 @@ pub fn screen(
 }
 
 /// The screened candidate of a screening refinement `(c, map)`.
-fn scored(
+pub(crate) fn scored(
     a: &PreparedShape,
     b: &PreparedShape,
     problem: &FmapProblem,
@@ -217,77 +230,38 @@ pub fn candidate_score(
     })
 }
 
-/// Screens `starts` in order (the descriptor solve first, the reference of the overlaps)
-/// and [`choose`]s among them; when the chosen candidate's orientation agreement lies
-/// below [`crate::SelectionRule::widen_below`], screens `reserve` too (appended to `starts`) and
-/// chooses again among all. Returns the screened candidates, in the order of `starts`,
-/// and the index of the chosen one (0 when no candidate passes the rule).
-pub(crate) fn screen_and_choose(
+/// The start of [`StartOrigin::Oriented`]: the descriptor solve again with the
+/// orientation-preserving term at [`crate::StartSearch::widen_orientation`], the terms of
+/// `user` included (`None` when that weight is 0 or the orientation term is off).
+pub fn oriented_start(
     a: &PreparedShape,
     b: &PreparedShape,
-    problem: &FmapProblem,
-    starts: &mut Vec<Start>,
-    reserve: impl FnOnce() -> Result<Vec<Start>, PipelineError>,
+    constraints: &ConstraintSet,
     options: &MatchOptions,
-    recovery: &Recovery,
-) -> Result<(Vec<Screened>, usize), PipelineError> {
-    let search = &options.search;
-    // The refinements are independent and small (500 samples), so they run side by side;
-    // the scores need the descriptor solve's screened map, the first.
-    let screening = options.screening();
-    let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
-    let screen_all = |starts: &[Start], screened: &mut Vec<Screened>| {
-        let refined = starts
-            .par_iter()
-            .map(|start| refine(a, b, start.c.view(), &screening, recovery))
-            .collect::<Result<Vec<_>, PipelineError>>()?;
-        // The first is the reference of the others' overlaps.
-        let mut refined = refined.into_iter();
-        if screened.is_empty() {
-            if let Some(first) = refined.next() {
-                screened.push(scored(
-                    a,
-                    b,
-                    problem,
-                    first,
-                    options,
-                    None,
-                    extrinsic.as_ref(),
-                )?);
-            }
-        }
-        let reference = screened.first().map(|s| s.map.clone());
-        let rest = refined
-            .collect::<Vec<_>>()
-            .into_par_iter()
-            .map(|candidate| {
-                let reference = reference.as_deref();
-                scored(
-                    a,
-                    b,
-                    problem,
-                    candidate,
-                    options,
-                    reference,
-                    extrinsic.as_ref(),
-                )
-            })
-            .collect::<Result<Vec<_>, PipelineError>>()?;
-        screened.extend(rest);
-        Ok::<_, PipelineError>(())
-    };
-    let chosen = |screened: &[Screened]| {
-        let scores: Vec<CandidateScore> = screened.iter().map(|c| c.score).collect();
-        search.choose(&scores).unwrap_or(0)
-    };
-    let mut screened: Vec<Screened> = Vec::with_capacity(starts.len());
-    screen_all(starts, &mut screened)?;
-    let mut index = chosen(&screened);
-    if screened[index].score.agreement < search.rule.widen_below {
-        let mut more = reserve()?;
-        screen_all(&more, &mut screened)?;
-        starts.append(&mut more);
-        index = chosen(&screened);
+    user: &UserTerms,
+) -> Result<Option<Start>, PipelineError> {
+    let weight = options.search.widen_orientation;
+    if weight <= 0.0 || !options.energy.orientation {
+        return Ok(None);
     }
-    Ok((screened, index))
+    oriented_solve(a, b, constraints, options, user, weight).map(Some)
+}
+
+/// The descriptor solve with the orientation-preserving term at `weight`, the terms of
+/// `user` included ([`StartOrigin::Oriented`]).
+pub(crate) fn oriented_solve(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    constraints: &ConstraintSet,
+    options: &MatchOptions,
+    user: &UserTerms,
+    weight: f64,
+) -> Result<Start, PipelineError> {
+    let mut oriented = options.clone();
+    oriented.energy.weights.orientation = weight;
+    let problem = fmap_problem_with(a, b, constraints, &oriented, user)?;
+    Ok(Start {
+        c: minimize(&problem, &oriented)?,
+        origin: StartOrigin::Oriented,
+    })
 }

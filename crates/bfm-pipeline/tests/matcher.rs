@@ -1,6 +1,7 @@
 //! The matcher built from parts, from outside the crate: a plugged-in point-map recovery
 //! is the one used (whatever its name), as are a plugged-in eigensolver, distance method
-//! and energy term, and the free functions equal the matcher of their options.
+//! and energy term, plugged-in start search rounds run as the options they describe, and
+//! the free functions equal the matcher of their options.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -418,4 +419,58 @@ fn a_plugged_in_discretization_assembles_both_meshes() {
         .build();
     let pc = cws.prepare(a, 'A').unwrap();
     assert_ne!(pc.basis.eigenvalues(), pa.basis.eigenvalues());
+}
+
+#[test]
+fn plugged_in_rounds_run_as_the_options_they_describe() {
+    use bfm_pipeline::{rounds, CandidateSource, Round, RoundRefinement, RoundTrigger};
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let options = small();
+    let by_options = match_shapes(a, b, &options, &mut Silent).unwrap();
+    // The plan the options describe, plugged in, is the same search.
+    let same = Matcher::builder()
+        .options(options.clone())
+        .rounds(rounds(&options))
+        .build()
+        .match_shapes(a, b, &mut Silent)
+        .unwrap();
+    assert_eq!(same.map, by_options.map);
+    assert_eq!(same.candidates, by_options.candidates);
+    // One round of six sign starts is the search with six sign starts that never widens
+    // and never goes to a final round.
+    let one_round = vec![Round {
+        when: RoundTrigger::Always,
+        sources: vec![CandidateSource::SignStarts { from: 0, to: 6 }],
+        refinement: RoundRefinement::Screening,
+    }];
+    let plugged = Matcher::builder()
+        .options(options.clone())
+        .rounds(one_round)
+        .build()
+        .match_shapes(a, b, &mut Silent)
+        .unwrap();
+    let mut six = options.clone();
+    six.search.sign_starts = 6;
+    six.search.rule.widen_below = 0.0;
+    six.search.rule.final_below = 0.0;
+    let described = match_shapes(a, b, &six, &mut Silent).unwrap();
+    assert_eq!(plugged.candidates.len(), 7);
+    assert_eq!(plugged.candidates, described.candidates);
+    assert_eq!(plugged.map, described.map);
+    assert!(plugged.finalists.is_empty());
+    // A plan that cannot run is refused before any work, by round.
+    let mut backwards = rounds(&options);
+    backwards.reverse();
+    let error = Matcher::builder()
+        .options(options)
+        .rounds(backwards)
+        .build()
+        .match_shapes(a, b, &mut Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("start search round 1: a round that refines fully must be the last"),
+        "{error}"
+    );
 }

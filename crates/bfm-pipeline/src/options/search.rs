@@ -13,7 +13,8 @@ use super::choice::named_choice;
 /// choice is poorly oriented ([`SelectionRule::widen_below`]), up to `sign_starts_widened`
 /// sign starts and the descriptor solve with the orientation term at `widen_orientation`;
 /// when it is still poorly oriented and unconfirmed ([`SelectionRule::final_below`]), the
-/// `finalists` best refined fully, each also with its flips repaired (`repair`).
+/// `finalists` best refined fully, each also with its flips repaired (`repair`). The
+/// rounds as data: [`crate::rounds`].
 ///
 /// The descriptor solve leaves some pairs partially flipped (limbs or sides swapped),
 /// because intrinsic descriptors are symmetric and its orientation term is the only
