@@ -111,10 +111,10 @@ pub use final_round::{final_round, needs_final_round, repair_competes, FinalRoun
 pub use input::{ConditionedMesh, Repairs};
 pub use matcher::{match_prepared, match_shapes, Matcher};
 pub use options::{
-    descriptor_list, parse_count_or_off, parse_descriptor_list, BasisOptions, CandidateRank,
-    ConfigError, DescriptorOptions, EnergyOptions, EnergyWeights, FmapSolverKind, LaplacianKind,
-    MatchOptions, Preset, RecoveryKind, RefineKind, RefineOptions, SelectionRule, StartSearch,
-    UnknownChoice,
+    descriptor_list, option_key, option_name, parse_count_or_off, parse_descriptor_list,
+    BasisOptions, CandidateRank, ConfigError, DescriptorOptions, EnergyOptions, EnergyWeights,
+    FmapSolverKind, LaplacianKind, MatchOptions, Preset, RecoveryKind, RefineKind, RefineOptions,
+    SelectionRule, StartSearch, UnknownChoice, OPTION_NAMES,
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use parts::{BuiltinDistances, DistanceMethod, Distances, ShapeParts};

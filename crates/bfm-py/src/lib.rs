@@ -49,8 +49,7 @@ fn _bfm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::report, m)?)?;
     m.add_class::<matching::Matcher>()?;
     m.add_class::<matching::PreparedShape>()?;
-    let names: Vec<(&str, &str)> = matching::OPTION_NAMES.to_vec();
-    m.add("OPTIONS", names)?;
+    m.add("OPTIONS", matching::option_names())?;
     let presets: Vec<&str> = bfm_pipeline::Preset::ALL.iter().map(|p| p.name()).collect();
     m.add("PRESETS", presets)?;
     m.add("METHODS", bfm_eval::Method::names())?;

@@ -3,44 +3,30 @@
 
 use std::sync::Arc;
 
-use bfm_laplace::CloudNeighbors;
 use bfm_pipeline::{
-    match_prepared, match_shapes, parse_descriptor_list, MatchOptions, MatchResult, Preset, Silent,
+    match_prepared, match_shapes, MatchOptions, MatchResult, Preset, Silent, OPTION_NAMES,
 };
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
 
 use crate::arrays::{map_array, shape, value_error};
 
-/// The keyword options `match` and `Matcher` take, with what they set.
-pub const OPTION_NAMES: &[(&str, &str)] = &[
-    (
+/// The keyword options `match` and `Matcher` take, with the configuration key each sets:
+/// `config` (a TOML file of any options, applied first) and every option with a short
+/// name ([`bfm_pipeline::OPTION_NAMES`]: `bfm match`'s flags with `_` for `-`).
+pub fn option_names() -> Vec<(&'static str, &'static str)> {
+    std::iter::once((
         "config",
-        "path of a TOML options file (any subset of config_text()), applied before the others",
-    ),
-    ("k", "eigenpairs per shape, the final ZoomOut size (int)"),
-    ("k_fmap", "size of the initial functional map (int)"),
-    ("laplacian", "cws, ancws, intrinsic or robust (meshes)"),
-    ("cloud_neighbors", "K or \"MIN..MAX\" (point clouds)"),
-    ("descriptors", "families, e.g. \"wks,detail\" or a list"),
-    ("recovery", "balanced, nn or exact"),
-    ("refine", "none, icp, zoomout or bijective"),
-    ("orientation", "the orientation term (bool)"),
-    (
-        "refine_samples",
-        "refinement samples per shape, 0: all vertices (int)",
-    ),
-    (
-        "zoomout_step",
-        "functions added per ZoomOut iteration (int)",
-    ),
-    ("landmarks", "pairs (vertex of A, vertex of B)"),
-    ("seed", "random seed (int)"),
-];
+        "a TOML file of any options, applied before the others",
+    ))
+    .chain(OPTION_NAMES.iter().copied())
+    .collect()
+}
 
 /// `preset` with the keyword `options` applied on top: first the TOML file of `config`,
-/// then the others.
+/// then the others, each by its short name ([`bfm_pipeline::OPTION_NAMES`]) and read as
+/// its value in a configuration file.
 pub fn options(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<MatchOptions> {
     let preset = preset.parse::<Preset>().map_err(value_error)?;
     let mut o = preset.apply(&MatchOptions::default());
@@ -57,47 +43,48 @@ pub fn options(preset: &str, options: Option<&Bound<'_, PyDict>>) -> PyResult<Ma
     }
     for (key, value) in options.iter() {
         let key: String = key.extract()?;
-        let bad = |e: &dyn std::fmt::Display| value_error(format!("option {key}: {e}"));
-        match key.as_str() {
-            "config" => {}
-            "k" => o.basis.k = value.extract()?,
-            "k_fmap" => o.basis.k_fmap = value.extract()?,
-            "laplacian" => {
-                o.basis.laplacian = value.extract::<String>()?.parse().map_err(|e| bad(&e))?
-            }
-            "cloud_neighbors" => {
-                let text = match value.extract::<usize>() {
-                    Ok(k) => k.to_string(),
-                    Err(_) => value.extract::<String>()?,
-                };
-                o.basis.cloud_neighbors = text.parse::<CloudNeighbors>().map_err(|e| bad(&e))?;
-            }
-            "descriptors" => {
-                let list = match value.extract::<Vec<String>>() {
-                    Ok(names) => names.join(","),
-                    Err(_) => value.extract::<String>()?,
-                };
-                o.descriptors.kinds = parse_descriptor_list(&list).map_err(|e| bad(&e))?;
-            }
-            "recovery" => o.recovery = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
-            "refine" => o.refine.kind = value.extract::<String>()?.parse().map_err(|e| bad(&e))?,
-            "orientation" => o.energy.orientation = value.extract()?,
-            "refine_samples" => {
-                o.refine.samples = Some(value.extract::<usize>()?).filter(|&n| n > 0)
-            }
-            "zoomout_step" => o.refine.zoomout_step = value.extract()?,
-            "landmarks" => o.descriptors.landmarks = value.extract()?,
-            "seed" => o.seed = value.extract()?,
-            other => {
-                let names: Vec<&str> = OPTION_NAMES.iter().map(|(n, _)| *n).collect();
-                return Err(value_error(format!(
-                    "unknown option {other:?}: expected one of {}",
-                    names.join(", ")
-                )));
-            }
+        if key != "config" {
+            let value =
+                toml_value(&value).map_err(|e| value_error(format!("option {key}: {e}")))?;
+            o = o
+                .with_named(&key, value)
+                .map_err(|e| value_error(format!("option {key}: {e}")))?;
         }
     }
     Ok(o)
+}
+
+/// A Python value as the TOML value it is written as in a configuration file: a bool, an
+/// int, a float, a str, or a list or tuple of them.
+fn toml_value(value: &Bound<'_, PyAny>) -> Result<toml::Value, String> {
+    // A Python bool is an int too: test it first.
+    if let Ok(b) = value.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if let Ok(i) = value.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
+    if let Ok(x) = value.extract::<f64>() {
+        return Ok(toml::Value::Float(x));
+    }
+    if let Ok(text) = value.extract::<String>() {
+        return Ok(toml::Value::String(text));
+    }
+    if value.cast::<PyList>().is_ok() || value.cast::<PyTuple>().is_ok() {
+        let items = value
+            .try_iter()
+            .map_err(|e| e.to_string())?
+            .map(|item| toml_value(&item.map_err(|e| e.to_string())?))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(toml::Value::Array(items));
+    }
+    Err(format!(
+        "a {} is not an option value (bool, int, float, str or a list of them)",
+        value
+            .get_type()
+            .name()
+            .map_or_else(|_| "value".into(), |n| n.to_string())
+    ))
 }
 
 /// The options of `preset` and the keyword `options` as a complete TOML file (what

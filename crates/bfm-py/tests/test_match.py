@@ -57,6 +57,23 @@ def test_a_config_file_gives_the_options_it_prints(tmp_path, pose_pair):
         bfm.match(va, fa, vb, fb, config=bad)
 
 
+def test_keywords_are_the_flags_of_bfm_match():
+    # Every option of the command line by the same name, and the same options result.
+    assert set(bfm.OPTIONS) >= {"config", "k", "sign_starts", "start_rank", "final_below"}
+    kwargs = dict(sign_starts=4, start_rank="energy", descriptors=["wks", "hks"],
+                  final_below=0.5, repair=False, refine_samples=0, cloud_neighbors=12)
+    flags = ["--sign-starts", "4", "--start-rank", "energy", "--descriptors", "wks,hks",
+             "--final-below", "0.5", "--repair", "off", "--refine-samples", "0",
+             "--cloud-neighbors", "12"]
+    printed = subprocess.run([str(cli()), "match", "--print-config"] + flags, check=True,
+                             capture_output=True, text=True).stdout
+    assert bfm.config_text(**kwargs) == printed
+    with pytest.raises(ValueError, match="option sign_starts: `search.sign_starts`"):
+        bfm.config_text(sign_starts="many")
+    with pytest.raises(ValueError, match="not an option value"):
+        bfm.config_text(k={"a": 1})
+
+
 def test_the_cli_and_python_give_the_same_map(tmp_path, pose_pair):
     va, fa, vb, fb, _ = pose_pair
     a, b, out = tmp_path / "a.off", tmp_path / "b.off", tmp_path / "a_b.map"

@@ -36,6 +36,13 @@ impl MatchOptions {
         // Read alone first, so that a misspelt key or a bad value is reported at its line.
         toml::from_str::<MatchOptions>(text).map_err(|e| error(&e))?;
         let given: toml::Table = toml::from_str(text).map_err(|e| error(&e))?;
+        self.with_table(given)
+    }
+
+    /// These options with the keys of `given` in place of their own, tables merged key by
+    /// key.
+    pub(super) fn with_table(&self, given: toml::Table) -> Result<MatchOptions, ConfigError> {
+        let error = |e: &dyn std::fmt::Display| ConfigError(e.to_string());
         let mut merged = match toml::Value::try_from(self).map_err(|e| error(&e))? {
             toml::Value::Table(table) => table,
             _ => unreachable!("options serialize as a table"),

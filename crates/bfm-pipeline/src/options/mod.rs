@@ -7,6 +7,7 @@
 
 mod choice;
 mod config;
+mod names;
 mod preset;
 mod search;
 pub(crate) mod text;
@@ -16,6 +17,7 @@ pub use choice::{
     RecoveryKind, RefineKind, UnknownChoice,
 };
 pub use config::ConfigError;
+pub use names::{option_key, option_name, OPTION_NAMES};
 pub use preset::Preset;
 pub use search::{CandidateRank, SelectionRule, StartSearch};
 

@@ -1,6 +1,6 @@
 //! How the options that are not plain numbers are written in configuration files: as the
 //! text of their command-line flags (a choice by its name, a descriptor list
-//! comma-separated, a neighbour range `MIN..MAX`, an optional size as 0 for "none", the
+//! comma-separated (or an array of names), a neighbour range `MIN..MAX`, an optional size as 0 for "none", the
 //! regrowth as a count or `off`), so that a configuration file and a command line read
 //! alike.
 
@@ -64,10 +64,25 @@ pub(crate) mod descriptors {
         s.serialize_str(&descriptor_list(kinds))
     }
 
+    /// The list comma-separated in one string, or an array of names.
+    #[derive(Deserialize)]
+    #[serde(
+        untagged,
+        expecting = "descriptor names: \"wks,detail\" or [\"wks\", \"detail\"]"
+    )]
+    enum List {
+        Text(String),
+        Names(Vec<String>),
+    }
+
     pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
         d: D,
     ) -> Result<Vec<DescriptorKind>, D::Error> {
-        parse_descriptor_list(&String::deserialize(d)?).map_err(serde::de::Error::custom)
+        let text = match List::deserialize(d)? {
+            List::Text(text) => text,
+            List::Names(names) => names.join(","),
+        };
+        parse_descriptor_list(&text).map_err(serde::de::Error::custom)
     }
 }
 

@@ -64,7 +64,8 @@ __version__: str = _bfm.__version__
 #: Names of the presets ``match`` and ``Matcher`` take (``preset=``).
 PRESETS: Tuple[str, ...] = tuple(_bfm.PRESETS)
 
-#: The keyword options of ``match`` and ``Matcher``: name → what it sets.
+#: The keyword options of ``match`` and ``Matcher``: name → the configuration key it sets
+#: (``bfm match``'s flags with ``_`` for ``-``; ``config`` a TOML file applied first).
 OPTIONS: dict = dict(_bfm.OPTIONS)
 
 ArrayLike = Union[np.ndarray, Sequence]

@@ -8,8 +8,8 @@ use std::time::Duration;
 use bfm::laplace::CloudNeighbors;
 use bfm::mesh::ShapeRef;
 use bfm::pipeline::{
-    check_options, parse_descriptor_list, CandidateRank, FmapSolverKind, LaplacianKind,
-    MatchOptions, PipelineError, Preset, Progress, RecoveryKind, RefineKind, Stage,
+    check_options, option_name, parse_descriptor_list, CandidateRank, FmapSolverKind,
+    LaplacianKind, MatchOptions, PipelineError, Preset, Progress, RecoveryKind, RefineKind, Stage,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -241,38 +241,12 @@ impl PipelineArgs {
     }
 }
 
-/// The flag of every option field that the pipeline's messages name
-/// ([`bfm::pipeline::OPTION_FIELDS`]); the fields without a flag keep their defaults on
-/// the command line, except `descriptors.landmarks` (the `--landmarks` file).
-pub const FIELD_FLAGS: &[(&str, &str)] = &[
-    ("basis.k", "--k"),
-    ("basis.cloud_neighbors", "--cloud-neighbors"),
-    ("basis.k_fmap", "--k-fmap"),
-    ("descriptors.kinds", "--descriptors"),
-    ("descriptors.landmarks", "--landmarks"),
-    ("refine.zoomout_step", "--zoomout-step"),
-    ("refine.samples", "--refine-samples"),
-    ("descriptors.detail_k", "--detail-k"),
-    ("refine.detail_weight", "--detail-weight"),
-    ("refine.extrinsic_weight", "--extrinsic-weight"),
-    ("energy.weights.descriptors", "--w-descr"),
-    ("energy.weights.laplacian", "--w-lap"),
-    ("energy.weights.commutativity", "--w-dcomm"),
-    ("energy.weights.orientation", "--w-orient"),
-    ("search.sign_functions", "--sign-functions"),
-    ("search.samples", "--start-samples"),
-    ("search.screen_k", "--screen-k"),
-    ("search.rule.widen_below", "--widen-below"),
-    ("search.widen_orientation", "--widen-orientation"),
-    ("search.rule.final_below", "--final-below"),
-    ("search.rule.confirm_overlap", "--confirm-overlap"),
-    ("search.rule.overlap_waiver", "--overlap-waiver"),
-    ("search.rule.min_overlap", "--min-overlap"),
-    ("search.finalists", "--finalists"),
-    ("search.rule.final_margin", "--final-margin"),
-    ("search.repair_k", "--repair-k"),
-    ("search.detail_weight", "--start-detail-weight"),
-];
+/// The flag of the option at configuration key `key`: its short name
+/// ([`bfm::pipeline::OPTION_NAMES`]) with dashes, `--sign-starts` for
+/// `search.sign_starts` (`None` for the expert keys without a flag).
+pub fn key_flag(key: &str) -> Option<String> {
+    option_name(key).map(|name| format!("--{}", name.replace('_', "-")))
+}
 
 /// `message` of the pipeline with each `` `field` `` in its flag's name, and
 /// `` `field` = value `` written `--flag value` (fields without a flag stay as they are).
@@ -286,9 +260,9 @@ pub fn flag_message(message: &str) -> String {
         let field = &rest[open + 1..open + 1 + length];
         out.push_str(&rest[..open]);
         rest = &rest[open + 2 + length..];
-        match FIELD_FLAGS.iter().find(|(f, _)| *f == field) {
-            Some((_, flag)) => {
-                out.push_str(flag);
+        match key_flag(field) {
+            Some(flag) => {
+                out.push_str(&flag);
                 if let Some(after) = rest.strip_prefix(" = ") {
                     out.push(' ');
                     rest = after;
@@ -393,11 +367,23 @@ mod tests {
     }
 
     #[test]
-    fn every_flag_names_a_field_of_the_pipeline() {
-        for (field, flag) in FIELD_FLAGS {
+    fn every_option_name_is_a_flag_and_every_option_flag_a_name() {
+        use clap::CommandFactory;
+        let cli = crate::commands::Cli::command();
+        let command = cli.find_subcommand("match").expect("bfm match");
+        let flags: Vec<String> = command
+            .get_arguments()
+            .filter_map(|arg| arg.get_long().map(|l| l.replace('-', "_")))
+            .collect();
+        for (name, key) in bfm::pipeline::OPTION_NAMES {
+            assert!(flags.iter().any(|f| f == name), "{name} ({key}) is no flag");
+        }
+        // The flags that are not options of the pipeline.
+        let others = ["out", "preset", "config", "print_config", "help", "quiet"];
+        for flag in &flags {
             assert!(
-                bfm::pipeline::OPTION_FIELDS.contains(field),
-                "{field} ({flag}) is no field the pipeline names"
+                others.contains(&flag.as_str()) || bfm::pipeline::option_key(flag).is_some(),
+                "--{flag} sets no named option"
             );
         }
     }
