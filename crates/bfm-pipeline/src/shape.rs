@@ -1,5 +1,7 @@
 //! One shape made ready for matching: its conditioned mesh, eigenbasis and geodesic solver.
 
+use std::sync::Mutex;
+
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
 use bfm_mesh::{ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
@@ -33,6 +35,44 @@ pub struct PreparedShape {
     pub detail: Vec<f64>,
     /// The options the shape was prepared with, as far as they shape what it holds.
     pub prepared: Preparation,
+    /// Its intrinsic symmetry, once computed ([`crate::intrinsic_symmetry`]).
+    pub(crate) symmetry: SymmetryCache,
+}
+
+/// A shape's intrinsic symmetry with the options it was computed with: a shape that is B
+/// of many pairs ([`crate::final_round`]) finds it once.
+#[derive(Debug, Default)]
+pub(crate) struct SymmetryCache(Mutex<Option<(MatchOptions, Option<Vec<usize>>)>>);
+
+impl SymmetryCache {
+    /// The symmetry computed with `options` (landmarks aside: they do not enter it), by
+    /// `compute` unless it was computed with the same options before.
+    pub(crate) fn get_or_compute(
+        &self,
+        options: &MatchOptions,
+        compute: impl FnOnce() -> Result<Option<Vec<usize>>, PipelineError>,
+    ) -> Result<Option<Vec<usize>>, PipelineError> {
+        let mut key = options.clone();
+        key.descriptors.landmarks.clear();
+        let cached = |slot: &Option<(MatchOptions, Option<Vec<usize>>)>| match slot {
+            Some((with, symmetry)) if *with == key => Some(symmetry.clone()),
+            _ => None,
+        };
+        if let Some(symmetry) = cached(&self.lock()) {
+            return Ok(symmetry);
+        }
+        // Computed outside the lock: pairs sharing B may run side by side.
+        let symmetry = compute()?;
+        *self.lock() = Some((key, symmetry.clone()));
+        Ok(symmetry)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Option<(MatchOptions, Option<Vec<usize>>)>> {
+        // A poisoned lock only means another pair panicked: the value is still whole.
+        self.0
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
 }
 
 /// What a [`PreparedShape`] was prepared with: the options that decide its basis and shell
@@ -241,6 +281,7 @@ impl PreparedShape {
             samples,
             detail,
             prepared,
+            symmetry: SymmetryCache::default(),
         })
     }
 

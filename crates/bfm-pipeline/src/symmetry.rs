@@ -40,7 +40,20 @@ pub const REVERSING_AGREEMENT: f64 = 0.3;
 /// orientation-reversing self-maps, the one that carries the shell detail over best per
 /// covered fraction of the shape (a symmetry is a bijection; by the coverage alone when
 /// the shape was prepared without its detail) is refined like a screened candidate.
+///
+/// The symmetry is kept with the shape: matching it as B again with the same options
+/// (landmarks aside) finds it at once.
 pub fn intrinsic_symmetry(
+    shape: &PreparedShape,
+    options: &MatchOptions,
+) -> Result<Option<Vec<usize>>, PipelineError> {
+    shape
+        .symmetry
+        .get_or_compute(options, || compute_symmetry(shape, options))
+}
+
+/// [`intrinsic_symmetry`], computed.
+fn compute_symmetry(
     shape: &PreparedShape,
     options: &MatchOptions,
 ) -> Result<Option<Vec<usize>>, PipelineError> {
@@ -227,6 +240,30 @@ mod tests {
             })
             .fold(f64::INFINITY, f64::min);
         assert!(best < 0.05, "mean distance to the mirror image {best}");
+    }
+
+    #[test]
+    fn the_symmetry_is_kept_with_the_shape_for_its_options() {
+        let mesh = ellipsoid();
+        let options = options();
+        let shape = PreparedShape::new(&mesh, &options, 'B').unwrap();
+        let first = intrinsic_symmetry(&shape, &options).unwrap();
+        // Kept: the same options (other landmarks) find it without computing.
+        let mut landmarks = options.clone();
+        landmarks.descriptors.landmarks = vec![(0, 1)];
+        let kept = shape
+            .symmetry
+            .get_or_compute(&landmarks, || panic!("computed again"))
+            .unwrap();
+        assert_eq!(kept, first);
+        // Other search options compute it again, as a fresh shape would.
+        let mut other = options.clone();
+        other.search.sign_functions = 3;
+        let fresh = PreparedShape::new(&mesh, &options, 'B').unwrap();
+        assert_eq!(
+            intrinsic_symmetry(&shape, &other).unwrap(),
+            intrinsic_symmetry(&fresh, &other).unwrap()
+        );
     }
 
     #[test]
