@@ -20,6 +20,8 @@
 //!   ([`TriMesh::coordinate_unit`]) before squaring, so it is correct at any coordinate
 //!   magnitude where its value is representable; the intrinsic algorithms check
 //!   [`EDGE_LENGTH_RANGE`] ([`TriMesh::check_scale`]);
+//! * [`PointMap`]: a vertex-to-vertex map from one shape to another, checked against the
+//!   size of its target, with composition;
 //! * [`repair`]: the largest clean connected piece of a scanned mesh (no degenerate or
 //!   duplicate faces, no unreferenced vertices), with the kept vertices and a
 //!   [`RepairReport`];
@@ -64,6 +66,7 @@ mod error;
 mod fans;
 mod geometry;
 mod intrinsic;
+mod point_map;
 mod problem;
 mod repair;
 mod report;
@@ -82,6 +85,7 @@ pub use intrinsic::{
     DEGENERATE_AREA_RATIO,
 };
 pub use nalgebra::{Point3, Vector3};
+pub use point_map::{PointMap, PointMapError};
 pub use problem::Problem;
 pub use repair::{repair, RepairReport, Repaired};
 pub use report::{MeshReport, NEEDLE_ANGLE, ZERO_AREA_TOLERANCE};
