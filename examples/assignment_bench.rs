@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm_assign::{nearest_rows, ExactAssignment, Search};
+use bfm_assign::{nearest_rows, ExactAssignment, PointMap, Search};
 use bfm_fmap::fmap_from_correspondences;
 use bfm_fmap::ndarray::{Array2, ArrayView2};
 use bfm_io::{DenseMatrix, NpyDtype};
@@ -107,12 +107,17 @@ fn main() {
         let pair = bfm_shapes::pose_pair(size, args.seed).expect("figure pair");
         let (mesh_a, mesh_b) = (pair.a.mesh(), pair.b.mesh());
         let (basis_a, basis_b) = (basis(mesh_a, args.k), basis(mesh_b, args.k));
-        let a_vertices: Vec<usize> = (0..mesh_a.n_vertices()).collect();
-        let b_vertices: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
+        let a_vertices = PointMap::identity(mesh_a.n_vertices());
         // N = A, M = B: C maps coefficients on B to coefficients on A.
-        let fitted =
-            fmap_from_correspondences(&basis_b, &basis_a, &b_vertices, &a_vertices, args.k, args.k)
-                .expect("least squares");
+        let fitted = fmap_from_correspondences(
+            &basis_b,
+            &basis_a,
+            &pair.a_to_b,
+            &a_vertices,
+            args.k,
+            args.k,
+        )
+        .expect("least squares");
         for &sigma in &args.noise {
             let c = &fitted + &perturbation(args.k, sigma, args.seed);
             let (mut rows, mut cols) = (

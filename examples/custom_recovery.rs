@@ -21,7 +21,7 @@
 //! ground truth and how many vertices of A share their image.
 
 use bfm_assign::ndarray::{s, Array1, Array2, ArrayView2, Axis};
-use bfm_assign::{many_to_one, target_embedding, AssignError, PointMapRecovery};
+use bfm_assign::{target_embedding, AssignError, PointMap, PointMapRecovery};
 use bfm_pipeline::{MatchOptions, MatchResult, Matcher, Silent};
 use rayon::prelude::*;
 
@@ -47,7 +47,7 @@ impl PointMapRecovery for Csls {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         // The same checks and the same embedding as the built-in methods.
         let targets = target_embedding(phi_m, phi_n, c)?;
         let k = self.neighbors.clamp(1, phi_n.nrows());
@@ -58,13 +58,15 @@ impl PointMapRecovery for Csls {
             row[..k].iter().sum::<f64>() / k as f64
         });
         let rho = Array1::from(rho);
-        Ok(blocked_rows(phi_n, targets.view(), |row| {
+        let t = blocked_rows(phi_n, targets.view(), |row| {
             let adjusted = row.iter().zip(&rho).map(|(&d, &r)| d - 0.5 * r);
             adjusted
                 .enumerate()
                 .min_by(|x, y| x.1.total_cmp(&y.1))
                 .map_or(0, |(v, _)| v)
-        }))
+        });
+        // One vertex of M per vertex of N, checked against M once.
+        Ok(PointMap::from_indices(t, phi_m.nrows())?)
     }
 }
 
@@ -103,7 +105,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let initial = scorer.mean_error(&result.initial_map, name)?;
         println!(
             "{name:<28} initial {initial:.4}  final {error:.4}  many-to-one {:>5} of {}",
-            many_to_one(&result.map),
+            result.map.many_to_one(),
             result.map.len()
         );
         Ok(())

@@ -84,7 +84,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let rows = cache.rows(&b)?.clone();
         let before = score_map(&a, &b, &rows, &map, &pair.a)?.direct.mean;
         errors[0].push(before);
-        let start: Vec<usize> = map.iter().map(|&v| v as usize).collect();
         let mut line = format!("{} → {}: {before:.4}", pair.a, pair.b);
         for (s, &(weight, k_deform)) in settings.iter().enumerate() {
             let align = ExtrinsicAlignment {
@@ -93,9 +92,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 weight,
                 iterations: args.iterations,
             };
-            let refined = align.refine(&bb, &ba, &xb, &xa, &start)?;
-            let t: Vec<u32> = refined.t.iter().map(|&v| v as u32).collect();
-            let after = score_map(&a, &b, &rows, &t, &pair.a)?.direct.mean;
+            let refined = align.refine(&bb, &ba, &xb, &xa, &map)?;
+            let after = score_map(&a, &b, &rows, &refined.t, &pair.a)?.direct.mean;
             errors[s + 1].push(after);
             line += &format!("  w{weight}/d{k_deform} {after:.4}");
         }

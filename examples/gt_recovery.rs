@@ -25,7 +25,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use bfm_assign::{many_to_one, Balanced};
+use bfm_assign::Balanced;
 use bfm_eval::{
     load_pair_shapes, score_map, Curve, Dataset, GeodesicCache, LegendCorner, LinePlot, Pair,
     PairSelection, Shape,
@@ -172,12 +172,11 @@ fn run(args: Args) -> Result<(), String> {
         let fits: Vec<_> = jobs
             .iter()
             .map(|&(pair, laplacian, k)| {
-                let vts = |s: &Shape| s.vts.iter().map(|&v| v as usize).collect::<Vec<_>>();
                 fmap_from_correspondences(
                     &bases[&(laplacian, target)],
                     &bases[&(laplacian, pair.a.as_str())],
-                    &vts(shape_b),
-                    &vts(&shapes[&pair.a]),
+                    &shape_b.vts,
+                    &shapes[&pair.a].vts,
                     k,
                     k,
                 )
@@ -200,14 +199,13 @@ fn run(args: Args) -> Result<(), String> {
                             .method()
                             .recover(phi_b, phi_a, c.view())
                             .map_err(|e| format!("{pair}, {} at k = {k}: {e}", kind.name()))?;
-                        let map: Vec<u32> = t.iter().map(|&v| v as u32).collect();
-                        let score = score_map(shape_a, shape_b, rows, &map, &pair.to_string())
+                        let score = score_map(shape_a, shape_b, rows, &t, &pair.to_string())
                             .map_err(|e| e.to_string())?;
                         Ok((
                             (k, laplacian, *kind),
                             Outcome {
                                 error: score.direct.mean,
-                                many_to_one: many_to_one(&t) as f64,
+                                many_to_one: t.many_to_one() as f64,
                             },
                         ))
                     })

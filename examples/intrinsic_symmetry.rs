@@ -64,9 +64,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sym_vts: None,
             ..shape.clone()
         };
-        let map: Vec<u32> = symmetry.iter().map(|&v| v as u32).collect();
         let rows = cache.rows(&shape)?;
-        let error = score_map(&shape, &mirror, rows, &map, "symmetry")?
+        let error = score_map(&shape, &mirror, rows, &symmetry, "symmetry")?
             .direct
             .mean;
         println!("{name}: symmetry error {error:.4} in {elapsed:.2} s");

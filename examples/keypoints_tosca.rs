@@ -28,7 +28,7 @@ use bfm_descriptors::{
 };
 use bfm_geodesic::{DistanceSolver, FastMarching, Source};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 use bfm_spectral::{Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
 /// Correct-match threshold on the error relative to √area.
@@ -38,8 +38,8 @@ struct Shape {
     mesh: TriMesh,
     basis: SpectralBasis,
     fmm: FastMarching,
-    vts: Vec<u32>,
-    sym: Vec<u32>,
+    vts: PointMap,
+    sym: PointMap,
 }
 
 fn load(dir: &Path, name: &str) -> Result<Shape, Box<dyn Error>> {
@@ -91,7 +91,8 @@ fn select_pairs(text: &str, count: usize) -> Vec<(String, String)> {
 }
 
 /// Error of the match `(a, b)` against one ground truth (template → vertex lists).
-fn error(b: &Shape, da: &[f64], db: &[f64], truth_a: &[u32], truth_b: &[u32]) -> f64 {
+fn error(b: &Shape, da: &[f64], db: &[f64], truth_a: &PointMap, truth_b: &PointMap) -> f64 {
+    let (truth_a, truth_b) = (truth_a.as_slice(), truth_b.as_slice());
     let nearest = truth_a
         .iter()
         .map(|&v| da[v as usize])

@@ -101,7 +101,7 @@ fn main() -> Result<(), Error> {
     let same = default
         .map
         .iter()
-        .zip(&imported.map)
+        .zip(imported.map.iter())
         .filter(|(x, y)| x == y)
         .count();
     println!("same image: {same} of {} vertices of A", a.n_vertices());

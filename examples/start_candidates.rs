@@ -23,6 +23,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use bfm_eval::{score_map, Dataset, GeodesicCache, PairSelection};
+use bfm_mesh::PointMap;
 use bfm_pipeline::{
     build_constraints, candidate_score, choose, fmap_problem, intrinsic_symmetry, minimize,
     oriented_start, refine_chosen, repair_flips, repaired_start, screen, sign_starts,
@@ -112,12 +113,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let none = UserTerms::default();
         starts.extend(oriented_start(&pa, &pb, &constraints, &options, &none)?);
         let extrinsic = ExtrinsicScore::for_rank(&pa, &pb, &options)?;
-        let error = |map: &[usize]| -> Result<f64, Box<dyn std::error::Error>> {
-            let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
-            Ok(score_map(&a, &b, rows, &map, "candidate")?.direct.mean)
+        let error = |map: &PointMap| -> Result<f64, Box<dyn std::error::Error>> {
+            Ok(score_map(&a, &b, rows, map, "candidate")?.direct.mean)
         };
         let mut candidates = Vec::new();
-        let mut reference: Option<Vec<usize>> = None;
+        let mut reference: Option<PointMap> = None;
         let symmetry = if args.repair {
             intrinsic_symmetry(&pb, &options)?
         } else {
@@ -129,15 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         while i < starts.len() {
             let start = &starts[i].clone();
             i += 1;
-            let screened = screen(
-                &pa,
-                &pb,
-                &problem,
-                start,
-                &options,
-                &nn,
-                reference.as_deref(),
-            )?;
+            let screened = screen(&pa, &pb, &problem, start, &options, &nn, reference.as_ref())?;
             let (full_error, full) = if args.screened_only {
                 (f64::NAN, screened.score)
             } else {
@@ -148,7 +140,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     &problem,
                     &full,
                     &options,
-                    reference.as_deref(),
+                    reference.as_ref(),
                     extrinsic.as_ref(),
                 )?;
                 (error(&full)?, score)

@@ -14,36 +14,36 @@ use std::time::Instant;
 use bfm_assign::{nearest_rows, NearestNeighbor, PointMapRecovery, Search};
 use bfm_fmap::fmap_from_correspondences;
 use bfm_fmap::ndarray::{s, Array2, Axis};
-use bfm_io::{correspondence, read_mesh, IndexBase, TriMesh};
+use bfm_io::{correspondence, read_mesh, IndexBase, PointMap, TriMesh};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
 use bfm_refine::{Subsample, ZoomOut};
 use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
 
-fn load(dir: &Path, name: &str) -> (TriMesh, Vec<usize>) {
+fn load(dir: &Path, name: &str) -> (TriMesh, PointMap) {
     let mesh = read_mesh(dir.join("vtx_5k").join(format!("{name}.off"))).expect("mesh");
     let file =
         std::fs::File::open(dir.join("vtx_5k/corres").join(format!("{name}.vts"))).expect("vts");
     let vts = correspondence::read(file, IndexBase::One, Some(mesh.n_vertices())).expect("vts");
-    (mesh, vts.into_iter().map(|v| v as usize).collect())
+    (mesh, vts)
 }
 
 /// Least squares `Φ_N[vts_N] C ≈ Φ_M[vts_M]` at `k` functions.
 fn fit(
     basis_m: &SpectralBasis,
     basis_n: &SpectralBasis,
-    vts_m: &[usize],
-    vts_n: &[usize],
+    vts_m: &PointMap,
+    vts_n: &PointMap,
     k: usize,
 ) -> Array2<f64> {
     fmap_from_correspondences(basis_m, basis_n, vts_m, vts_n, k, k).expect("least squares")
 }
 
-fn error(mesh_m: &TriMesh, t: &[usize], vts_m: &[usize], vts_n: &[usize]) -> f64 {
+fn error(mesh_m: &TriMesh, t: &PointMap, vts_m: &PointMap, vts_n: &PointMap) -> f64 {
     let v = mesh_m.vertices();
     let sum: f64 = vts_n
         .iter()
-        .zip(vts_m)
-        .map(|(&i, &j)| (v[t[i]] - v[j]).norm())
+        .zip(vts_m.iter())
+        .map(|(i, j)| (v[t.target(i)] - v[j]).norm())
         .sum();
     sum / vts_n.len() as f64 / mesh_m.total_area().sqrt()
 }
@@ -147,8 +147,8 @@ fn main() {
 fn nn_table(
     basis_m: &SpectralBasis,
     basis_n: &SpectralBasis,
-    vts_m: &[usize],
-    vts_n: &[usize],
+    vts_m: &PointMap,
+    vts_n: &PointMap,
     rows: usize,
 ) {
     let spread = |n: usize| -> Vec<usize> { (0..rows).map(|i| i * n / rows).collect() };

@@ -28,7 +28,7 @@ use std::time::Instant;
 use bfm_assign::{NearestNeighbor, PointMapRecovery};
 use bfm_fmap::fmap_from_correspondences;
 use bfm_fmap::ndarray::{s, Array2};
-use bfm_io::{read_mesh, read_vts, write_map, write_npy, DenseMatrix, NpyDtype, TriMesh};
+use bfm_io::{read_mesh, read_vts, write_map, write_npy, DenseMatrix, NpyDtype, PointMap, TriMesh};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization, Mass};
 use bfm_pipeline::MatchOptions;
 use bfm_refine::{Subsample, ZoomOut};
@@ -38,7 +38,7 @@ type Failure = Box<dyn std::error::Error>;
 
 struct Shape {
     mesh: TriMesh,
-    vts: Vec<usize>,
+    vts: PointMap,
     basis: SpectralBasis,
 }
 
@@ -49,11 +49,7 @@ fn load(dir: &Path, name: &str, k: usize) -> Result<Shape, Failure> {
     let vts = read_vts(&vts_path, Some(mesh.n_vertices()))?;
     let op = AreaNormalizedCotangent::default().assemble(&mesh)?;
     let basis = ShiftInvertLanczos::default().solve(&op, k)?;
-    Ok(Shape {
-        vts: vts.into_iter().map(|v| v as usize).collect(),
-        mesh,
-        basis,
-    })
+    Ok(Shape { vts, mesh, basis })
 }
 
 fn npy(path: PathBuf, rows: usize, cols: usize, data: Vec<f64>) -> Result<(), Failure> {
@@ -74,11 +70,10 @@ fn column(path: PathBuf, values: impl IntoIterator<Item = f64>) -> Result<(), Fa
     npy(path, data.len(), 1, data)
 }
 
-fn save_map(out: &Path, method: &str, pair: &str, map: &[usize]) -> Result<(), Failure> {
+fn save_map(out: &Path, method: &str, pair: &str, map: &PointMap) -> Result<(), Failure> {
     let dir = out.join("maps").join(method);
     std::fs::create_dir_all(&dir)?;
-    let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
-    write_map(dir.join(format!("{pair}.map")), &map)?;
+    write_map(dir.join(format!("{pair}.map")), map)?;
     Ok(())
 }
 

@@ -170,7 +170,7 @@ fn ground_truth_points_have_closer_descriptors_than_random_pairs() {
         for s in 0..samples {
             let v = s * a.mesh.n_vertices() / samples;
             let r = (s * 7919 + 13) % b.mesh.n_vertices();
-            truth += descriptor_distance(&fa, &fb, v, pair.a_to_b[v] as usize, &scale);
+            truth += descriptor_distance(&fa, &fb, v, pair.a_to_b.target(v), &scale);
             random += descriptor_distance(&fa, &fb, v, r, &scale);
         }
         let ratio = truth / random;

@@ -3,11 +3,11 @@
 
 use std::sync::OnceLock;
 
-use bfm_assign::{many_to_one, Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
+use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
 use bfm_fmap::fmap_from_pointmap;
 use bfm_fmap::ndarray::{s, Array2, ArrayView2};
 use bfm_laplace::{AreaNormalizedCotangent, Discretization};
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 use bfm_refine::{BijectiveZoomOut, Features, Icp, Subsample, ZoomOut};
 use bfm_shapes::pose_pair;
 use bfm_spectral::{Basis, Eigensolver, ShiftInvertLanczos, SpectralBasis};
@@ -21,7 +21,7 @@ fn basis(mesh: &TriMesh, k: usize) -> SpectralBasis {
 struct Pair {
     mesh_m: TriMesh,
     mesh_n: TriMesh,
-    truth: Vec<usize>,
+    truth: PointMap,
     basis_m: SpectralBasis,
     basis_n: SpectralBasis,
 }
@@ -34,11 +34,30 @@ fn pair() -> &'static Pair {
         Pair {
             basis_m: basis(&mesh_m, 60),
             basis_n: basis(&mesh_n, 60),
-            truth: p.a_to_b.iter().map(|&v| v as usize).collect(),
+            truth: p.a_to_b,
             mesh_m,
             mesh_n,
         }
     })
+}
+
+/// A copy of `mesh` with its vertices in another order: new vertex `i` of the copy is old
+/// vertex `perm(i)`, and old vertex `v` is new vertex `inverse(v)`; `(copy, perm, inverse)`.
+fn shuffled_copy(mesh: &TriMesh) -> (TriMesh, PointMap, PointMap) {
+    let n = mesh.n_vertices();
+    let perm = PointMap::from_indices((0..n).map(|i| (i * 7919 + 13) % n), n).unwrap();
+    let mut inverse = vec![0; n];
+    for (i, old) in perm.iter().enumerate() {
+        inverse[old] = i;
+    }
+    let inverse = PointMap::from_indices(inverse, n).unwrap();
+    let vertices = perm.iter().map(|old| mesh.vertices()[old]).collect();
+    let faces = mesh
+        .faces()
+        .iter()
+        .map(|f| f.map(|v| inverse.as_slice()[v as usize]))
+        .collect();
+    (TriMesh::new(vertices, faces).unwrap(), perm, inverse)
 }
 
 fn head(b: &SpectralBasis, k: usize) -> ArrayView2<'_, f64> {
@@ -46,12 +65,12 @@ fn head(b: &SpectralBasis, k: usize) -> ArrayView2<'_, f64> {
 }
 
 /// Mean Euclidean distance on M between the images and the true images, over sqrt(area).
-fn error(mesh_m: &TriMesh, t: &[usize], truth: &[usize]) -> f64 {
+fn error(mesh_m: &TriMesh, t: &PointMap, truth: &PointMap) -> f64 {
     let v = mesh_m.vertices();
     let total: f64 = t
         .iter()
-        .zip(truth)
-        .map(|(&a, &b)| (v[a] - v[b]).norm())
+        .zip(truth.iter())
+        .map(|(a, b)| (v[a] - v[b]).norm())
         .sum();
     total / t.len() as f64 / mesh_m.total_area().sqrt()
 }
@@ -69,7 +88,7 @@ fn a_mesh_against_itself_gives_the_identity() {
     let p = pair();
     let k = 30;
     let c = Array2::eye(k);
-    let identity: Vec<usize> = (0..p.mesh_n.n_vertices()).collect();
+    let identity = PointMap::identity(p.mesh_n.n_vertices());
     for m in methods() {
         let t = m
             .recover(head(&p.basis_n, k), head(&p.basis_n, k), c.view())
@@ -95,23 +114,9 @@ fn a_mesh_against_itself_gives_the_identity() {
 #[test]
 fn a_shuffled_copy_gives_back_the_permutation() {
     let p = pair();
-    let n = p.mesh_n.n_vertices();
-    // new vertex i of the copy is old vertex perm[i]
-    let perm: Vec<usize> = (0..n).map(|i| (i * 7919 + 13) % n).collect();
-    let mut inverse = vec![0u32; n];
-    for (i, &old) in perm.iter().enumerate() {
-        inverse[old] = i as u32;
-    }
-    let vertices = perm.iter().map(|&old| p.mesh_n.vertices()[old]).collect();
-    let faces = p
-        .mesh_n
-        .faces()
-        .iter()
-        .map(|f| f.map(|v| inverse[v as usize]))
-        .collect();
-    let copy = TriMesh::new(vertices, faces).unwrap();
+    let (copy, perm, _) = shuffled_copy(&p.mesh_n);
     let basis_copy = basis(&copy, 30);
-    // N = the copy, M = the original: T(i) = perm[i].
+    // N = the copy, M = the original: T(i) = perm(i).
     let k = 25;
     let c = fmap_from_pointmap(&p.basis_n, &basis_copy, &perm, k, k).unwrap();
     for m in methods() {
@@ -136,7 +141,7 @@ fn recovery_on_the_posed_pair_from_the_ground_truth() {
         error(&p.mesh_m, &nn, &p.truth),
         error(&p.mesh_m, &balanced, &p.truth),
     );
-    let (m_nn, m_bal) = (many_to_one(&nn), many_to_one(&balanced));
+    let (m_nn, m_bal) = (nn.many_to_one(), balanced.many_to_one());
     println!(
         "nn: error {e_nn:.5}, many-to-one {m_nn}; balanced: error {e_bal:.5}, many-to-one {m_bal}"
     );
@@ -149,19 +154,19 @@ fn recovery_on_the_posed_pair_from_the_ground_truth() {
         .recover(phi_m, phi_n, c.view())
         .unwrap();
     let queries = phi_n.dot(&c);
-    let cost = |t: &[usize]| -> f64 {
+    let cost = |t: &PointMap| -> f64 {
         t.iter()
             .enumerate()
-            .map(|(i, &v)| (&phi_m.row(v) - &queries.row(i)).mapv(|x| x * x).sum())
+            .map(|(i, v)| (&phi_m.row(v) - &queries.row(i)).mapv(|x| x * x).sum())
             .sum()
     };
     let n_n = p.mesh_n.n_vertices();
     let n_m = p.mesh_m.n_vertices();
     if n_n <= n_m {
-        assert_eq!(many_to_one(&exact), 0);
+        assert_eq!(exact.many_to_one(), 0);
     } else {
         // every vertex of M is matched once; the n_N − n_M unmatched vertices of N collide
-        assert_eq!(many_to_one(&exact), n_n - n_m);
+        assert_eq!(exact.many_to_one(), n_n - n_m);
     }
     assert!(cost(&exact) >= cost(&nn) - 1e-9);
     let e_exact = error(&p.mesh_m, &exact, &p.truth);
@@ -232,22 +237,9 @@ fn zoomout_and_icp_lower_the_error_of_a_perturbed_map() {
 #[test]
 fn bijective_zoomout_gives_back_a_permutation_both_ways_and_lowers_the_error() {
     let p = pair();
-    let n = p.mesh_n.n_vertices();
-    let perm: Vec<usize> = (0..n).map(|i| (i * 7919 + 13) % n).collect();
-    let mut inverse = vec![0usize; n];
-    for (i, &old) in perm.iter().enumerate() {
-        inverse[old] = i;
-    }
-    let vertices = perm.iter().map(|&old| p.mesh_n.vertices()[old]).collect();
-    let faces = p
-        .mesh_n
-        .faces()
-        .iter()
-        .map(|f| f.map(|v| inverse[v as usize] as u32))
-        .collect();
-    let copy = TriMesh::new(vertices, faces).unwrap();
+    let (copy, perm, inverse) = shuffled_copy(&p.mesh_n);
     let basis_copy = basis(&copy, 30);
-    // N = the copy, M = the original: T(i) = perm[i], and back T'(v) = inverse[v].
+    // N = the copy, M = the original: T(i) = perm(i), and back T'(v) = inverse(v).
     let c = fmap_from_pointmap(&p.basis_n, &basis_copy, &perm, 20, 20).unwrap();
     let both = BijectiveZoomOut {
         k_final: 30,
@@ -297,11 +289,9 @@ fn bijective_zoomout_gives_back_a_permutation_both_ways_and_lowers_the_error() {
     assert!(e_forward < e_start);
     // The backward map M → N nearly inverts the forward one: most of M's vertices come
     // back within a small distance of where they started.
-    let back: f64 = (0..p.mesh_m.n_vertices())
-        .map(|v| {
-            (p.mesh_m.vertices()[with.forward.t[with.backward.t[v]]] - p.mesh_m.vertices()[v])
-                .norm()
-        })
+    let round_trip = with.backward.t.compose(&with.forward.t).unwrap();
+    let back: f64 = (round_trip.iter().enumerate())
+        .map(|(v, w)| (p.mesh_m.vertices()[w] - p.mesh_m.vertices()[v]).norm())
         .sum::<f64>()
         / p.mesh_m.n_vertices() as f64
         / p.mesh_m.total_area().sqrt();

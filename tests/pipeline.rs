@@ -2,6 +2,7 @@
 //! truth, determinism, and clear errors for impossible options.
 
 use bfm_eval::TruthScorer;
+use bfm_mesh::PointMap;
 use bfm_pipeline::{
     match_shapes, BasisOptions, DescriptorOptions, LaplacianKind, MatchOptions, PipelineError,
     RecoveryKind, RefineKind, RefineOptions, Silent, Stage,
@@ -9,7 +10,7 @@ use bfm_pipeline::{
 use bfm_shapes::{pose_pair, VertexCloud};
 
 /// Mean geodesic error / √area(B) of `map` on every 4th vertex of A.
-fn error(pair: &bfm_shapes::PosePair, map: &[usize]) -> f64 {
+fn error(pair: &bfm_shapes::PosePair, map: &PointMap) -> f64 {
     TruthScorer::new(pair.a.mesh(), pair.b.mesh(), &pair.a_to_b, 4)
         .and_then(|scorer| scorer.mean_error(map, "test"))
         .unwrap()
@@ -86,7 +87,7 @@ fn the_default_constraints_are_wks_and_the_shell_detail() {
     };
     let alone = match_shapes(a, b, &options, &mut Silent).unwrap();
     assert_eq!(alone.constraints.columns, vec![("detail", 1)]);
-    assert!(alone.map.iter().all(|&v| v < b.n_vertices()));
+    assert_eq!(alone.map.n_target(), b.n_vertices());
 }
 
 #[test]
@@ -108,7 +109,7 @@ fn every_recovery_and_refinement_runs_and_results_are_deterministic() {
             };
             options.refine.kind = refine;
             let r = match_shapes(a, b, &options, &mut Silent).unwrap();
-            assert!(r.map.iter().all(|&v| v < b.n_vertices()));
+            assert_eq!(r.map.n_target(), b.n_vertices());
             if recovery == RecoveryKind::Exact && a.n_vertices() <= b.n_vertices() {
                 assert_eq!(r.many_to_one, 0, "exact assignment is injective");
             }
@@ -170,12 +171,7 @@ fn the_pose_pair_given_as_shuffled_clouds_matches_as_well_as_the_meshes() {
     );
     let result = match_shapes(&cloud_a.cloud, &cloud_b.cloud, &small(), &mut Silent).unwrap();
     assert_eq!(result.map.len(), cloud_a.cloud.n_points());
-    let points: Vec<u32> = result.map.iter().map(|&j| j as u32).collect();
-    let map: Vec<usize> = cloud_a
-        .to_vertex_map(&points, &cloud_b)
-        .into_iter()
-        .map(|v| v as usize)
-        .collect();
+    let map = cloud_a.to_vertex_map(&result.map, &cloud_b).unwrap();
     let clouds = error(&pair, &map);
     println!("pose pair (2000 vertices): meshes {meshes:.4}, shuffled vertex clouds {clouds:.4}");
     // Measured: meshes ≈ 0.015, clouds ≈ 0.009 (a symmetric flip would be ≈ 0.3).

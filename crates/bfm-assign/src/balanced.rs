@@ -1,6 +1,7 @@
 //! Balanced point-map recovery (BFM): a pair of point maps, each close to the functional
 //! map, penalized for not being mutual inverses. See docs/algorithm.md for the derivation.
 
+use bfm_mesh::PointMap;
 use ndarray::{s, Array2, ArrayView2, Axis};
 use ndarray_linalg::SVD;
 
@@ -66,9 +67,9 @@ impl Default for Balanced {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BalancedMaps {
     /// `P: N → M` (one entry per vertex of N).
-    pub p: Vec<usize>,
+    pub p: PointMap,
     /// `Q: M → N` (one entry per vertex of M).
-    pub q: Vec<usize>,
+    pub q: PointMap,
     /// `E(P, Q)` after initialization and after every round.
     pub energies: Vec<f64>,
     /// Whether a round changed no point (rather than hitting the iteration bound).
@@ -138,8 +139,8 @@ impl Balanced {
             converged = !changed_p && !changed_q;
         }
         Ok(BalancedMaps {
-            p,
-            q,
+            p: PointMap::from_indices(p, phi_m.nrows())?,
+            q: PointMap::from_indices(q, phi_n.nrows())?,
             energies,
             converged,
         })
@@ -256,7 +257,7 @@ impl PointMapRecovery for Balanced {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         Ok(self.solve(phi_m, phi_n, c)?.p)
     }
 }

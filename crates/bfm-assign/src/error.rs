@@ -1,5 +1,6 @@
 //! Errors of point-map recovery.
 
+use bfm_mesh::PointMapError;
 use thiserror::Error;
 
 /// Everything that can go wrong when recovering a point map.
@@ -29,4 +30,10 @@ pub enum AssignError {
     /// An invalid option value.
     #[error("invalid parameter: {0}")]
     InvalidParameter(String),
+    /// A recovered map that is not a point map into the target (a [`PointMapRecovery`]
+    /// implementation naming a vertex the target does not have).
+    ///
+    /// [`PointMapRecovery`]: crate::PointMapRecovery
+    #[error(transparent)]
+    PointMap(#[from] PointMapError),
 }

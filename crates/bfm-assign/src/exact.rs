@@ -23,6 +23,7 @@
 
 use std::collections::BinaryHeap;
 
+use bfm_mesh::PointMap;
 use ndarray::{ArrayView2, Axis};
 
 use crate::brute::{collect_below, squared_distance, Rows, Scores};
@@ -521,17 +522,18 @@ impl PointMapRecovery for ExactAssignment {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         let targets = target_embedding(phi_m, phi_n, c)?;
         let partial = self.assign_to(targets.view(), phi_n)?;
+        let n_m = phi_m.nrows();
         if partial.iter().all(Option::is_some) {
-            return Ok(partial.into_iter().flatten().collect());
+            return Ok(PointMap::from_indices(partial.into_iter().flatten(), n_m)?);
         }
         let nearest = nearest_rows(targets.view(), phi_n, Search::Auto);
-        Ok(partial
+        let t = partial
             .into_iter()
             .zip(nearest)
-            .map(|(p, nn)| p.unwrap_or(nn))
-            .collect())
+            .map(|(p, nn)| p.unwrap_or(nn));
+        Ok(PointMap::from_indices(t, n_m)?)
     }
 }

@@ -3,7 +3,7 @@
 //! Point maps from functional maps. Every method implements [`PointMapRecovery`]: from the
 //! embeddings `Φ_M` (`n_M × k_M`), `Φ_N` (`n_N × k_N`) and a functional map `C`
 //! (`k_N × k_M`, coefficients on M → coefficients on N, see `bfm-fmap`) it returns
-//! `T: N → M` as one vertex of M per vertex of N, comparing the rows of `Φ_N` with the
+//! `T: N → M` as a [`PointMap`] (one vertex of M per vertex of N), comparing the rows of `Φ_N` with the
 //! rows of `Φ_M Cᵀ` (the step of ZoomOut and pyFM's `FM_to_p2p`).
 //!
 //! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
@@ -18,7 +18,7 @@
 //!   alternating nearest-neighbour steps.
 //!
 //! ```
-//! use bfm_assign::{many_to_one, Balanced, ExactAssignment, NearestNeighbor, PointMapRecovery};
+//! use bfm_assign::{Balanced, ExactAssignment, NearestNeighbor, PointMap, PointMapRecovery};
 //! use ndarray::Array2;
 //!
 //! // A 1D "embedding" of 6 points on M, and N = the same points, shuffled.
@@ -29,8 +29,8 @@
 //! for method in [&NearestNeighbor::default() as &dyn PointMapRecovery,
 //!                &ExactAssignment::default(), &Balanced::default()] {
 //!     let t = method.recover(phi_m.view(), phi_n.view(), c.view())?;
-//!     assert_eq!(t, order);
-//!     assert_eq!(many_to_one(&t), 0);
+//!     assert_eq!(t, PointMap::from_indices(order, 6).unwrap());
+//!     assert_eq!(t.many_to_one(), 0);
 //! }
 //! # Ok::<(), bfm_assign::AssignError>(())
 //! ```
@@ -54,11 +54,12 @@ mod search;
 mod tests;
 
 pub use balanced::{Balanced, BalancedMaps, ReverseMap};
+pub use bfm_mesh::{PointMap, PointMapError};
 pub use error::AssignError;
 pub use exact::{Assignment, ExactAssignment, DEFAULT_CANDIDATES, DEFAULT_MAX_EDGES};
 pub use kdtree::KdTree;
 /// The array crate of the trait's signatures, for implementations of [`PointMapRecovery`].
 pub use ndarray;
 pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
-pub use recovery::{coverage, many_to_one, target_embedding, PointMapRecovery};
+pub use recovery::{target_embedding, PointMapRecovery};
 pub use search::{kd_tree_max_dim, nearest_rows, Search};

@@ -1,5 +1,6 @@
 //! Nearest neighbour in the spectral embedding.
 
+use bfm_mesh::PointMap;
 use ndarray::{Array2, ArrayView2};
 
 use crate::brute::Rows;
@@ -25,9 +26,10 @@ impl PointMapRecovery for NearestNeighbor {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         let targets = target_embedding(phi_m, phi_n, c)?;
-        Ok(nearest_rows(targets.view(), phi_n, self.search))
+        let t = nearest_rows(targets.view(), phi_n, self.search);
+        Ok(PointMap::from_indices(t, phi_m.nrows())?)
     }
 }
 
@@ -60,7 +62,7 @@ impl PointMapRecovery for AugmentedNearestNeighbor {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         let (fm, fn_) = (&self.features_m, &self.features_n);
         if fm.nrows() != phi_m.nrows() || fn_.nrows() != phi_n.nrows() || fm.ncols() != fn_.ncols()
         {
@@ -78,10 +80,11 @@ impl PointMapRecovery for AugmentedNearestNeighbor {
             return Err(AssignError::NonFinite("features"));
         }
         let targets = target_embedding(phi_m, phi_n, c)?;
-        Ok(nearest_rows_of(
+        let t = nearest_rows_of(
             Rows::with_tail(targets.view(), fm.view()),
             Rows::with_tail(phi_n, fn_.view()),
             self.search,
-        ))
+        );
+        Ok(PointMap::from_indices(t, phi_m.nrows())?)
     }
 }

@@ -1,5 +1,6 @@
 //! The point-map recovery plug-in trait and the checks every method shares.
 
+use bfm_mesh::PointMap;
 use ndarray::{Array2, ArrayView2};
 
 use crate::error::AssignError;
@@ -9,8 +10,10 @@ use crate::error::AssignError;
 ///
 /// Arguments: `phi_m` (`n_M × k_M`) and `phi_n` (`n_N × k_N`) are the basis functions used
 /// (typically the first columns of each eigenbasis), `c` (`k_N × k_M`) maps coefficients on
-/// M to coefficients on N. The result has one entry per vertex of N: `t[i]` is the vertex
-/// of M matched to vertex `i` of N.
+/// M to coefficients on N. The result has one entry per vertex of N: `t.target(i)` is the
+/// vertex of M matched to vertex `i` of N, and its target is M (`t.n_target()` = `n_M`).
+/// An implementation computing plain indices wraps them once with
+/// [`PointMap::from_indices`], whose error converts into [`AssignError::PointMap`].
 pub trait PointMapRecovery: Sync {
     /// Short name (`nn`, `exact`, `balanced`).
     fn name(&self) -> &'static str;
@@ -21,7 +24,7 @@ pub trait PointMapRecovery: Sync {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError>;
+    ) -> Result<PointMap, AssignError>;
 }
 
 /// Checks shapes and finiteness; returns the target embedding `Φ_M Cᵀ` (`n_M × k_N`), whose
@@ -74,32 +77,6 @@ pub(crate) fn all_finite(a: ArrayView2<'_, f64>) -> bool {
         Some(values) => finite(values),
         None => row.iter().all(|v| v.is_finite()),
     })
-}
-
-/// Number of entries of a point map that share their image with another entry:
-/// `len − |image|` (0 for an injective map).
-pub fn many_to_one(t: &[usize]) -> usize {
-    let mut image = t.to_vec();
-    image.sort_unstable();
-    image.dedup();
-    t.len() - image.len()
-}
-
-/// The fraction of the `n` points of the target that the point map `t` hits:
-/// `|image| / n` (1 for a surjective map; 0 when `n` is 0). Entries of `t` at or above `n`
-/// are not counted.
-///
-/// A map that folds one region of the source onto another's image (a partial left/right
-/// or front/back flip) leaves part of the target uncovered.
-pub fn coverage(t: &[usize], n: usize) -> f64 {
-    if n == 0 {
-        return 0.0;
-    }
-    let mut hit = vec![false; n];
-    for &v in t.iter().filter(|&&v| v < n) {
-        hit[v] = true;
-    }
-    hit.iter().filter(|&&h| h).count() as f64 / n as f64
 }
 
 #[cfg(test)]

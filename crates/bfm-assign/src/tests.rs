@@ -60,7 +60,7 @@ fn methods() -> Vec<Box<dyn PointMapRecovery>> {
 fn identity_and_permutations_are_recovered() {
     let phi = noise(1, (200, 8));
     let c = Array2::eye(8);
-    let identity: Vec<usize> = (0..200).collect();
+    let identity = PointMap::identity(200);
     let perm = permutation(200, 5);
     let shuffled = phi.select(ndarray::Axis(0), &perm);
     for m in methods() {
@@ -72,7 +72,7 @@ fn identity_and_permutations_are_recovered() {
         );
         assert_eq!(
             m.recover(phi.view(), shuffled.view(), c.view()).unwrap(),
-            perm,
+            PointMap::from_indices(perm.iter().copied(), 200).unwrap(),
             "{}",
             m.name()
         );
@@ -93,8 +93,9 @@ fn exact_is_a_cheaper_bijection() {
     let exact = ExactAssignment::default()
         .recover(phi_m.view(), phi_n.view(), c.view())
         .unwrap();
-    assert!(many_to_one(&nn) > 0);
-    assert_eq!(many_to_one(&exact), 0);
+    assert!(nn.many_to_one() > 0);
+    assert_eq!(exact.many_to_one(), 0);
+    let (nn, exact): (Vec<usize>, Vec<usize>) = (nn.iter().collect(), exact.iter().collect());
     let (cn, ce) = (
         cost(targets.view(), phi_n.view(), &nn),
         cost(targets.view(), phi_n.view(), &exact),
@@ -122,7 +123,7 @@ fn exact_handles_rectangular_and_large_inputs() {
     let t = ExactAssignment::default()
         .recover(phi_m.view(), phi_n.view(), c.view())
         .unwrap();
-    assert_eq!((t.len(), many_to_one(&t)), (30, 0));
+    assert_eq!((t.len(), t.many_to_one(), t.n_target()), (30, 0, 50));
     // More vertices on N: every vertex of M used exactly once by the matched part.
     let partial = ExactAssignment::default()
         .assign(phi_n.view(), phi_m.view(), c.view())
@@ -274,7 +275,8 @@ fn balanced_energy_never_increases_and_reduces_collisions() {
             maps.energies
         );
         assert!(maps.energies.len() >= 2);
-        assert!(many_to_one(&maps.p) < many_to_one(&nn), "{reverse:?}");
+        assert!(maps.p.many_to_one() < nn.many_to_one(), "{reverse:?}");
+        assert_eq!((maps.p.n_target(), maps.q.n_target()), (n, n + 20));
     }
     // β = 0 is nearest neighbour.
     let zero = Balanced {
@@ -336,9 +338,9 @@ fn features_separate_points_the_embedding_cannot() {
     let t = augmented
         .recover(phi_m.view(), phi_n.view(), c.view())
         .unwrap();
-    assert_eq!(t, order);
+    assert_eq!(t.iter().collect::<Vec<_>>(), order);
     // Without the feature, each point lands on either twin.
-    assert!(plain.iter().zip(&order).all(|(&p, &o)| p / 2 == o / 2));
+    assert!(plain.iter().zip(&order).all(|(p, &o)| p / 2 == o / 2));
     // Features must match the embeddings' rows and be finite.
     let short = AugmentedNearestNeighbor {
         features_n: feature_m.slice(ndarray::s![..n - 1, ..]).to_owned(),
@@ -354,18 +356,4 @@ fn features_separate_points_the_embedding_cannot() {
         nan.recover(phi_m.view(), phi_n.view(), c.view()),
         Err(AssignError::NonFinite(_))
     ));
-}
-
-#[test]
-fn coverage_counts_the_distinct_images() {
-    assert_eq!(coverage(&[0, 1, 2, 3], 4), 1.0);
-    assert_eq!(coverage(&[0, 0, 2, 2], 4), 0.5);
-    assert_eq!(coverage(&[3, 3, 3], 6), 1.0 / 6.0);
-    assert_eq!(coverage(&[], 5), 0.0);
-    assert_eq!(coverage(&[1], 0), 0.0);
-    // Out-of-range entries are not counted.
-    assert_eq!(coverage(&[0, 9], 2), 0.5);
-    // Together with many_to_one: |image| = len − many_to_one.
-    let t = [4, 1, 4, 0, 1, 7];
-    assert_eq!(coverage(&t, 8), (t.len() - many_to_one(&t)) as f64 / 8.0);
 }

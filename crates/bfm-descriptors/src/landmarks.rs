@@ -6,11 +6,12 @@
 
 use crate::error::LandmarkError;
 
-/// Corresponding vertex pairs `(vertex of A, vertex of B)`.
+/// Corresponding vertex pairs `(vertex of A, vertex of B)`, stored as `u32` like the
+/// vertex indices of meshes and point maps.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct LandmarkPairs {
     /// The pairs, in file order.
-    pub pairs: Vec<(usize, usize)>,
+    pub pairs: Vec<(u32, u32)>,
 }
 
 impl LandmarkPairs {
@@ -57,6 +58,9 @@ impl LandmarkPairs {
                 });
             }
             first_line.insert(i, line);
+            let (Ok(i), Ok(j)) = (u32::try_from(i), u32::try_from(j)) else {
+                return Err(syntax());
+            };
             pairs.push((i, j));
         }
         if pairs.is_empty() {

@@ -7,7 +7,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 
 use crate::error::EvalError;
 
@@ -55,20 +55,21 @@ pub struct Shape {
     pub name: String,
     /// The mesh.
     pub mesh: TriMesh,
-    /// Template point `i` lands on vertex `vts[i]` (0-based).
-    pub vts: Vec<u32>,
+    /// Template point `i` lands on vertex `vts.target(i)` (0-based): the map from the
+    /// template to the mesh.
+    pub vts: PointMap,
     /// The same for the left-right mirrored template, when the dataset has it.
-    pub sym_vts: Option<Vec<u32>>,
+    pub sym_vts: Option<PointMap>,
 }
 
 impl Shape {
-    /// Builds a shape, checking that every ground-truth vertex exists and that the
-    /// symmetric ground truth (if any) lists as many points as the direct one.
+    /// Builds a shape, checking that the ground truths map into the mesh's vertices and
+    /// that the symmetric ground truth (if any) lists as many points as the direct one.
     pub fn new(
         name: impl Into<String>,
         mesh: TriMesh,
-        vts: Vec<u32>,
-        sym_vts: Option<Vec<u32>>,
+        vts: PointMap,
+        sym_vts: Option<PointMap>,
     ) -> Result<Self, EvalError> {
         let name = name.into();
         let n = mesh.n_vertices();
@@ -79,10 +80,10 @@ impl Shape {
         let lists = std::iter::once(("ground truth", &vts))
             .chain(sym_vts.iter().map(|s| ("symmetric ground truth", s)));
         for (what, list) in lists {
-            if let Some(i) = list.iter().position(|&v| v as usize >= n) {
+            if list.n_target() != n {
                 return Err(invalid(format!(
-                    "{what} point {i} is vertex {} (0-based), but the mesh has {n} vertices",
-                    list[i]
+                    "{what} maps into {} vertices, but the mesh has {n} vertices",
+                    list.n_target()
                 )));
             }
         }
@@ -107,8 +108,9 @@ impl Shape {
     pub fn ground_truth_vertices(&self) -> Vec<u32> {
         let mut v: Vec<u32> = self
             .vts
+            .as_slice()
             .iter()
-            .chain(self.sym_vts.iter().flatten())
+            .chain(self.sym_vts.iter().flat_map(PointMap::as_slice))
             .copied()
             .collect();
         v.sort_unstable();

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use bfm_geodesic::GeodesicError;
 use bfm_io::IoError;
+use bfm_mesh::PointMapError;
 use bfm_pipeline::PipelineError;
 use thiserror::Error;
 
@@ -13,6 +14,10 @@ pub enum EvalError {
     /// Reading a mesh, `.vts` or `.map` file failed (the message names the file and line).
     #[error(transparent)]
     Io(#[from] IoError),
+    /// A point map does not fit the shapes it is carried between (a map of the matcher
+    /// taken from the points of clouds to the vertices of their meshes).
+    #[error(transparent)]
+    PointMap(#[from] PointMapError),
     /// The operating system failed on a file the harness reads or writes itself.
     #[error("{}: {source}", path.display())]
     File {
@@ -79,15 +84,13 @@ pub enum EvalError {
         /// The source shape's vertex count.
         expected: usize,
     },
-    /// A point map entry that is not a vertex of the target.
-    #[error("map {map}: entry {entry} is vertex {vertex} (0-based), but the target shape has {n_target} vertices")]
-    MapOutOfRange {
+    /// A point map into a target of another size than the target shape.
+    #[error("map {map}: maps into {found} vertices, but the target shape has {n_target} vertices")]
+    MapTarget {
         /// The map's file or name.
         map: String,
-        /// 0-based entry.
-        entry: usize,
-        /// The 0-based vertex found.
-        vertex: u32,
+        /// The number of target vertices of the map.
+        found: usize,
         /// The target shape's vertex count.
         n_target: usize,
     },

@@ -8,7 +8,7 @@
 //! ## The metric
 //!
 //! For a point map `T: A → B` (`T[v]` the 0-based vertex of `B` for vertex `v` of `A`) and
-//! each template point `i` of the ground truth, with `a_i = A.vts[i]` and `b_i = B.vts[i]`:
+//! each template point `i` of the ground truth, with `a_i = A.vts.target(i)` and `b_i = B.vts.target(i)`:
 //!
 //! ```text
 //! err_i = d_B(T(a_i), b_i) / sqrt(area(B))
@@ -18,7 +18,7 @@
 //! ([`bfm_geodesic::FastMarching`]) from every distinct ground-truth vertex of `B` (rows
 //! cached on disk by [`GeodesicCache`]). The **direct error** of the map is the mean of
 //! `err_i` over template points. The **symmetric-aware error** takes per point
-//! `min(err_i, d_B(T(a_i), B.sym.vts[i]) / sqrt(area(B)))` (the mirrored template also
+//! `min(err_i, d_B(T(a_i), B.sym_vts.target(i)) / sqrt(area(B)))` (the mirrored template also
 //! counts as correct) and is reported separately, never instead of the direct error.
 //! The **matching rate** `MR(r)` is the fraction of points with `err_i ≤ r`, reported at
 //! [`MR_RADII`] (0, 0.025, 0.05, 0.1, 0.25) and on a curve of [`CURVE_POINTS`] radii
@@ -36,7 +36,7 @@
 //!
 //! ```
 //! use bfm_eval::{score_map, GeodesicCache, Pair, PairRecord, Shape, summary_table};
-//! use bfm_mesh::{Point3, TriMesh};
+//! use bfm_mesh::{Point3, PointMap, TriMesh};
 //!
 //! // A flat 3 × 3 grid of unit squares (16 vertices), every vertex a template point.
 //! let n = 4;
@@ -49,7 +49,7 @@
 //!     }
 //! }
 //! let grid = TriMesh::new(vertices, faces)?;
-//! let all: Vec<u32> = (0..(n * n) as u32).collect();
+//! let all = PointMap::identity(n * n);
 //! let a = Shape::new("a", grid.clone(), all.clone(), None)?;
 //! let b = Shape::new("b", grid, all.clone(), None)?;
 //!
@@ -61,7 +61,7 @@
 //! // 1 / sqrt(area) = 1/3 per point.
 //! let identity = score_map(&a, &b, rows, &all, "identity")?;
 //! assert_eq!((identity.direct.mean, identity.direct.mr[0]), (0.0, 1.0));
-//! let shifted: Vec<u32> = all.iter().map(|&v| if v % 4 == 3 { v - 1 } else { v + 1 }).collect();
+//! let shifted = PointMap::from_indices(all.iter().map(|v| if v % 4 == 3 { v - 1 } else { v + 1 }), n * n)?;
 //! let score = score_map(&a, &b, rows, &shifted, "shifted")?;
 //! assert!((score.direct.mean - 1.0 / 3.0).abs() < 1e-6);
 //!

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use bfm_io::IndexBase;
+use bfm_mesh::PointMap;
 
 use crate::dataset::Pair;
 use crate::error::EvalError;
@@ -31,13 +32,13 @@ impl MapFolder {
     }
 
     /// Reads the map of `pair`, counted from `base`, checked against `n_target` target
-    /// vertices; 0-based. A missing file is [`EvalError::MissingMap`].
+    /// vertices. A missing file is [`EvalError::MissingMap`].
     pub fn read(
         &self,
         pair: &Pair,
         base: IndexBase,
         n_target: usize,
-    ) -> Result<Vec<u32>, EvalError> {
+    ) -> Result<PointMap, EvalError> {
         let path = self.path(pair);
         if !path.is_file() {
             return Err(EvalError::MissingMap {

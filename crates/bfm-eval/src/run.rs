@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use bfm_mesh::ShapeRef;
+use bfm_mesh::{PointMap, ShapeRef};
 use bfm_pipeline::{
     check_options, match_prepared, MatchOptions, PipelineError, PreparedShape, Preset, Silent,
     Stage,
@@ -128,12 +128,11 @@ impl PairInputs {
 
     /// A map of the matcher from `a` to `b` (on the points of their clouds, or on the
     /// vertices) on the vertices of the meshes.
-    pub fn vertex_map(&self, a: &str, b: &str, map: &[usize]) -> Vec<u32> {
-        let map: Vec<u32> = map.iter().map(|&v| v as u32).collect();
-        match (self.clouds.get(a), self.clouds.get(b)) {
-            (Some(a), Some(b)) => a.to_vertex_map(&map, b),
-            _ => map,
-        }
+    pub fn vertex_map(&self, a: &str, b: &str, map: &PointMap) -> Result<PointMap, EvalError> {
+        Ok(match (self.clouds.get(a), self.clouds.get(b)) {
+            (Some(a), Some(b)) => a.to_vertex_map(map, b)?,
+            _ => map.clone(),
+        })
     }
 }
 
@@ -160,7 +159,7 @@ pub fn run_methods(
     pairs: &[Pair],
     methods: &[Method],
     cache: &mut GeodesicCache,
-    mut on_pair: impl FnMut(&PairRecord, &[u32]) -> Result<(), EvalError>,
+    mut on_pair: impl FnMut(&PairRecord, &PointMap) -> Result<(), EvalError>,
 ) -> Result<Vec<PairRecord>, EvalError> {
     let failed = |pair: &Pair, source: PipelineError| EvalError::Pipeline {
         a: inputs.path(&pair.a).to_path_buf(),
@@ -190,7 +189,7 @@ pub fn run_methods(
             let result = match_prepared(&a, &b, &method.options, &mut Silent)
                 .map_err(|e| failed(pair, e))?;
             prepared.release(pair);
-            let map = inputs.vertex_map(&pair.a, &pair.b, &result.map);
+            let map = inputs.vertex_map(&pair.a, &pair.b, &result.map)?;
             let target = inputs.shape(&pair.b);
             let rows = cache.rows(target)?;
             let name = format!("{} of {}", pair.map_file_name(), method.name);

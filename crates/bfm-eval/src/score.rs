@@ -1,6 +1,8 @@
 //! The benchmark metric: normalized geodesic error per template point, its mean and its
 //! matching-rate curve.
 
+use bfm_mesh::PointMap;
+
 use crate::dataset::Shape;
 use crate::error::EvalError;
 use crate::rows::{mesh_key, GeodesicRows};
@@ -90,10 +92,10 @@ impl From<&PointErrors> for PairScore {
     }
 }
 
-/// Checks a 0-based point map from `source` to `target`: one entry per source vertex, each
-/// a target vertex. `map_name` names the map in errors.
+/// Checks a point map from `source` to `target`: one entry per source vertex, into the
+/// target's vertices. `map_name` names the map in errors.
 pub fn validate_map(
-    map: &[u32],
+    map: &PointMap,
     n_source: usize,
     n_target: usize,
     map_name: &str,
@@ -105,25 +107,24 @@ pub fn validate_map(
             expected: n_source,
         });
     }
-    match map.iter().position(|&v| v as usize >= n_target) {
-        Some(entry) => Err(EvalError::MapOutOfRange {
+    if map.n_target() != n_target {
+        return Err(EvalError::MapTarget {
             map: map_name.into(),
-            entry,
-            vertex: map[entry],
+            found: map.n_target(),
             n_target,
-        }),
-        None => Ok(()),
+        });
     }
+    Ok(())
 }
 
-/// The per-point errors of `map` (0-based, `source → target`) against the ground truth of
+/// The per-point errors of `map` (`source → target`) against the ground truth of
 /// both shapes, with `rows` the geodesic rows of `target` from its ground-truth vertices
 /// (see [`crate::GeodesicCache`]).
 pub fn point_errors(
     source: &Shape,
     target: &Shape,
     rows: &GeodesicRows,
-    map: &[u32],
+    map: &PointMap,
     map_name: &str,
 ) -> Result<PointErrors, EvalError> {
     validate_map(
@@ -156,13 +157,13 @@ pub fn point_errors(
         });
     }
     let scale = 1.0 / area.sqrt();
-    let errors = |truth: &[u32]| -> Result<Vec<f64>, EvalError> {
+    let errors = |truth: &PointMap| -> Result<Vec<f64>, EvalError> {
         source
             .vts
             .iter()
-            .zip(truth)
-            .map(|(&a, &b)| {
-                let d = rows.distance(b, map[a as usize]).ok_or_else(|| {
+            .zip(truth.as_slice())
+            .map(|(a, &b)| {
+                let d = rows.distance(b, map.as_slice()[a]).ok_or_else(|| {
                     mismatch(format!(
                         "ground-truth vertex {b} is not a source of the rows"
                     ))
@@ -185,12 +186,12 @@ pub fn point_errors(
     Ok(PointErrors { direct, symmetric })
 }
 
-/// Scores `map` (0-based, `source → target`): [`point_errors`] summarized.
+/// Scores `map` (`source → target`): [`point_errors`] summarized.
 pub fn score_map(
     source: &Shape,
     target: &Shape,
     rows: &GeodesicRows,
-    map: &[u32],
+    map: &PointMap,
     map_name: &str,
 ) -> Result<PairScore, EvalError> {
     Ok(PairScore::from(&point_errors(

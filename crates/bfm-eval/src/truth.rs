@@ -1,15 +1,15 @@
 //! Scoring maps between two meshes against a known vertex-to-vertex ground truth (the
 //! built-in pose pair's, or any map a caller trusts), without a dataset on disk.
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 
 use crate::dataset::Shape;
 use crate::error::EvalError;
 use crate::rows::GeodesicRows;
-use crate::score::{score_map, PairScore};
+use crate::score::{score_map, validate_map, PairScore};
 
-/// The geodesic error of maps A → B against `truth` (`truth[v]` is the vertex of B of
-/// vertex `v` of A), scored on every `stride`-th vertex of A as `bfm eval` scores a
+/// The geodesic error of maps A → B against `truth` (`truth.target(v)` is the vertex of B
+/// of vertex `v` of A), scored on every `stride`-th vertex of A as `bfm eval` scores a
 /// dataset's template points: distance on B between the mapped and the true vertex,
 /// divided by √area(B). The geodesic rows of B are computed once, for every map scored.
 ///
@@ -29,23 +29,23 @@ pub struct TruthScorer {
 
 impl TruthScorer {
     /// The scorer of maps from `a` to `b`. Errors: `truth` has not one entry per vertex of
-    /// A or names a vertex B does not have, `stride` is 0, or B's geodesics fail.
-    pub fn new(a: &TriMesh, b: &TriMesh, truth: &[u32], stride: usize) -> Result<Self, EvalError> {
-        if truth.len() != a.n_vertices() {
-            return Err(EvalError::MapLength {
-                map: "ground truth".into(),
-                found: truth.len(),
-                expected: a.n_vertices(),
-            });
-        }
+    /// A or does not map into the vertices of B, `stride` is 0, or B's geodesics fail.
+    pub fn new(
+        a: &TriMesh,
+        b: &TriMesh,
+        truth: &PointMap,
+        stride: usize,
+    ) -> Result<Self, EvalError> {
+        validate_map(truth, a.n_vertices(), b.n_vertices(), "ground truth")?;
         if stride == 0 {
             return Err(EvalError::InvalidShape {
                 shape: "A".into(),
                 problem: "the scoring stride is 0".into(),
             });
         }
-        let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(stride).collect();
-        let images: Vec<u32> = template.iter().map(|&v| truth[v as usize]).collect();
+        let samples = (0..a.n_vertices()).step_by(stride);
+        let template = PointMap::from_indices(samples.clone(), a.n_vertices())?;
+        let images = PointMap::from_indices(samples.map(|v| truth.target(v)), b.n_vertices())?;
         let source = Shape::new("A", a.clone(), template, None)?;
         let target = Shape::new("B", b.clone(), images, None)?;
         let rows = GeodesicRows::compute("B", b, &target.ground_truth_vertices())?;
@@ -57,18 +57,14 @@ impl TruthScorer {
     }
 
     /// The score of `map` (one vertex of B per vertex of A); `name` names it in errors.
-    pub fn score(&self, map: &[u32], name: &str) -> Result<PairScore, EvalError> {
+    pub fn score(&self, map: &PointMap, name: &str) -> Result<PairScore, EvalError> {
         score_map(&self.source, &self.target, &self.rows, map, name)
     }
 
-    /// The mean direct error of a map of `usize` vertices (the pipeline's
+    /// The mean direct error of `map` (such as the pipeline's
     /// [`MatchResult::map`](bfm_pipeline::MatchResult::map)).
-    pub fn mean_error(&self, map: &[usize], name: &str) -> Result<f64, EvalError> {
-        let map: Vec<u32> = map
-            .iter()
-            .map(|&v| u32::try_from(v).unwrap_or(u32::MAX))
-            .collect();
-        Ok(self.score(&map, name)?.direct.mean)
+    pub fn mean_error(&self, map: &PointMap, name: &str) -> Result<f64, EvalError> {
+        Ok(self.score(map, name)?.direct.mean)
     }
 
     /// How many vertices of A are scored.
@@ -85,24 +81,20 @@ mod tests {
     fn a_wrong_truth_or_stride_is_refused_and_a_shifted_map_scores_above_zero() {
         let pair = bfm_shapes::pose_pair(1000, 2).unwrap();
         let (a, b) = (pair.a.mesh(), pair.b.mesh());
-        let short = &pair.a_to_b[1..];
+        let n_b = b.n_vertices();
+        let short = PointMap::from_indices(pair.a_to_b.iter().skip(1), n_b).unwrap();
         assert!(matches!(
-            TruthScorer::new(a, b, short, 3),
+            TruthScorer::new(a, b, &short, 3),
             Err(EvalError::MapLength { .. })
         ));
         assert!(TruthScorer::new(a, b, &pair.a_to_b, 0).is_err());
-        let mut outside = pair.a_to_b.clone();
-        outside[0] = b.n_vertices() as u32;
-        assert!(TruthScorer::new(a, b, &outside, 1).is_err());
+        let larger = PointMap::new(pair.a_to_b.as_slice().to_vec(), n_b + 1).unwrap();
+        assert!(TruthScorer::new(a, b, &larger, 1).is_err());
         let scorer = TruthScorer::new(a, b, &pair.a_to_b, 3).unwrap();
         assert_eq!(scorer.n_points(), a.n_vertices().div_ceil(3));
-        let n_b = b.n_vertices() as u32;
-        let shifted: Vec<usize> = pair
-            .a_to_b
-            .iter()
-            .map(|&v| ((v + 7) % n_b) as usize)
-            .collect();
-        assert!(scorer.mean_error(&shifted, "shifted").unwrap() > 0.0);
-        assert!(scorer.mean_error(&[0; 3], "short").is_err());
+        let shifted = PointMap::from_indices(pair.a_to_b.iter().map(|v| (v + 7) % n_b), n_b);
+        assert!(scorer.mean_error(&shifted.unwrap(), "shifted").unwrap() > 0.0);
+        let three = PointMap::new(vec![0; 3], n_b).unwrap();
+        assert!(scorer.mean_error(&three, "short").is_err());
     }
 }

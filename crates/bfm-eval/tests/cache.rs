@@ -86,7 +86,8 @@ fn stale_or_corrupt_files_are_recomputed() {
     assert_recomputed(&mut cache, &bigger, "vertices");
 
     // Same mesh, other ground truth: other source vertices.
-    let fewer = Shape::new("s", bigger.mesh.clone(), vec![0, 3, 9], None).unwrap();
+    let n = bigger.mesh.n_vertices();
+    let fewer = Shape::new("s", bigger.mesh.clone(), common::map([0, 3, 9], n), None).unwrap();
     assert_recomputed(&mut cache, &fewer, "ground-truth vertices");
 
     // A truncated file, and a file that is not a rows file at all.

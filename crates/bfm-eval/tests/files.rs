@@ -7,6 +7,7 @@ use bfm_eval::{
     summary_table, write_csv, write_json, Curve, Dataset, EvalError, GeodesicCache, IndexBase,
     LegendCorner, LinePlot, MapFolder, Pair, PairRecord, PairSelection, PLOT_SIZE,
 };
+use bfm_mesh::PointMap;
 use common::{grid_shape, mirror, temp_dir, write_dataset};
 
 const NX: usize = 6;
@@ -24,9 +25,9 @@ fn dataset(tag: &str) -> std::path::PathBuf {
     dir
 }
 
-fn write_map_1based(path: &std::path::Path, map: &[u32]) {
-    let text: String = map.iter().map(|v| format!("{}\n", v + 1)).collect();
-    std::fs::write(path, text).unwrap();
+fn write_map_1based(path: &std::path::Path, map: &PointMap) {
+    let file = std::fs::File::create(path).unwrap();
+    bfm_io::correspondence::write(file, map, bfm_io::IndexBase::One).unwrap();
 }
 
 #[test]
@@ -36,8 +37,8 @@ fn dataset_lists_pairs_and_loads_shapes() {
     assert_eq!(ds.pairs().len(), 3);
     assert_eq!(ds.pairs()[1], Pair::new("g1", "g2"));
     let s = ds.load_shape("g1").unwrap();
-    assert_eq!(s.vts, (0..N as u32).collect::<Vec<_>>());
-    assert_eq!(s.sym_vts.as_deref(), Some(mirror(NX, N).as_slice()));
+    assert_eq!(s.vts, PointMap::identity(N));
+    assert_eq!(s.sym_vts, Some(mirror(NX, N)));
     let sel: PairSelection = "every:2".parse().unwrap();
     assert_eq!(
         sel.apply(ds.pairs()),
@@ -64,7 +65,7 @@ fn dataset_lists_pairs_and_loads_shapes() {
         "{err}"
     );
     // Symmetric truth of another length.
-    bfm_io::write_vts(ds.vts_path("g1"), &[0, 1, 2]).unwrap();
+    bfm_io::write_vts(ds.vts_path("g1"), &PointMap::identity(3)).unwrap();
     let err = ds.load_shape("g1").unwrap_err().to_string();
     assert!(
         err.contains("g1.sym.vts") && err.contains("24 points"),
@@ -96,7 +97,7 @@ fn map_folders_are_scored_and_reported() {
     let ds = Dataset::open(&dir).unwrap();
     let maps = dir.join("maps");
     for (method, map) in [
-        ("exact", (0..N as u32).collect::<Vec<_>>()),
+        ("exact", PointMap::identity(N)),
         ("mirrored", mirror(NX, N)),
     ] {
         let folder = maps.join(method);
@@ -211,7 +212,7 @@ fn malformed_map_files_name_the_file() {
         let err = run(&mut cache).to_string();
         assert!(err.contains(expected), "{text:?}: {err}");
     }
-    write_map_1based(&path, &(0..23).collect::<Vec<_>>());
+    write_map_1based(&path, &PointMap::identity(23));
     let err = run(&mut cache);
     assert!(
         matches!(

@@ -3,7 +3,8 @@
 mod common;
 
 use bfm_eval::{point_errors, score_map, EvalError, GeodesicCache, Shape};
-use common::{at, grid, grid_shape, mirror, temp_dir};
+use bfm_mesh::PointMap;
+use common::{at, grid, grid_shape, map, mirror, temp_dir};
 
 #[test]
 fn identity_map_has_zero_error() {
@@ -12,7 +13,7 @@ fn identity_map_has_zero_error() {
     let b = grid_shape("b", 6, 5, 0.5);
     let mut cache = GeodesicCache::new(&dir).unwrap();
     let rows = cache.rows(&b).unwrap();
-    let identity: Vec<u32> = (0..30).collect();
+    let identity = PointMap::identity(30);
     let s = score_map(&a, &b, rows, &identity, "identity").unwrap();
     assert_eq!(s.n_points, 30);
     assert_eq!(s.direct.mean, 0.0);
@@ -34,18 +35,21 @@ fn one_step_shift_costs_step_over_sqrt_area() {
     let mut cache = GeodesicCache::new(&dir).unwrap();
     let rows = cache.rows(&b).unwrap();
     // Every vertex one step along x (the last column one step back), or along y.
-    let along_x: Vec<u32> = (0..nx * ny)
-        .map(|k| {
+    let n = nx * ny;
+    let along_x = map(
+        (0..n).map(|k| {
             let (x, y) = (k % nx, k / nx);
             at(nx, if x + 1 < nx { x + 1 } else { x - 1 }, y)
-        })
-        .collect();
-    let along_y: Vec<u32> = (0..nx * ny)
-        .map(|k| {
+        }),
+        n,
+    );
+    let along_y = map(
+        (0..n).map(|k| {
             let (x, y) = (k % nx, k / nx);
             at(nx, x, if y + 1 < ny { y + 1 } else { y - 1 })
-        })
-        .collect();
+        }),
+        n,
+    );
     for map in [along_x, along_y] {
         let e = point_errors(&a, &b, rows, &map, "shift").unwrap();
         for err in &e.direct {
@@ -70,8 +74,8 @@ fn mirror_map_is_wrong_directly_but_right_symmetrically() {
     let b = grid_shape("b", nx, ny, 1.0);
     let mut cache = GeodesicCache::new(&dir).unwrap();
     let rows = cache.rows(&b).unwrap();
-    let map = mirror(nx, nx * ny);
-    let s = score_map(&a, &b, rows, &map, "mirror").unwrap();
+    let mirrored = mirror(nx, nx * ny);
+    let s = score_map(&a, &b, rows, &mirrored, "mirror").unwrap();
     // Point (x, y) lands at (7 - x, y): error |7 - 2x| / sqrt(7 * 3), mean 4 / sqrt(21).
     let expected = 4.0 / 21f64.sqrt();
     assert!((s.direct.mean - expected).abs() < 1e-6, "{}", s.direct.mean);
@@ -83,13 +87,12 @@ fn mirror_map_is_wrong_directly_but_right_symmetrically() {
 fn without_symmetric_truth_there_is_no_symmetric_score() {
     let dir = temp_dir("nosym");
     let mesh = grid(4, 4, 1.0);
-    let a = Shape::new("a", mesh.clone(), vec![0, 5, 15], None).unwrap();
-    let b = Shape::new("b", mesh, vec![0, 5, 15], None).unwrap();
+    let a = Shape::new("a", mesh.clone(), map([0, 5, 15], 16), None).unwrap();
+    let b = Shape::new("b", mesh, map([0, 5, 15], 16), None).unwrap();
     let mut cache = GeodesicCache::new(&dir).unwrap();
     let rows = cache.rows(&b).unwrap();
     assert_eq!(rows.sources(), &[0, 5, 15]);
-    let map: Vec<u32> = (0..16).collect();
-    let s = score_map(&a, &b, rows, &map, "id").unwrap();
+    let s = score_map(&a, &b, rows, &PointMap::identity(16), "id").unwrap();
     assert_eq!(s.n_points, 3);
     assert!(s.symmetric.is_none());
     std::fs::remove_dir_all(&dir).unwrap();
@@ -103,7 +106,7 @@ fn bad_maps_and_mismatched_inputs_are_named() {
     let other = grid_shape("other", 4, 3, 2.0);
     let mut cache = GeodesicCache::new(&dir).unwrap();
     let rows = cache.rows(&b).unwrap().clone();
-    let short: Vec<u32> = (0..11).collect();
+    let short = map(0..11, 12);
     let err = score_map(&a, &b, &rows, &short, "maps/a_b.map").unwrap_err();
     assert!(matches!(
         err,
@@ -114,24 +117,24 @@ fn bad_maps_and_mismatched_inputs_are_named() {
         }
     ));
     assert!(err.to_string().contains("maps/a_b.map"), "{err}");
-    let mut far: Vec<u32> = (0..12).collect();
-    far[7] = 12;
+    let far = map(0..12, 13);
     let err = score_map(&a, &b, &rows, &far, "maps/a_b.map").unwrap_err();
     assert!(matches!(
         err,
-        EvalError::MapOutOfRange {
-            entry: 7,
-            vertex: 12,
+        EvalError::MapTarget {
+            found: 13,
+            n_target: 12,
             ..
         }
     ));
     assert!(err.to_string().contains("maps/a_b.map"), "{err}");
     // Rows of b used for another target; templates of different sizes.
-    let map: Vec<u32> = (0..12).collect();
-    let err = score_map(&a, &other, &rows, &[0; 12], "m").unwrap_err();
+    let identity = PointMap::identity(12);
+    let onto_0 = map([0; 12], 12);
+    let err = score_map(&a, &other, &rows, &onto_0, "m").unwrap_err();
     assert!(matches!(err, EvalError::RowsMismatch { .. }), "{err}");
-    let fewer = Shape::new("few", a.mesh.clone(), vec![0, 1], None).unwrap();
-    let err = score_map(&fewer, &b, &rows, &map, "m").unwrap_err();
+    let fewer = Shape::new("few", a.mesh.clone(), map([0, 1], 12), None).unwrap();
+    let err = score_map(&fewer, &b, &rows, &identity, "m").unwrap_err();
     assert!(matches!(err, EvalError::TemplateMismatch { .. }), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -139,9 +142,9 @@ fn bad_maps_and_mismatched_inputs_are_named() {
 #[test]
 fn shapes_reject_ground_truth_outside_the_mesh() {
     let mesh = grid(3, 3, 1.0);
-    let err = Shape::new("s", mesh.clone(), vec![0, 9], None).unwrap_err();
-    assert!(err.to_string().contains("point 1 is vertex 9"), "{err}");
-    let err = Shape::new("s", mesh, vec![0, 1], Some(vec![0])).unwrap_err();
+    let err = Shape::new("s", mesh.clone(), map([0, 9], 10), None).unwrap_err();
+    assert!(err.to_string().contains("maps into 10 vertices"), "{err}");
+    let err = Shape::new("s", mesh, map([0, 1], 9), Some(map([0], 9))).unwrap_err();
     assert!(
         err.to_string()
             .contains("symmetric ground truth has 1 points"),

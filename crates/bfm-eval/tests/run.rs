@@ -4,7 +4,7 @@
 mod common;
 
 use bfm_eval::{run_methods, Dataset, EvalError, GeodesicCache, Method, PairInputs, PairSelection};
-use bfm_mesh::{Point3, TriMesh};
+use bfm_mesh::{Point3, PointMap, TriMesh};
 use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, Silent};
 
 /// `mesh` scaled by `s` and moved by `t` (the same shape to the matcher).
@@ -23,8 +23,10 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
     let pose = bfm_shapes::pose_pair(1000, 3).unwrap();
     let (a, b) = (pose.a.mesh().clone(), pose.b.mesh().clone());
     let c = moved(&a, 2.5, 0.3);
-    let template: Vec<u32> = (0..a.n_vertices() as u32).step_by(3).collect();
-    let images: Vec<u32> = template.iter().map(|&v| pose.a_to_b[v as usize]).collect();
+    let (n_a, n_b) = (a.n_vertices(), b.n_vertices());
+    let template = PointMap::from_indices((0..n_a).step_by(3), n_a).unwrap();
+    let images = template.iter().map(|v| pose.a_to_b.target(v));
+    let images = PointMap::from_indices(images, n_b).unwrap();
     let shapes = [
         bfm_eval::Shape::new("a", a, template.clone(), None).unwrap(),
         bfm_eval::Shape::new("b", b, images, None).unwrap(),
@@ -54,7 +56,7 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
     let mut cache = GeodesicCache::new(dir.join("cache")).unwrap();
     let mut maps = Vec::new();
     let records = run_methods(&inputs, &pairs, &methods, &mut cache, |record, map| {
-        maps.push((record.method.clone(), record.pair.clone(), map.to_vec()));
+        maps.push((record.method.clone(), record.pair.clone(), map.clone()));
         Ok(())
     })
     .unwrap();
@@ -81,8 +83,7 @@ fn every_method_on_every_pair_gives_the_map_of_match_shapes() {
             &mut Silent,
         )
         .unwrap();
-        let alone: Vec<u32> = alone.map.iter().map(|&v| v as u32).collect();
-        assert_eq!(&alone, map, "{method} on {pair}");
+        assert_eq!(&alone.map, map, "{method} on {pair}");
     }
     // The scaled, moved copy of A is matched as A is.
     let mean = |a: &str, b: &str| {

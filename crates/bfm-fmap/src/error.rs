@@ -15,14 +15,12 @@ pub enum FmapError {
     /// An input contains NaN or infinity.
     #[error("non-finite value (NaN or infinity) in {0}")]
     NonFinite(&'static str),
-    /// A point-map entry is not a vertex of the target shape.
-    #[error("point map entry {index} is {value}, but the shape has {n} vertices")]
-    PointOutOfRange {
-        /// Position in the point map.
-        index: usize,
-        /// The offending vertex.
-        value: usize,
-        /// Number of vertices of the shape it should index.
+    /// A point map into a target of another size than the shape it should map into.
+    #[error("the point map maps into {n_target} vertices, but the shape has {n} vertices")]
+    PointMapTarget {
+        /// The number of target vertices of the point map.
+        n_target: usize,
+        /// Number of vertices of the shape it should map into.
         n: usize,
     },
     /// The closed-form system of one row of C is singular (too few descriptors and no

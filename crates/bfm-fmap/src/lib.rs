@@ -5,8 +5,8 @@
 //!
 //! **Conventions.** A functional map `C` maps spectral coefficients of functions on M to
 //! coefficients on N: `C` is `k_N × k_M`. It is the spectral form of the pull-back `Π`
-//! (`n_N × n_M`, `Π[i, T(i)] = 1`) of a point map `T: N → M`, stored as a slice `t` with
-//! `t[i] = T(i)`: `Φ_N C ≈ Π Φ_M`. [`fmap_from_pointmap`] computes the least-squares `C`
+//! (`n_N × n_M`, `Π[i, T(i)] = 1`) of a point map `T: N → M`, a [`PointMap`] `t` with
+//! `t.target(i) = T(i)`: `Φ_N C ≈ Π Φ_M`. [`fmap_from_pointmap`] computes the least-squares `C`
 //! of any point map (ground truth included): `C = Φ_Nᵀ M_N Π Φ_M`. `k_M` and `k_N` may
 //! differ. **Argument order**, in every public function of this crate and of `bfm-refine` and
 //! `bfm-assign`: what belongs to M comes before what belongs to N (`basis_m, basis_n`,
@@ -48,7 +48,7 @@
 //! let basis = DenseSolver::default().solve(&op, 8)?;
 //!
 //! // The identity point map induces C = I.
-//! let identity: Vec<usize> = (0..n).collect();
+//! let identity = bfm_mesh::PointMap::identity(n);
 //! let c = fmap_from_pointmap(&basis, &basis, &identity, 8, 8)?;
 //! assert!((&c - &Array2::<f64>::eye(8)).iter().all(|e| e.abs() < 1e-10));
 //!
@@ -74,6 +74,7 @@ mod terms;
 #[cfg(test)]
 mod tests;
 
+pub use bfm_mesh::PointMap;
 pub use bfm_spectral::Basis;
 pub use energy::{Energy, Quadratic, RowQuadratic};
 pub use error::FmapError;

@@ -1,5 +1,6 @@
 //! Functional maps induced by point maps.
 
+use bfm_mesh::PointMap;
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2, Axis};
 
@@ -7,9 +8,9 @@ use crate::dense::spd_solve;
 use crate::error::FmapError;
 
 /// The functional map `C` (`k_n × k_m`) induced by the point map `t: N → M`
-/// (`t[i]` = vertex of M matched to vertex `i` of N, one entry per vertex of N).
+/// (`t.target(i)` = vertex of M matched to vertex `i` of N, one entry per vertex of N).
 ///
-/// `t` defines the pull-back `Π` (`n_N × n_M`, `Π[i, t[i]] = 1`) taking functions on M to
+/// `t` defines the pull-back `Π` (`n_N × n_M`, `Π[i, t(i)] = 1`) taking functions on M to
 /// functions on N. `C` is the least-squares solution of `Φ_N C ≈ Π Φ_M` in the mass norm of
 /// N: since `Φ_N` is `M_N`-orthonormal, `C = Φ_Nᵀ M_N Π Φ_M`, i.e. the spectral
 /// coefficients on N of the pulled-back basis functions of M (only their first `k_m`
@@ -17,7 +18,7 @@ use crate::error::FmapError;
 pub fn fmap_from_pointmap<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     basis_m: &BM,
     basis_n: &BN,
-    t: &[usize],
+    t: &PointMap,
     k_n: usize,
     k_m: usize,
 ) -> Result<Array2<f64>, FmapError> {
@@ -37,32 +38,37 @@ pub fn fmap_from_pointmap<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     }
     check_pointmap(t, basis_m.n())?;
     let phi_m = basis_m.eigenvectors();
-    let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), t);
+    let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), &rows(t));
     let c = basis_n.project(pulled.view())?;
     Ok(c.slice(s![..k_n, ..]).to_owned())
 }
 
-/// Checks that every entry of `t` is below `n`.
-pub fn check_pointmap(t: &[usize], n: usize) -> Result<(), FmapError> {
-    match t.iter().position(|&v| v >= n) {
-        Some(index) => Err(FmapError::PointOutOfRange {
-            index,
-            value: t[index],
+/// Checks that `t` maps into a shape of `n` vertices.
+pub fn check_pointmap(t: &PointMap, n: usize) -> Result<(), FmapError> {
+    if t.n_target() != n {
+        return Err(FmapError::PointMapTarget {
+            n_target: t.n_target(),
             n,
-        }),
-        None => Ok(()),
+        });
     }
+    Ok(())
 }
 
-/// The least-squares `C` (`k_n × k_m`) of sparse correspondences: vertex `n_vertices[p]` of
-/// N corresponds to `m_vertices[p]` of M, and `C` minimizes
+/// The target vertices of `t`, as the row indices `ndarray` selects.
+fn rows(t: &PointMap) -> Vec<usize> {
+    t.iter().collect()
+}
+
+/// The least-squares `C` (`k_n × k_m`) of sparse correspondences, maps from the same
+/// points (a benchmark's template) to M and to N: vertex `n_vertices.target(p)` of N
+/// corresponds to `m_vertices.target(p)` of M, and `C` minimizes
 /// `Σ_p ‖Φ_N[n_p] C − Φ_M[m_p]‖²` (unweighted: the samples carry no area). Needs at least
 /// `k_n` pairs with linearly independent embeddings.
 pub fn fmap_from_correspondences<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     basis_m: &BM,
     basis_n: &BN,
-    m_vertices: &[usize],
-    n_vertices: &[usize],
+    m_vertices: &PointMap,
+    n_vertices: &PointMap,
     k_n: usize,
     k_m: usize,
 ) -> Result<Array2<f64>, FmapError> {
@@ -80,11 +86,11 @@ pub fn fmap_from_correspondences<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     let a = basis_n
         .eigenvectors()
         .slice_move(s![.., ..k_n])
-        .select(Axis(0), n_vertices);
+        .select(Axis(0), &rows(n_vertices));
     let b = basis_m
         .eigenvectors()
         .slice_move(s![.., ..k_m])
-        .select(Axis(0), m_vertices);
+        .select(Axis(0), &rows(m_vertices));
     least_squares_fmap(a.view(), b.view())
 }
 

@@ -214,7 +214,7 @@ fn closed_form_errors() {
 fn pointmaps_give_their_functional_maps() {
     let n = 30;
     let basis = path_basis(n, 10);
-    let identity: Vec<usize> = (0..n).collect();
+    let identity = PointMap::identity(n);
     let c = fmap_from_pointmap(&basis, &basis, &identity, 10, 10).unwrap();
     assert!((&c - &Array2::<f64>::eye(10))
         .iter()
@@ -224,12 +224,15 @@ fn pointmaps_give_their_functional_maps() {
     // The reversal of the path is a symmetry: C is diagonal with entries ±1 when the weights
     // and mass are symmetric; here they are not, so only check orthonormal columns of the
     // full map of the identity restricted to a sub-block.
-    let bad = vec![n; n];
-    assert!(matches!(
-        fmap_from_pointmap(&basis, &basis, &bad, 10, 10),
-        Err(FmapError::PointOutOfRange { index: 0, .. })
-    ));
-    assert!(fmap_from_pointmap(&basis, &basis, &identity[..5], 10, 10).is_err());
+    let bad = PointMap::identity(n + 1);
+    assert!(fmap_from_pointmap(&basis, &basis, &bad, 10, 10).is_err());
+    let into_more = PointMap::new(identity.as_slice().to_vec(), n + 1).unwrap();
+    assert_eq!(
+        fmap_from_pointmap(&basis, &basis, &into_more, 10, 10),
+        Err(FmapError::PointMapTarget { n_target: n + 1, n })
+    );
+    let short = PointMap::identity(5);
+    assert!(fmap_from_pointmap(&basis, &basis, &short, 10, 10).is_err());
     assert!(fmap_from_pointmap(&basis, &basis, &identity, 11, 10).is_err());
 }
 

@@ -8,7 +8,7 @@
 use std::fs::File;
 use std::path::Path;
 
-use bfm_mesh::{Shape, TriMesh};
+use bfm_mesh::{PointMap, Shape, TriMesh};
 
 use crate::correspondence::{self, IndexBase};
 use crate::error::{IoError, IoErrorKind};
@@ -214,12 +214,13 @@ pub fn write_ply(
 }
 
 /// Reads a `.map` correspondence counted from `base`, checked against `n_target`
-/// target vertices if given; returns 0-based indices.
+/// target vertices if given (without it, the map's target is the largest entry + 1: see
+/// [`correspondence::read`]).
 pub fn read_map(
     path: impl AsRef<Path>,
     base: IndexBase,
     n_target: Option<usize>,
-) -> Result<Vec<u32>, IoError> {
+) -> Result<PointMap, IoError> {
     let path = path.as_ref();
     with_bytes(path, |bytes| parse_map(path, bytes, base, n_target))
 }
@@ -231,19 +232,20 @@ pub fn parse_map(
     bytes: &[u8],
     base: IndexBase,
     n_target: Option<usize>,
-) -> Result<Vec<u32>, IoError> {
+) -> Result<PointMap, IoError> {
     correspondence::parse(bytes, base, n_target).map_err(|e| e.in_file(path.as_ref()))
 }
 
-/// Writes a 0-based correspondence as a 0-based `.map` file.
-pub fn write_map(path: impl AsRef<Path>, map: &[u32]) -> Result<(), IoError> {
+/// Writes a correspondence as a 0-based `.map` file.
+pub fn write_map(path: impl AsRef<Path>, map: &PointMap) -> Result<(), IoError> {
     with_file(path.as_ref(), |f| {
         correspondence::write(f, map, IndexBase::Zero)
     })
 }
 
-/// Reads a 1-based `.vts` ground-truth file; returns 0-based indices.
-pub fn read_vts(path: impl AsRef<Path>, n_target: Option<usize>) -> Result<Vec<u32>, IoError> {
+/// Reads a 1-based `.vts` ground-truth file: the map from the benchmark's template points
+/// to the vertices of the shape (checked against `n_target` as [`read_map`]).
+pub fn read_vts(path: impl AsRef<Path>, n_target: Option<usize>) -> Result<PointMap, IoError> {
     read_map(path, IndexBase::One, n_target)
 }
 
@@ -253,12 +255,12 @@ pub fn parse_vts(
     path: impl AsRef<Path>,
     bytes: &[u8],
     n_target: Option<usize>,
-) -> Result<Vec<u32>, IoError> {
+) -> Result<PointMap, IoError> {
     parse_map(path, bytes, IndexBase::One, n_target)
 }
 
-/// Writes 0-based indices as a 1-based `.vts` file.
-pub fn write_vts(path: impl AsRef<Path>, vertices: &[u32]) -> Result<(), IoError> {
+/// Writes a map from template points to vertices as a 1-based `.vts` file.
+pub fn write_vts(path: impl AsRef<Path>, vertices: &PointMap) -> Result<(), IoError> {
     with_file(path.as_ref(), |f| {
         correspondence::write(f, vertices, IndexBase::One)
     })

@@ -7,7 +7,7 @@
 //! - shapes, a mesh or a point cloud ([`Shape`]): [`read_shape`] / [`write_shape`] read a
 //!   PLY, OBJ or OFF file with vertices and no faces as a [`PointCloud`], and clouds as
 //!   text ([`xyz`]: `.xyz`, `.pts`) or as an `n × 3` `.npy` array;
-//! - vertex correspondences: `.map` ([`read_map`] with an explicit [`IndexBase`],
+//! - vertex correspondences as [`PointMap`]s: `.map` ([`read_map`] with an explicit [`IndexBase`],
 //!   [`write_map`] writes 0-based) and 1-based `.vts` ground truth ([`read_vts`]);
 //! - dense matrices (eigenvectors, descriptors) as NumPy `.npy` ([`read_npy`],
 //!   [`write_npy`]) in a plain row-major [`DenseMatrix`] (no BLAS, no ndarray).
@@ -48,7 +48,7 @@
 //!
 //! ```
 //! use bfm_io::{read_mesh, read_vts, write_mesh, write_vts, IoErrorKind};
-//! use bfm_mesh::{Point3, TriMesh};
+//! use bfm_mesh::{Point3, PointMap, TriMesh};
 //!
 //! let dir = std::env::temp_dir().join(format!("bfm-io-doc-{}", std::process::id()));
 //! std::fs::create_dir_all(&dir)?;
@@ -66,8 +66,9 @@
 //!     assert_eq!(read_mesh(dir.join(name))?, square);
 //! }
 //!
-//! write_vts(dir.join("square.vts"), &[3, 0, 2])?; // 0-based in memory, 1-based on disk
-//! assert_eq!(read_vts(dir.join("square.vts"), Some(4))?, vec![3, 0, 2]);
+//! let template = PointMap::new(vec![3, 0, 2], 4)?;
+//! write_vts(dir.join("square.vts"), &template)?; // 0-based in memory, 1-based on disk
+//! assert_eq!(read_vts(dir.join("square.vts"), Some(4))?, template);
 //! let err = read_vts(dir.join("square.vts"), Some(3)).unwrap_err();
 //! assert!(matches!(err.kind, IoErrorKind::CorrespondenceOutOfRange { .. }));
 //! assert!(err.to_string().ends_with(
@@ -97,7 +98,7 @@ mod text;
 mod triangulate;
 pub mod xyz;
 
-pub use bfm_mesh::{PointCloud, Shape, TriMesh};
+pub use bfm_mesh::{PointCloud, PointMap, PointMapError, Shape, TriMesh};
 pub use correspondence::IndexBase;
 pub use error::{IoError, IoErrorKind};
 pub use files::{

@@ -441,8 +441,10 @@ fn correspondence_errors() {
         );
     }
     assert_eq!(
-        correspondence::parse(b"4294967296\n", IndexBase::One, None).unwrap(),
-        vec![u32::MAX]
+        correspondence::parse(b"4294967296\n", IndexBase::One, None)
+            .unwrap()
+            .as_slice(),
+        [u32::MAX]
     );
 }
 

@@ -5,7 +5,7 @@ mod common;
 use bfm_io::{
     correspondence, npy, obj, off, ply, read_map, read_mesh, read_npy, read_vts, write_map,
     write_mesh, write_npy, write_ply, write_vts, DenseMatrix, IndexBase, NpyDtype, PlyEncoding,
-    TriMesh,
+    PointMap, TriMesh,
 };
 use common::{npy_file, unit_square, wavy_grid};
 
@@ -148,7 +148,7 @@ fn obj_keeps_file_vertex_order() {
 
 #[test]
 fn correspondences_round_trip_in_both_bases() {
-    let map = vec![4, 0, 0, 17, 3];
+    let map = PointMap::new(vec![4, 0, 0, 17, 3], 18).unwrap();
     for base in [IndexBase::Zero, IndexBase::One] {
         let mut text = Vec::new();
         correspondence::write(&mut text, &map, base).unwrap();
@@ -180,19 +180,19 @@ fn path_functions_choose_format_by_extension() {
     .unwrap();
     assert_eq!(read_mesh(dir.join("c.ply")).unwrap(), mesh);
 
-    write_map(dir.join("a.map"), &[2, 0, 1]).unwrap();
+    let map = PointMap::new(vec![2, 0, 1], 4).unwrap();
+    write_map(dir.join("a.map"), &map).unwrap();
     assert_eq!(std::fs::read(dir.join("a.map")).unwrap(), b"2\n0\n1\n");
     assert_eq!(
-        read_map(dir.join("a.map"), IndexBase::Zero, Some(3)).unwrap(),
-        vec![2, 0, 1]
+        read_map(dir.join("a.map"), IndexBase::Zero, Some(4)).unwrap(),
+        map
     );
-    assert_eq!(
-        read_map(dir.join("a.map"), IndexBase::Zero, None).unwrap(),
-        vec![2, 0, 1]
-    );
-    write_vts(dir.join("a.vts"), &[2, 0, 1]).unwrap();
+    // Without the target's size, the smallest target that holds the entries.
+    let read = read_map(dir.join("a.map"), IndexBase::Zero, None).unwrap();
+    assert_eq!((read.as_slice(), read.n_target()), (&[2, 0, 1][..], 3));
+    write_vts(dir.join("a.vts"), &map).unwrap();
     assert_eq!(std::fs::read(dir.join("a.vts")).unwrap(), b"3\n1\n2\n");
-    assert_eq!(read_vts(dir.join("a.vts"), Some(3)).unwrap(), vec![2, 0, 1]);
+    assert_eq!(read_vts(dir.join("a.vts"), Some(4)).unwrap(), map);
 
     let m = DenseMatrix::from_row_major(2, 3, vec![1.0, -2.5, 3.0, 1e-300, 0.1, 7.0]).unwrap();
     write_npy(dir.join("m.npy"), &m, NpyDtype::F64).unwrap();

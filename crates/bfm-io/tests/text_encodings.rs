@@ -96,9 +96,10 @@ fn binary_ply_header_with_any_line_ending() {
 fn correspondences_read_the_same_with_any_bom_and_line_ending() {
     for (variant, bytes) in variants("1\n5\n\n3\n2\n") {
         let map = correspondence::parse(&bytes, IndexBase::One, Some(5));
-        assert_eq!(map.unwrap(), vec![0, 4, 2, 1], "{variant}");
+        assert_eq!(map.unwrap().as_slice(), [0, 4, 2, 1], "{variant}");
         let map = parse_map("m.map", &bytes, IndexBase::Zero, None).unwrap();
-        assert_eq!(map, vec![1, 5, 3, 2], "{variant}");
+        assert_eq!(map.as_slice(), [1, 5, 3, 2], "{variant}");
+        assert_eq!(map.n_target(), 6, "{variant}");
     }
     let err = parse_map("m.vts", b"1\r2\r0\r", IndexBase::One, None).unwrap_err();
     assert_eq!(

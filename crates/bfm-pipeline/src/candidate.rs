@@ -2,6 +2,7 @@
 //! screening measured. Plain data, made by [`crate::sign_starts`] and [`crate::screen`],
 //! chosen among by [`crate::choose`].
 
+use bfm_mesh::PointMap;
 use ndarray::Array2;
 
 /// A starting functional map (`k_fmap × k_fmap`, coefficients on B to coefficients on A)
@@ -38,7 +39,7 @@ pub struct Screened {
     /// [`crate::StartSearch::screen_k`] or `basis.k`).
     pub c: Array2<f64>,
     /// Its point map A → B on all vertices.
-    pub map: Vec<usize>,
+    pub map: PointMap,
     /// Its score.
     pub score: CandidateScore,
 }
@@ -55,7 +56,7 @@ pub struct CandidateScore {
     pub detail: f64,
     /// Its [`crate::map_overlap`] with the descriptor solve's screened map (1 for that solve).
     pub overlap: f64,
-    /// The fraction of B's vertices its point map hits ([`bfm_assign::coverage`]).
+    /// The fraction of B's vertices its point map hits ([`PointMap::coverage`]).
     pub coverage: f64,
     /// Its [`crate::ExtrinsicScore::residual`] (`None` when the rank does not use it,
     /// [`crate::CandidateRank::uses_extrinsic`]).

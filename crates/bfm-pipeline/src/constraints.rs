@@ -119,12 +119,10 @@ pub fn build_constraints_with(
     }
     if !options.descriptors.landmarks.is_empty() {
         let before = set.len();
-        set.add_landmarks(
-            &ca,
-            &cb,
-            &options.descriptors.landmarks,
-            options.descriptors.landmark_sigma,
-        )?;
+        let landmarks: Vec<(usize, usize)> = (options.descriptors.landmarks.iter())
+            .map(|&(i, j)| (i as usize, j as usize))
+            .collect();
+        set.add_landmarks(&ca, &cb, &landmarks, options.descriptors.landmark_sigma)?;
         summary.columns.push(("landmarks", set.len() - before));
     }
     if set.is_empty() {

@@ -1,6 +1,8 @@
 //! The collapse test of a final point map: how much of the target it reaches, against what
 //! a one-to-one map could reach.
 
+use bfm_mesh::PointMap;
+
 /// A point map A → B has *collapsed* when the vertices of B it hits number fewer than this
 /// fraction of `min(|A|, |B|)`, the most distinct images a map from A can have.
 ///
@@ -12,15 +14,16 @@
 /// vertices, 0.3%). 5% sits an order of magnitude under every real correspondence.
 pub const COLLAPSE_COVERAGE: f64 = 0.05;
 
-/// Whether the point map `map` (from `n_a` vertices to `n_b`) has collapsed: it hits fewer
-/// than [`COLLAPSE_COVERAGE`] `· min(n_a, n_b)` distinct vertices of B. Entries at or above
-/// `n_b` are not counted. An empty map has not collapsed.
-pub fn collapsed(map: &[usize], n_a: usize, n_b: usize) -> bool {
+/// Whether the point map `map` (from `n_a = map.len()` vertices to
+/// `n_b = map.n_target()`) has collapsed: it hits fewer than [`COLLAPSE_COVERAGE`]
+/// `· min(n_a, n_b)` distinct vertices of B. An empty map has not collapsed.
+pub fn collapsed(map: &PointMap) -> bool {
+    let (n_a, n_b) = (map.len(), map.n_target());
     let reachable = n_a.min(n_b);
     if reachable == 0 {
         return false;
     }
-    let hit = bfm_assign::coverage(map, n_b) * n_b as f64;
+    let hit = map.coverage() * n_b as f64;
     hit < COLLAPSE_COVERAGE * reachable as f64
 }
 
@@ -30,14 +33,14 @@ mod tests {
 
     #[test]
     fn a_map_onto_a_few_points_has_collapsed() {
-        let onto_one = vec![3; 5000];
-        assert!(collapsed(&onto_one, 5000, 642));
+        let onto_one = PointMap::new(vec![3; 5000], 642).unwrap();
+        assert!(collapsed(&onto_one));
         // 40 distinct images out of 642 reachable: 6% is not a collapse.
-        let spread: Vec<usize> = (0..5000).map(|v| v % 40).collect();
-        assert!(!collapsed(&spread, 5000, 642));
+        let spread = PointMap::from_indices((0..5000).map(|v| v % 40), 642).unwrap();
+        assert!(!collapsed(&spread));
         // A coarse source onto a fine target reaches what it can.
-        let coarse: Vec<usize> = (0..1000).map(|v| 100 * v).collect();
-        assert!(!collapsed(&coarse, 1000, 100_000));
-        assert!(!collapsed(&[], 0, 10));
+        let coarse = PointMap::from_indices((0..1000).map(|v| 100 * v), 100_000).unwrap();
+        assert!(!collapsed(&coarse));
+        assert!(!collapsed(&PointMap::new(vec![], 10).unwrap()));
     }
 }

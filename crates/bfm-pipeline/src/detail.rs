@@ -3,7 +3,7 @@
 //! spectral embedding ([`nn_step`]).
 
 use bfm_assign::{AugmentedNearestNeighbor, NearestNeighbor, PointMapRecovery, Search};
-use bfm_mesh::VertexAreaKind;
+use bfm_mesh::{PointMap, VertexAreaKind};
 use bfm_refine::Subsample;
 use ndarray::{Array2, Axis};
 
@@ -18,13 +18,13 @@ use crate::shape::PreparedShape;
 /// A correct map and a rotation of a body that swaps its front and back have the same
 /// intrinsic energy, but the rotation sends the face to the back of the head and the toes to
 /// the heels, whose details differ.
-pub fn detail_residual(a: &PreparedShape, b: &PreparedShape, map: &[usize]) -> f64 {
+pub fn detail_residual(a: &PreparedShape, b: &PreparedShape, map: &PointMap) -> f64 {
     if a.detail.len() != map.len() || b.detail.is_empty() {
         return f64::NAN;
     }
     let (areas, norm) = areas_and_norm(a);
-    let residual: f64 = (a.detail.iter().zip(&areas).zip(map))
-        .map(|((&d, &w), &j)| w * (d - b.detail[j]).powi(2))
+    let residual: f64 = (a.detail.iter().zip(&areas).zip(map.iter()))
+        .map(|((&d, &w), j)| w * (d - b.detail[j]).powi(2))
         .sum();
     if norm > 0.0 {
         residual / norm

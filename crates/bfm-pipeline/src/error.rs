@@ -5,7 +5,7 @@ use bfm_descriptors::DescriptorError;
 use bfm_fmap::FmapError;
 use bfm_geodesic::GeodesicError;
 use bfm_laplace::LaplaceError;
-use bfm_mesh::MeshError;
+use bfm_mesh::{MeshError, PointMapError};
 use bfm_refine::RefineError;
 use bfm_spectral::SpectralError;
 
@@ -54,4 +54,8 @@ pub enum PipelineError {
     /// Refinement failed.
     #[error("refinement: {0}")]
     Refine(#[from] RefineError),
+    /// A point map does not fit the shapes it goes between (a map carried from the
+    /// conditioned meshes to the inputs, a symmetry or landmark outside a shape).
+    #[error("point map: {0}")]
+    PointMap(#[from] PointMapError),
 }

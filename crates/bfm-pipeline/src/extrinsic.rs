@@ -3,6 +3,7 @@
 //! farthest-point samples ([`ExtrinsicScore`]).
 
 use bfm_assign::{nearest_rows, Search};
+use bfm_mesh::PointMap;
 use bfm_refine::{fit_residual, ExtrinsicAlignment, Refined};
 use bfm_spectral::SampledBasis;
 use ndarray::Array2;
@@ -20,7 +21,7 @@ use crate::shape::{subsample, PreparedShape};
 pub fn extrinsic_alignment(
     a: &PreparedShape,
     b: &PreparedShape,
-    map: &[usize],
+    map: &PointMap,
     options: &MatchOptions,
 ) -> Result<Option<Refined>, PipelineError> {
     if options.refine.extrinsic_weight <= 0.0 {
@@ -77,7 +78,7 @@ pub struct ExtrinsicScore {
     x_b: Vec<[f64; 3]>,
     samples_a: Vec<usize>,
     /// For each vertex of B, the index of its nearest sample (straight-line distance).
-    nearest_b: Vec<usize>,
+    nearest_b: PointMap,
     align: ExtrinsicAlignment,
 }
 
@@ -102,6 +103,7 @@ impl ExtrinsicScore {
             rows(&positions(b, None)).view(),
             Search::Auto,
         );
+        let nearest_b = PointMap::from_indices(nearest_b, x_b.len())?;
         let sampled = |shape: &PreparedShape, samples: &[usize], label: char| {
             SampledBasis::new(&shape.basis, samples, align.k).map_err(|source| {
                 PipelineError::Spectral {
@@ -139,18 +141,19 @@ impl ExtrinsicScore {
     /// The residual of the aligned `map` (A → B, one entry per vertex of A): the mean
     /// squared distance, on the unit-area shapes, between A's samples fitted by a rigid
     /// motion and a smooth deformation and their images.
-    pub fn residual(&self, map: &[usize]) -> Result<f64, PipelineError> {
-        if let Some(&v) = map.iter().find(|&&v| v >= self.nearest_b.len()) {
+    pub fn residual(&self, map: &PointMap) -> Result<f64, PipelineError> {
+        if map.n_target() != self.nearest_b.len() {
             return Err(PipelineError::InvalidOption(format!(
-                "a candidate map sends a vertex to {v}, B has {} vertices",
+                "a candidate map goes into {} vertices, B has {}",
+                map.n_target(),
                 self.nearest_b.len()
             )));
         }
-        let start: Vec<usize> = self
+        let start = self
             .samples_a
             .iter()
-            .map(|&v| self.nearest_b[map[v]])
-            .collect();
+            .map(|&v| self.nearest_b.target(map.target(v)));
+        let start = PointMap::from_indices(start, self.nearest_b.n_target())?;
         let (basis_a, basis_b) = (&self.basis_a, &self.basis_b);
         let aligned = self
             .align

@@ -3,7 +3,7 @@
 //! final maps.
 
 use bfm_fmap::FmapProblem;
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 use ndarray::Array2;
 use rayon::prelude::*;
 
@@ -26,7 +26,7 @@ pub struct FinalRound {
     /// The chosen final functional map.
     pub fmap: Array2<f64>,
     /// Its point map A → B.
-    pub map: Vec<usize>,
+    pub map: PointMap,
     /// Every finalist's start and the score of its final map, in the order refined.
     pub finalists: Vec<(Start, CandidateScore)>,
 }
@@ -92,7 +92,7 @@ pub fn final_round(
     } else {
         None
     };
-    let reference = screened.first().map(|s| s.map.as_slice());
+    let reference = screened.first().map(|s| &s.map);
     // Each finalist resumes from its screened map; each repaired one starts from its
     // repaired map and remembers the finalist (by position) it came from.
     let mut jobs: Vec<(Start, Option<&Screened>, Option<usize>)> = distinct
@@ -179,7 +179,7 @@ pub fn final_round(
 struct Entrant {
     start: Start,
     c: Array2<f64>,
-    map: Vec<usize>,
+    map: PointMap,
     /// For a repaired entrant, the index of the entrant it was repaired from.
     original: Option<usize>,
 }
@@ -251,7 +251,7 @@ pub(crate) fn unconfirmed(
 
 /// Whether two point maps A → B send at least [`SelectionRule::duplicate_overlap`] of A within the
 /// overlap radius of each other ([`map_overlap`]).
-fn same_map(b: &PreparedShape, x: &[usize], y: &[usize], search: &StartSearch) -> bool {
+fn same_map(b: &PreparedShape, x: &PointMap, y: &PointMap, search: &StartSearch) -> bool {
     map_overlap(b.mesh(), x, y, search.rule.overlap_radius) >= search.rule.duplicate_overlap
 }
 
@@ -259,7 +259,7 @@ fn same_map(b: &PreparedShape, x: &[usize], y: &[usize], search: &StartSearch) -
 mod tests {
     use super::*;
 
-    fn screened(map: Vec<usize>, agreement: f64) -> Screened {
+    fn screened(map: PointMap, agreement: f64) -> Screened {
         Screened {
             c: Array2::zeros((1, 1)),
             map,
@@ -276,16 +276,16 @@ mod tests {
 
     /// The 4 × 4 grid and two maps onto it that overlap nowhere: the identity and the
     /// reversal.
-    fn grid_and_two_maps() -> (TriMesh, Vec<usize>, Vec<usize>) {
+    fn grid_and_two_maps() -> (TriMesh, PointMap, PointMap) {
         let b = bfm_shapes::grid(3);
-        let here: Vec<usize> = (0..16).collect();
-        let elsewhere: Vec<usize> = (0..16).map(|v| 15 - v).collect();
+        let here = PointMap::identity(16);
+        let elsewhere = PointMap::from_indices((0..16).map(|v| 15 - v), 16).unwrap();
         (b, here, elsewhere)
     }
 
     #[test]
     fn a_repair_that_covers_less_of_b_does_not_compete() {
-        let original = screened(Vec::new(), 0.8).score;
+        let original = screened(PointMap::identity(0), 0.8).score;
         let with = |coverage: f64| CandidateScore {
             coverage,
             agreement: 0.95,

@@ -14,7 +14,7 @@ use std::collections::HashMap;
 
 use bfm_assign::KdTree;
 use bfm_laplace::{point_cloud_mesh, CloudNeighbors};
-use bfm_mesh::{repair, Point3, RepairReport, ShapeRef, TriMesh};
+use bfm_mesh::{repair, Point3, PointMap, PointMapError, RepairReport, ShapeRef, TriMesh};
 use ndarray::Array2;
 
 use crate::error::PipelineError;
@@ -26,13 +26,13 @@ pub struct ConditionedMesh {
     /// unreferenced vertices, the largest component by area), centred on its area-weighted
     /// centroid and scaled to unit total area.
     pub mesh: TriMesh,
-    /// `kept[v]` is the input vertex that vertex `v` of [`ConditionedMesh::mesh`] is
-    /// (ascending).
-    pub kept: Vec<u32>,
+    /// `kept.target(v)` is the input vertex that vertex `v` of [`ConditionedMesh::mesh`]
+    /// is (ascending): the map from the conditioned mesh to the input.
+    pub kept: PointMap,
     /// For every input vertex, the vertex of [`ConditionedMesh::mesh`] standing for it:
     /// itself when kept, otherwise the kept vertex nearest to it (straight-line distance in
-    /// the input).
-    pub representative: Vec<u32>,
+    /// the input). The map from the input to the conditioned mesh.
+    pub representative: PointMap,
     /// What the repair dropped ([`RepairReport::is_empty`] for a clean input).
     pub repair: RepairReport,
     /// When the input was a point cloud, the neighbours its local triangulations were
@@ -63,10 +63,7 @@ impl ConditionedMesh {
             ShapeRef::Mesh(mesh) => Self::new(mesh, label),
             ShapeRef::Cloud(cloud) => {
                 let (distinct, first) = distinct_points(cloud.points());
-                let points: Vec<Point3<f64>> = distinct
-                    .iter()
-                    .map(|&i| cloud.points()[i as usize])
-                    .collect();
+                let points: Vec<Point3<f64>> = distinct.iter().map(|i| cloud.points()[i]).collect();
                 let mesh = point_cloud_mesh(&points, cloud_neighbors).map_err(|source| {
                     PipelineError::Laplace {
                         shape: label,
@@ -75,13 +72,8 @@ impl ConditionedMesh {
                 })?;
                 let mut conditioned = Self::condition(&mesh, label, Some(cloud_neighbors))?;
                 // From the distinct points back to the input's.
-                for v in &mut conditioned.kept {
-                    *v = distinct[*v as usize];
-                }
-                conditioned.representative = first
-                    .iter()
-                    .map(|&d| conditioned.representative[d as usize])
-                    .collect();
+                conditioned.kept = conditioned.kept.compose(&distinct)?;
+                conditioned.representative = first.compose(&conditioned.representative)?;
                 conditioned.repair.duplicate_points = cloud.n_points() - distinct.len();
                 Ok(conditioned)
             }
@@ -97,10 +89,11 @@ impl ConditionedMesh {
             shape: label,
             source,
         })?;
-        let representative = representatives(input, &repaired.kept);
+        let kept = PointMap::new(repaired.kept, input.n_vertices())?;
+        let representative = representatives(input, &kept)?;
         Ok(Self {
             mesh: repaired.mesh.area_normalized(),
-            kept: repaired.kept,
+            kept,
             representative,
             repair: repaired.report,
             cloud_neighbors,
@@ -115,69 +108,76 @@ impl ConditionedMesh {
     /// The vertex of [`ConditionedMesh::mesh`] standing for input vertex `v` (`None` when
     /// the input has no vertex `v`).
     pub fn conditioned_vertex(&self, v: usize) -> Option<usize> {
-        self.representative.get(v).map(|&r| r as usize)
+        (v < self.representative.len()).then(|| self.representative.target(v))
     }
 
     /// The input vertex of vertex `v` of [`ConditionedMesh::mesh`].
     pub fn input_vertex(&self, v: usize) -> usize {
-        self.kept[v] as usize
+        self.kept.target(v)
     }
 
     /// The point map `map` from this shape's conditioned mesh to `target`'s, on the input
     /// vertices of both: one entry per input vertex of this shape (a dropped vertex takes
     /// the image of its [`ConditionedMesh::representative`]), each an input vertex of
-    /// `target`.
-    pub fn extend_map(&self, map: &[usize], target: &ConditionedMesh) -> Vec<usize> {
-        self.representative
-            .iter()
-            .map(|&r| target.input_vertex(map[r as usize]))
-            .collect()
+    /// `target`. Errors: `map` does not go from this conditioned mesh to `target`'s.
+    pub fn extend_map(
+        &self,
+        map: &PointMap,
+        target: &ConditionedMesh,
+    ) -> Result<PointMap, PointMapError> {
+        self.representative.compose(map)?.compose(&target.kept)
     }
 }
 
-/// The points at distinct positions (the first of each position, ascending) and, for
-/// every point, the index among them of the first point at its position.
-fn distinct_points(points: &[Point3<f64>]) -> (Vec<u32>, Vec<u32>) {
+/// The points at distinct positions (the first of each position, ascending), as a map from
+/// the distinct points to all of them, and the map from every point to the first point at
+/// its position among the distinct ones.
+fn distinct_points(points: &[Point3<f64>]) -> (PointMap, PointMap) {
     let mut seen = HashMap::new();
     let mut distinct = Vec::new();
-    let first = points
+    let first: Vec<usize> = points
         .iter()
         .enumerate()
         .map(|(i, p)| {
             // −0.0 and 0.0 are one position.
             let key = p.coords.map(|x| (x + 0.0).to_bits());
             *seen.entry((key.x, key.y, key.z)).or_insert_with(|| {
-                distinct.push(i as u32);
-                distinct.len() as u32 - 1
+                distinct.push(i);
+                distinct.len() - 1
             })
         })
         .collect();
-    (distinct, first)
+    let n_distinct = distinct.len();
+    let distinct = PointMap::from_indices(distinct, points.len());
+    let first = PointMap::from_indices(first, n_distinct);
+    (
+        distinct.expect("points of the cloud"),
+        first.expect("indices among the distinct points"),
+    )
 }
 
 /// For every vertex of `input`, its index among `kept` (ascending input vertices) when it is
 /// one of them, otherwise the index of the kept vertex nearest to it, found with a kd-tree
 /// on the coordinates divided by [`TriMesh::coordinate_unit`] (exact, so the squared
 /// distances are representable at any scale).
-fn representatives(input: &TriMesh, kept: &[u32]) -> Vec<u32> {
+fn representatives(input: &TriMesh, kept: &PointMap) -> Result<PointMap, PointMapError> {
     let n = input.n_vertices();
-    let mut representative = vec![u32::MAX; n];
-    for (i, &v) in kept.iter().enumerate() {
-        representative[v as usize] = i as u32;
+    let mut representative = vec![None; n];
+    for (i, v) in kept.iter().enumerate() {
+        representative[v] = Some(i);
     }
     if kept.len() == n {
-        return representative;
+        return PointMap::from_indices(representative.into_iter().flatten(), n);
     }
     let unit = input.coordinate_unit();
     let point = |v: usize| input.vertices()[v].coords / unit;
-    let points = Array2::from_shape_fn((kept.len(), 3), |(i, d)| point(kept[i] as usize)[d]);
+    let points = Array2::from_shape_fn((kept.len(), 3), |(i, d)| point(kept.target(i))[d]);
     let tree = KdTree::new(points.view());
-    for (v, r) in representative.iter_mut().enumerate() {
-        if *r == u32::MAX {
-            *r = tree.nearest(point(v).as_slice()).0 as u32;
-        }
-    }
-    representative
+    let targets = representative
+        .iter()
+        .enumerate()
+        .map(|(v, r)| r.unwrap_or_else(|| tree.nearest(point(v).as_slice()).0));
+    PointMap::from_indices(targets, kept.len())
 }
 
 /// `landmarks` (pairs of input vertices of A and B) as pairs of conditioned vertices: a
@@ -186,20 +186,20 @@ fn representatives(input: &TriMesh, kept: &[u32]) -> Vec<u32> {
 pub(crate) fn conditioned_landmarks(
     a: &ConditionedMesh,
     b: &ConditionedMesh,
-    landmarks: &[(usize, usize)],
-) -> Result<Vec<(usize, usize)>, PipelineError> {
+    landmarks: &[(u32, u32)],
+) -> Result<Vec<(u32, u32)>, PipelineError> {
+    let conditioned =
+        |shape: &ConditionedMesh, v: u32| shape.representative.as_slice().get(v as usize).copied();
     landmarks
         .iter()
-        .map(
-            |&(i, j)| match (a.conditioned_vertex(i), b.conditioned_vertex(j)) {
-                (Some(ci), Some(cj)) => Ok((ci, cj)),
-                _ => Err(PipelineError::InvalidOption(format!(
-                    "landmark ({i}, {j}) outside the shapes ({} and {} vertices)",
-                    a.n_input_vertices(),
-                    b.n_input_vertices()
-                ))),
-            },
-        )
+        .map(|&(i, j)| match (conditioned(a, i), conditioned(b, j)) {
+            (Some(ci), Some(cj)) => Ok((ci, cj)),
+            _ => Err(PipelineError::InvalidOption(format!(
+                "landmark ({i}, {j}) outside the shapes ({} and {} vertices)",
+                a.n_input_vertices(),
+                b.n_input_vertices()
+            ))),
+        })
         .collect()
 }
 
@@ -237,10 +237,15 @@ mod tests {
         assert!((conditioned.mesh.total_area() - 1.0).abs() < 1e-12);
         assert!(conditioned.mesh.centroid().coords.norm() < 1e-12);
         // The identity on the conditioned meshes, on the input vertices.
-        let identity: Vec<usize> = (0..conditioned.mesh.n_vertices()).collect();
-        let map = conditioned.extend_map(&identity, &conditioned);
-        assert_eq!(map[0], 8);
-        assert!((1..map.len()).all(|v| map[v] == v));
+        let identity = PointMap::identity(conditioned.mesh.n_vertices());
+        let map = conditioned.extend_map(&identity, &conditioned).unwrap();
+        assert_eq!(
+            (map.target(0), map.n_target()),
+            (8, conditioned.n_input_vertices())
+        );
+        assert!((1..map.len()).all(|v| map.target(v) == v));
+        let short = PointMap::identity(5);
+        assert!(conditioned.extend_map(&short, &conditioned).is_err());
         let e = conditioned_landmarks(&conditioned, &conditioned, &[(0, 1), (1, 700)]);
         assert!(e.unwrap_err().to_string().contains("(1, 700)"));
         let pairs = conditioned_landmarks(&conditioned, &conditioned, &[(0, 1)]).unwrap();

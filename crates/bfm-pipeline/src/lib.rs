@@ -51,8 +51,8 @@
 //! A final map that hits too little of B is flagged as [`MatchResult::collapsed`]
 //! ([`COLLAPSE_COVERAGE`]). Every stage reports to a [`Progress`] and is timed. Defaults
 //! ([`MatchOptions`]) are chosen by measurement on the benchmarks (docs/experiments.md;
-//! current numbers in docs/results.md). The output map goes from A to B: `map[v]` is the
-//! vertex of B for vertex `v` of A. In the terms of the lower crates (`bfm-fmap`,
+//! current numbers in docs/results.md). The output map goes from A to B: `map.target(v)`
+//! is the vertex of B for vertex `v` of A (a [`PointMap`]). In the terms of the lower crates (`bfm-fmap`,
 //! `bfm-refine`, `bfm-assign`: a point map `N → M`, a functional map `C` of `k_N × k_M`
 //! from M to N), **B is M and A is N**: the pipeline's `C` takes coefficients on B to
 //! coefficients on A, and its calls pass B's basis first.
@@ -65,7 +65,7 @@
 //! let options = MatchOptions { basis: BasisOptions::sized(40, 20), ..Default::default() };
 //! let result = match_shapes(a, b, &options, &mut Silent)?;
 //! assert_eq!(result.map.len(), a.n_vertices());
-//! assert!(result.map.iter().all(|&v| v < b.n_vertices()));
+//! assert_eq!(result.map.n_target(), b.n_vertices());
 //! assert!(result.timings.seconds(Stage::Spectra) > 0.0);
 //! assert!((0.0..=1.0).contains(&result.orientation_agreement));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -98,6 +98,7 @@ mod surface;
 mod symmetry;
 mod validate;
 
+pub use bfm_mesh::{PointMap, PointMapError};
 pub use builder::MatcherBuilder;
 pub use candidate::{CandidateScore, Screened, Start, StartOrigin};
 pub use constraints::{

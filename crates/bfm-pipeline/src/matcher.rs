@@ -2,7 +2,6 @@
 //! map → refinement → the map on the input's vertices; [`Matcher`] holds the options and
 //! the plugged-in parts, the free functions run it with the built-in parts.
 
-use bfm_assign::{coverage, many_to_one};
 use bfm_mesh::ShapeRef;
 use bfm_spectral::SpectralBasis;
 
@@ -163,9 +162,9 @@ impl Matcher {
             conditioned_landmarks(&a.input, &b.input, &options.descriptors.landmarks)?;
         let mut result = match_conditioned(a, b, &conditioned, self, progress)?;
         let (to_a, to_b) = (&a.input, &b.input);
-        result.map = to_a.extend_map(&result.map, to_b);
-        result.initial_map = to_a.extend_map(&result.initial_map, to_b);
-        result.many_to_one = many_to_one(&result.map);
+        result.map = to_a.extend_map(&result.map, to_b)?;
+        result.initial_map = to_a.extend_map(&result.initial_map, to_b)?;
+        result.many_to_one = result.map.many_to_one();
         for (i, j) in &mut result.constraints.keypoints {
             (*i, *j) = (to_a.input_vertex(*i), to_b.input_vertex(*j));
         }
@@ -292,12 +291,11 @@ fn match_conditioned(
         extrinsic_alignment(a, b, &map, options)
     })?
     .map_or((fmap, map), |aligned| (aligned.c, aligned.t));
-    let (n_a, n_b) = (a.mesh().n_vertices(), b.mesh().n_vertices());
     Ok(MatchResult {
-        many_to_one: many_to_one(&map),
+        many_to_one: map.many_to_one(),
         orientation_agreement: orientation_agreement(a.mesh(), b.mesh(), &map),
-        coverage: coverage(&map, n_b),
-        collapsed: collapsed(&map, n_a, n_b),
+        coverage: map.coverage(),
+        collapsed: collapsed(&map),
         repairs: Repairs::default(),
         start: chosen.origin,
         candidates,

@@ -6,13 +6,13 @@
 //! positions turns inside out. [`orientation_agreement`] measures how much of A's surface
 //! keeps its orientation.
 
-use bfm_mesh::{Point3, TriMesh, Vector3};
+use bfm_mesh::{Point3, PointMap, TriMesh, Vector3};
 
 /// The area-weighted fraction of A's triangles whose image under `map` keeps its
 /// orientation: about 1 for an orientation-preserving map, about 0 for a left/right flip
 /// (a mirror map), in between for partial flips.
 ///
-/// For every triangle `(i, j, k)` of A, the mapped triangle `(map[i], map[j], map[k])` is
+/// For every triangle `(i, j, k)` of A, the mapped triangle `(map(i), map(j), map(k))` is
 /// taken on B's vertex positions; its normal (right-hand rule) is compared with B's
 /// surface normal there, the sum of B's area-weighted unit vertex normals at the three
 /// mapped vertices. The triangle agrees when the two point the same way (positive dot
@@ -30,10 +30,10 @@ use bfm_mesh::{Point3, TriMesh, Vector3};
 /// use bfm_pipeline::orientation_agreement;
 ///
 /// let sphere = bfm_shapes::icosphere(2);
-/// let identity: Vec<usize> = (0..sphere.n_vertices()).collect();
+/// let identity = bfm_mesh::PointMap::identity(sphere.n_vertices());
 /// assert_eq!(orientation_agreement(&sphere, &sphere, &identity), 1.0);
 /// ```
-pub fn orientation_agreement(a: &TriMesh, b: &TriMesh, map: &[usize]) -> f64 {
+pub fn orientation_agreement(a: &TriMesh, b: &TriMesh, map: &PointMap) -> f64 {
     let areas = a.face_areas();
     let (mut agree, mut total) = (0.0, 0.0);
     for (sign, area) in face_orientations(a, b, map).into_iter().zip(areas) {
@@ -55,7 +55,7 @@ pub fn orientation_agreement(a: &TriMesh, b: &TriMesh, map: &[usize]) -> f64 {
 /// Per face of A, whether its image under `map` keeps its orientation on B (`Some(true)`),
 /// turns inside out (`Some(false)`), or is skipped (`None`), as
 /// [`orientation_agreement`] counts it.
-pub fn face_orientations(a: &TriMesh, b: &TriMesh, map: &[usize]) -> Vec<Option<bool>> {
+pub fn face_orientations(a: &TriMesh, b: &TriMesh, map: &PointMap) -> Vec<Option<bool>> {
     let normals = b.vertex_normals();
     let positions = b.vertices();
     a.faces()
@@ -69,10 +69,13 @@ pub fn face_orientations(a: &TriMesh, b: &TriMesh, map: &[usize]) -> Vec<Option<
 
 /// The three vertices of B a face of A maps to, or `None` when a corner is not mapped
 /// into B or two corners share their image.
-fn mapped_face(face: &[u32; 3], map: &[usize], n_b: usize) -> Option<[usize; 3]> {
+fn mapped_face(face: &[u32; 3], map: &PointMap, n_b: usize) -> Option<[usize; 3]> {
     let mut image = [0; 3];
     for (slot, &v) in image.iter_mut().zip(face) {
-        *slot = *map.get(v as usize).filter(|&&w| w < n_b)?;
+        let v = v as usize;
+        *slot = (v < map.len())
+            .then(|| map.target(v))
+            .filter(|&w| w < n_b)?;
     }
     let [i, j, k] = image;
     (i != j && j != k && i != k).then_some(image)
@@ -118,8 +121,8 @@ mod tests {
         TriMesh::new(vertices, faces).expect("a re-wound valid mesh is valid")
     }
 
-    fn identity(mesh: &TriMesh) -> Vec<usize> {
-        (0..mesh.n_vertices()).collect()
+    fn identity(mesh: &TriMesh) -> PointMap {
+        PointMap::identity(mesh.n_vertices())
     }
 
     #[test]
@@ -161,9 +164,9 @@ mod tests {
         // simplicial map, so the score is near, not at, 1 (and 0).
         let pair = bfm_shapes::pose_pair(1500, 2).unwrap();
         let (a, b) = (pair.a.mesh(), pair.b.mesh());
-        let map: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
-        let direct = orientation_agreement(a, b, &map);
-        let flipped = orientation_agreement(a, &mirrored(b), &map);
+        let map = &pair.a_to_b;
+        let direct = orientation_agreement(a, b, map);
+        let flipped = orientation_agreement(a, &mirrored(b), map);
         assert!(direct > 0.95, "{direct}");
         assert!(flipped < 0.05, "{flipped}");
     }
@@ -174,23 +177,20 @@ mod tests {
         // icosphere is symmetric under it, so mirror images are vertices).
         let sphere = bfm_shapes::icosphere(4);
         let points = sphere.vertices();
-        let map: Vec<usize> = points
-            .iter()
-            .enumerate()
-            .map(|(v, p)| {
-                if p.x <= 1e-9 {
-                    return v;
-                }
-                let q = Point3::new(-p.x, p.y, p.z);
-                (0..points.len())
-                    .min_by(|&i, &j| {
-                        (points[i] - q)
-                            .norm_squared()
-                            .total_cmp(&(points[j] - q).norm_squared())
-                    })
-                    .unwrap_or(v)
-            })
-            .collect();
+        let map = points.iter().enumerate().map(|(v, p)| {
+            if p.x <= 1e-9 {
+                return v;
+            }
+            let q = Point3::new(-p.x, p.y, p.z);
+            (0..points.len())
+                .min_by(|&i, &j| {
+                    (points[i] - q)
+                        .norm_squared()
+                        .total_cmp(&(points[j] - q).norm_squared())
+                })
+                .unwrap_or(v)
+        });
+        let map = PointMap::from_indices(map, points.len()).unwrap();
         let score = orientation_agreement(&sphere, &sphere, &map);
         assert!((score - 0.5).abs() < 0.05, "{score}");
     }
@@ -199,15 +199,16 @@ mod tests {
     fn collapsed_and_bad_maps_are_skipped_without_panicking() {
         let sphere = bfm_shapes::icosphere(2);
         let n = sphere.n_vertices();
-        assert_eq!(orientation_agreement(&sphere, &sphere, &vec![0; n]), 0.5);
-        assert_eq!(orientation_agreement(&sphere, &sphere, &[]), 0.5);
-        assert_eq!(
-            orientation_agreement(&sphere, &sphere, &vec![n + 5; n]),
-            0.5
-        );
+        let onto_0 = PointMap::new(vec![0; n], n).unwrap();
+        assert_eq!(orientation_agreement(&sphere, &sphere, &onto_0), 0.5);
+        let empty = PointMap::new(vec![], n).unwrap();
+        assert_eq!(orientation_agreement(&sphere, &sphere, &empty), 0.5);
+        let outside = PointMap::from_indices(vec![n + 5; n], n + 6).unwrap();
+        assert_eq!(orientation_agreement(&sphere, &sphere, &outside), 0.5);
         // Out-of-range corners only drop their own triangles.
-        let mut map = identity(&sphere);
-        map[0] = usize::MAX;
+        let mut map = identity(&sphere).into_vec();
+        map[0] = u32::try_from(n).unwrap();
+        let map = PointMap::new(map, n + 1).unwrap();
         assert_eq!(orientation_agreement(&sphere, &sphere, &map), 1.0);
     }
 }

@@ -1,6 +1,7 @@
 //! Point maps from functional maps: the recovery method and the refinement.
 
 use bfm_assign::{NearestNeighbor, PointMapRecovery};
+use bfm_mesh::PointMap;
 use bfm_refine::{BijectiveZoomOut, Features, Icp, ZoomOut};
 use bfm_spectral::Basis;
 use ndarray::{s, Array2, ArrayView2};
@@ -18,7 +19,7 @@ pub fn point_map(
     b: &PreparedShape,
     c: ArrayView2<'_, f64>,
     method: &dyn PointMapRecovery,
-) -> Result<Vec<usize>, PipelineError> {
+) -> Result<PointMap, PipelineError> {
     let (k_a, k_b) = c.dim();
     let phi_b = b.basis.eigenvectors();
     let phi_a = a.basis.eigenvectors();
@@ -40,7 +41,7 @@ pub fn refine(
     c: ArrayView2<'_, f64>,
     options: &MatchOptions,
     recovery: &Recovery,
-) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
+) -> Result<(Array2<f64>, PointMap), PipelineError> {
     if options.refine.kind == RefineKind::None {
         return Ok((c.to_owned(), point_map(a, b, c, recovery.method())?));
     }
@@ -108,7 +109,7 @@ pub fn refine_chosen(
     screened: Option<&Screened>,
     options: &MatchOptions,
     recovery: &Recovery,
-) -> Result<(Array2<f64>, Vec<usize>), PipelineError> {
+) -> Result<(Array2<f64>, PointMap), PipelineError> {
     match (screened, options.refine.regrow) {
         (Some(screened), Some(regrow)) if options.refine.kind.grows() => {
             let (k_rows, k_cols) = screened.c.dim();

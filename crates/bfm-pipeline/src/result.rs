@@ -1,5 +1,6 @@
 //! What a match returns: the point maps and what the matcher measured of them.
 
+use bfm_mesh::PointMap;
 use ndarray::Array2;
 
 use crate::candidate::{CandidateScore, StartOrigin};
@@ -15,23 +16,24 @@ use crate::progress::Timings;
 /// their bases, the keypoints of [`MatchResult::constraints`] are input vertices again.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchResult {
-    /// The point map A → B: `map[v]` is the vertex of B matched to vertex `v` of A. A
+    /// The point map A → B: `map.target(v)` is the vertex of B matched to vertex `v` of A
+    /// (its target is B's input vertices). A
     /// vertex of A that the input conditioning dropped ([`MatchResult::repairs`]) takes
     /// the image of its nearest kept vertex; a dropped vertex of B is no one's image.
-    pub map: Vec<usize>,
+    pub map: PointMap,
     /// The final functional map (coefficients on B to coefficients on A, in the bases of
     /// the conditioned meshes).
     pub fmap: Array2<f64>,
     /// The point map of the chosen starting map, before refinement (on the input
     /// vertices, as [`MatchResult::map`]).
-    pub initial_map: Vec<usize>,
+    pub initial_map: PointMap,
     /// Vertices of A sharing their image with another vertex, in the final map.
     pub many_to_one: usize,
     /// The [`orientation_agreement`](crate::orientation_agreement) of the final map: about
     /// 1 when it keeps the sides of the surface, about 0 when it is left/right flipped.
     pub orientation_agreement: f64,
     /// The fraction of the kept vertices of B that the final map hits
-    /// ([`bfm_assign::coverage`] on the conditioned meshes).
+    /// ([`PointMap::coverage`] on the conditioned meshes).
     pub coverage: f64,
     /// Whether the map has collapsed: it hits fewer than [`crate::COLLAPSE_COVERAGE`] of
     /// the vertices a one-to-one map could reach ([`crate::collapsed`]). Such a map is no

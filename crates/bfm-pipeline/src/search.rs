@@ -3,6 +3,7 @@
 
 use bfm_descriptors::ConstraintSet;
 use bfm_fmap::FmapProblem;
+use bfm_mesh::PointMap;
 use rayon::prelude::*;
 
 use crate::candidate::{CandidateScore, Screened, Start};
@@ -169,7 +170,7 @@ impl Search<'_> {
             .map(|start| refine(a, b, start.c.view(), &screening, self.recovery))
             .collect::<Result<Vec<_>, PipelineError>>()?;
         let mut refined = refined.into_iter();
-        let score = |candidate, reference: Option<&[usize]>| {
+        let score = |candidate, reference: Option<&PointMap>| {
             scored(
                 a,
                 b,

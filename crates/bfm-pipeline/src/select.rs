@@ -1,20 +1,20 @@
 //! The rule that chooses among screened candidates: the overlap test against the
 //! descriptor solve, the orientation tolerance, and the rank ([`SelectionRule`]).
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 
 use crate::candidate::CandidateScore;
 use crate::options::SelectionRule;
 
 /// The fraction of A's vertices that the point maps `x` and `y` (A → B) send within
 /// `radius · √area(B)` of each other (straight-line distance on B).
-pub fn map_overlap(b: &TriMesh, x: &[usize], y: &[usize], radius: f64) -> f64 {
+pub fn map_overlap(b: &TriMesh, x: &PointMap, y: &PointMap, radius: f64) -> f64 {
     let points = b.vertices();
     let limit = radius * b.total_area().sqrt();
     let close = x
         .iter()
-        .zip(y)
-        .filter(|&(&i, &j)| (points[i] - points[j]).norm() <= limit)
+        .zip(y.iter())
+        .filter(|&(i, j)| (points[i] - points[j]).norm() <= limit)
         .count();
     close as f64 / x.len().max(1) as f64
 }
@@ -223,9 +223,9 @@ mod tests {
     #[test]
     fn overlap_counts_the_vertices_mapped_close_together() {
         let b = bfm_shapes::grid(3);
-        let x: Vec<usize> = (0..8).collect();
-        let mut y = x.clone();
-        y[0] = 15; // the far corner
+        let x = PointMap::from_indices(0..8, 16).unwrap();
+        let y = PointMap::from_indices((0..8).map(|v| if v == 0 { 15 } else { v }), 16);
+        let y = y.unwrap(); // vertex 0 sent to the far corner
         assert_eq!(map_overlap(&b, &x, &x, 0.01), 1.0);
         assert_eq!(map_overlap(&b, &x, &y, 0.5), 7.0 / 8.0);
         assert_eq!(map_overlap(&b, &x, &y, 2.0), 1.0);

@@ -3,7 +3,7 @@
 use std::sync::Mutex;
 
 use bfm_descriptors::{Descriptor, ShapeContext, ShellDetail};
-use bfm_mesh::{ShapeRef, TriMesh};
+use bfm_mesh::{PointMap, ShapeRef, TriMesh};
 use bfm_refine::{euclidean_farthest_points, Subsample};
 use bfm_spectral::{Basis, SpectralBasis};
 
@@ -42,7 +42,7 @@ pub struct PreparedShape {
 /// A shape's intrinsic symmetry with the options it was computed with: a shape that is B
 /// of many pairs ([`crate::final_round`]) finds it once.
 #[derive(Debug, Default)]
-pub(crate) struct SymmetryCache(Mutex<Option<(MatchOptions, Option<Vec<usize>>)>>);
+pub(crate) struct SymmetryCache(Mutex<Option<(MatchOptions, Option<PointMap>)>>);
 
 impl SymmetryCache {
     /// The symmetry computed with `options` (landmarks aside: they do not enter it), by
@@ -50,11 +50,11 @@ impl SymmetryCache {
     pub(crate) fn get_or_compute(
         &self,
         options: &MatchOptions,
-        compute: impl FnOnce() -> Result<Option<Vec<usize>>, PipelineError>,
-    ) -> Result<Option<Vec<usize>>, PipelineError> {
+        compute: impl FnOnce() -> Result<Option<PointMap>, PipelineError>,
+    ) -> Result<Option<PointMap>, PipelineError> {
         let mut key = options.clone();
         key.descriptors.landmarks.clear();
-        let cached = |slot: &Option<(MatchOptions, Option<Vec<usize>>)>| match slot {
+        let cached = |slot: &Option<(MatchOptions, Option<PointMap>)>| match slot {
             Some((with, symmetry)) if *with == key => Some(symmetry.clone()),
             _ => None,
         };
@@ -67,7 +67,7 @@ impl SymmetryCache {
         Ok(symmetry)
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, Option<(MatchOptions, Option<Vec<usize>>)>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Option<(MatchOptions, Option<PointMap>)>> {
         // A poisoned lock only means another pair panicked: the value is still whole.
         self.0
             .lock()

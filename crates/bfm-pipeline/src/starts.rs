@@ -2,9 +2,10 @@
 //! eigenfunctions and the oriented solve — and the screening that scores each candidate
 //! ([`crate::choose`] picks one).
 
-use bfm_assign::{coverage, PointMapRecovery};
+use bfm_assign::PointMapRecovery;
 use bfm_descriptors::ConstraintSet;
 use bfm_fmap::{fmap_from_pointmap, FmapProblem};
+use bfm_mesh::PointMap;
 use bfm_refine::ZoomOut;
 use bfm_spectral::{Basis, SpectralBasis};
 use ndarray::{Array2, ArrayView1};
@@ -173,7 +174,7 @@ pub fn screen(
     start: &Start,
     options: &MatchOptions,
     recovery: &Recovery,
-    reference: Option<&[usize]>,
+    reference: Option<&PointMap>,
 ) -> Result<Screened, PipelineError> {
     let (c, map) = refine(a, b, start.c.view(), &options.screening(), recovery)?;
     let extrinsic = ExtrinsicScore::for_rank(a, b, options)?;
@@ -193,9 +194,9 @@ pub(crate) fn scored(
     a: &PreparedShape,
     b: &PreparedShape,
     problem: &FmapProblem,
-    (c, map): (Array2<f64>, Vec<usize>),
+    (c, map): (Array2<f64>, PointMap),
     options: &MatchOptions,
-    reference: Option<&[usize]>,
+    reference: Option<&PointMap>,
     extrinsic: Option<&ExtrinsicScore>,
 ) -> Result<Screened, PipelineError> {
     let score = candidate_score(a, b, problem, &map, options, reference, extrinsic)?;
@@ -210,9 +211,9 @@ pub fn candidate_score(
     a: &PreparedShape,
     b: &PreparedShape,
     problem: &FmapProblem,
-    map: &[usize],
+    map: &PointMap,
     options: &MatchOptions,
-    reference: Option<&[usize]>,
+    reference: Option<&PointMap>,
     extrinsic: Option<&ExtrinsicScore>,
 ) -> Result<CandidateScore, PipelineError> {
     let (k_a, k_b) = problem.shape();
@@ -225,7 +226,7 @@ pub fn candidate_score(
         energy: problem.value(c.view()),
         detail: detail_residual(a, b, map),
         overlap,
-        coverage: coverage(map, b.mesh().n_vertices()),
+        coverage: map.coverage(),
         extrinsic: extrinsic.map(|e| e.residual(map)).transpose()?,
     })
 }

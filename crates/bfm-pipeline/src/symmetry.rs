@@ -8,8 +8,9 @@
 //! functional maps"), with the flipped region found by the orientation of the mapped
 //! triangles, low-passed on A's basis so that it is a union of whole parts.
 
-use bfm_assign::{coverage, NearestNeighbor};
+use bfm_assign::NearestNeighbor;
 use bfm_fmap::fmap_from_pointmap;
+use bfm_mesh::PointMap;
 use bfm_spectral::Basis;
 use ndarray::{s, Array2};
 use rayon::prelude::*;
@@ -46,7 +47,7 @@ pub const REVERSING_AGREEMENT: f64 = 0.3;
 pub fn intrinsic_symmetry(
     shape: &PreparedShape,
     options: &MatchOptions,
-) -> Result<Option<Vec<usize>>, PipelineError> {
+) -> Result<Option<PointMap>, PipelineError> {
     shape
         .symmetry
         .get_or_compute(options, || compute_symmetry(shape, options))
@@ -56,7 +57,7 @@ pub fn intrinsic_symmetry(
 fn compute_symmetry(
     shape: &PreparedShape,
     options: &MatchOptions,
-) -> Result<Option<Vec<usize>>, PipelineError> {
+) -> Result<Option<PointMap>, PipelineError> {
     let search = &options.search;
     let k = options.basis.k_fmap;
     let m = search.sign_functions.min(k.saturating_sub(1));
@@ -65,7 +66,6 @@ fn compute_symmetry(
     }
     let upsampler = SignUpsampler::new(shape, shape, k, m, 1.0, search);
     let plain = NearestNeighbor::default();
-    let n = shape.mesh().n_vertices();
     let scored = (1..1u32 << m)
         .into_par_iter()
         .map(|signs| {
@@ -74,7 +74,7 @@ fn compute_symmetry(
             let agreement = orientation_agreement(shape.mesh(), shape.mesh(), &map);
             let detail = detail_residual(shape, shape, &map);
             let detail = if detail.is_nan() { 1.0 } else { detail };
-            Ok((agreement, detail / coverage(&map, n), c))
+            Ok((agreement, detail / map.coverage(), c))
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
     let Some((_, _, c)) = scored
@@ -99,7 +99,7 @@ fn compute_symmetry(
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlipRepair {
     /// The repaired map A → B.
-    pub map: Vec<usize>,
+    pub map: PointMap,
     /// The fraction of A's area found flipped and sent through the symmetry (barycentric
     /// vertex areas; 0 when nothing was repaired).
     pub flipped_area: f64,
@@ -112,8 +112,8 @@ pub struct FlipRepair {
 pub fn repair_flips(
     a: &PreparedShape,
     b: &PreparedShape,
-    map: &[usize],
-    symmetry: &[usize],
+    map: &PointMap,
+    symmetry: &PointMap,
     smooth_k: usize,
 ) -> Result<FlipRepair, PipelineError> {
     let n = a.mesh().n_vertices();
@@ -150,17 +150,15 @@ pub fn repair_flips(
         .map_err(|source| PipelineError::Spectral { shape: 'A', source })?;
     let smooth = a.basis.eigenvectors().slice(s![.., ..k]).dot(&coefficients);
     let mut flipped_area = 0.0;
-    let map = map
-        .iter()
-        .enumerate()
-        .map(|(v, &w)| match symmetry.get(w) {
-            Some(&mirrored) if smooth[[v, 0]] < 0.0 => {
-                flipped_area += total[v];
-                mirrored
-            }
-            _ => w,
-        })
-        .collect();
+    let repaired = map.iter().enumerate().map(|(v, w)| {
+        if w < symmetry.len() && smooth[[v, 0]] < 0.0 {
+            flipped_area += total[v];
+            symmetry.target(w)
+        } else {
+            w
+        }
+    });
+    let map = PointMap::from_indices(repaired, map.n_target())?;
     let area: f64 = total.iter().sum();
     Ok(FlipRepair {
         map,
@@ -173,7 +171,7 @@ pub fn repair_flips(
 pub fn repaired_start(
     a: &PreparedShape,
     b: &PreparedShape,
-    repaired: &[usize],
+    repaired: &PointMap,
     options: &MatchOptions,
 ) -> Result<Start, PipelineError> {
     let k = options.basis.k_fmap;
@@ -234,7 +232,7 @@ mod tests {
                     q
                 };
                 let sum: f64 = (0..points.len())
-                    .map(|v| (points[symmetry[v]] - mirror(&points[v])).norm())
+                    .map(|v| (points[symmetry.target(v)] - mirror(&points[v])).norm())
                     .sum();
                 sum / points.len() as f64
             })
@@ -272,17 +270,23 @@ mod tests {
         let options = options();
         let shape = PreparedShape::new(&mesh, &options, 'A').unwrap();
         let points = mesh.vertices();
-        let mirror: Vec<usize> = points
+        let n = points.len();
+        let mirror = points
             .iter()
-            .map(|p| nearest(&mesh, Point3::new(-p.x, p.y, p.z)))
-            .collect();
+            .map(|p| nearest(&mesh, Point3::new(-p.x, p.y, p.z)));
+        let mirror = PointMap::from_indices(mirror, n).unwrap();
         // The identity, flipped through the mirror x → −x on the half x > 0.2.
-        let flipped: Vec<usize> = (0..points.len())
-            .map(|v| if points[v].x > 0.2 { mirror[v] } else { v })
-            .collect();
+        let flipped = (0..n).map(|v| {
+            if points[v].x > 0.2 {
+                mirror.target(v)
+            } else {
+                v
+            }
+        });
+        let flipped = PointMap::from_indices(flipped, n).unwrap();
         let repair = repair_flips(&shape, &shape, &flipped, &mirror, 20).unwrap();
         let repaired = repair.map;
-        let wrong = |map: &[usize]| map.iter().enumerate().filter(|&(v, &w)| v != w).count();
+        let wrong = |map: &PointMap| map.iter().enumerate().filter(|&(v, w)| v != w).count();
         assert!(wrong(&flipped) > points.len() / 5);
         assert!(
             wrong(&repaired) * 10 < points.len(),
@@ -297,7 +301,7 @@ mod tests {
             repair.flipped_area
         );
         // A map without flips is left alone.
-        let identity: Vec<usize> = (0..points.len()).collect();
+        let identity = PointMap::identity(n);
         let untouched = repair_flips(&shape, &shape, &identity, &mirror, 20).unwrap();
         assert_eq!(untouched.map, identity);
         assert_eq!(untouched.flipped_area, 0.0);

@@ -102,7 +102,7 @@ pub(crate) fn check_matcher(
     check_sizes(a.n_vertices(), b.n_vertices(), options)?;
     check_samples(options)?;
     for &(i, j) in &options.descriptors.landmarks {
-        if i >= a.n_vertices() || j >= b.n_vertices() {
+        if i as usize >= a.n_vertices() || j as usize >= b.n_vertices() {
             return invalid(format!(
                 "`descriptors.landmarks`: the pair ({i}, {j}) is off the shapes (shape A has {} vertices, \
                  shape B {})",

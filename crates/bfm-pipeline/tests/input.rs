@@ -3,7 +3,7 @@
 //! pieces) are matched as their repaired largest component and the map covers every input
 //! vertex; extreme but finite coordinates are matched like any others.
 
-use bfm_mesh::{Point3, TriMesh, Vector3};
+use bfm_mesh::{Point3, PointMap, TriMesh, Vector3};
 use bfm_pipeline::{match_shapes, BasisOptions, MatchOptions, MatchResult, Silent};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
@@ -20,9 +20,9 @@ fn matched(a: &TriMesh, b: &TriMesh) -> MatchResult {
 }
 
 /// The fraction of entries on which two maps agree.
-fn agreement(x: &[usize], y: &[usize]) -> f64 {
+fn agreement(x: &PointMap, y: &PointMap) -> f64 {
     assert_eq!(x.len(), y.len());
-    x.iter().zip(y).filter(|(i, j)| i == j).count() as f64 / x.len() as f64
+    x.iter().zip(y.iter()).filter(|(i, j)| i == j).count() as f64 / x.len() as f64
 }
 
 /// Maps that differ by rounding only: the conditioned meshes differ in the last bits, so
@@ -59,18 +59,20 @@ fn maps_do_not_depend_on_scale_position_pose_or_vertex_order() {
     assert_eq!(gcd(389, n), 1, "a permutation");
     let mut position = vec![0; n];
     for (i, &v) in order.iter().enumerate() {
-        position[v] = i as u32;
+        position[v] = i;
     }
+    let position = PointMap::from_indices(position, n).unwrap();
     let permuted = TriMesh::new(
         order.iter().map(|&v| a.vertices()[v]).collect(),
         a.faces()
             .iter()
-            .map(|f| f.map(|v| position[v as usize]))
+            .map(|f| f.map(|v| position.as_slice()[v as usize]))
             .collect(),
     )
     .unwrap();
     let map = matched(&permuted, b).map;
-    let expected: Vec<usize> = order.iter().map(|&v| base[v]).collect();
+    let order = PointMap::from_indices(order, n).unwrap();
+    let expected = order.compose(&base).unwrap();
     assert!(agreement(&map, &expected) >= SAME, "vertex permutation");
 }
 
@@ -131,7 +133,7 @@ fn broken_meshes_are_matched_on_their_largest_clean_piece() {
     let (a, added) = broken(&sphere);
     let result = matched(&a, &sphere);
     assert_eq!(result.map.len(), a.n_vertices());
-    assert!(result.map.iter().all(|&v| v < sphere.n_vertices()));
+    assert_eq!(result.map.n_target(), sphere.n_vertices());
     let repair = result.repairs.a;
     assert_eq!(repair.unreferenced_vertices, 1, "{repair:?}");
     assert_eq!(
@@ -147,7 +149,7 @@ fn broken_meshes_are_matched_on_their_largest_clean_piece() {
     // Every added vertex takes the image of the nearest vertex of the sphere.
     for v in added {
         let kept = 1 + nearest(&sphere, a.vertices()[v]);
-        assert_eq!(result.map[v], result.map[kept], "vertex {v}");
+        assert_eq!(result.map.target(v), result.map.target(kept), "vertex {v}");
     }
 
     // On the pose pair, the kept vertices are matched exactly as without the defects
@@ -157,15 +159,21 @@ fn broken_meshes_are_matched_on_their_largest_clean_piece() {
     let base = matched(clean_a, clean_b).map;
     let (a, _) = broken(clean_a);
     let map = matched(&a, clean_b).map;
-    assert_eq!(map[1..=clean_a.n_vertices()], base[..]);
+    assert_eq!(
+        map.as_slice()[1..=clean_a.n_vertices()],
+        base.as_slice()[..]
+    );
     let (b, _) = broken(clean_b);
     let result = matched(clean_a, &b);
     assert!(result
         .map
         .iter()
-        .all(|&v| (1..=clean_b.n_vertices()).contains(&v)));
-    let shifted: Vec<usize> = result.map.iter().map(|v| v - 1).collect();
-    assert_eq!(shifted, base);
+        .all(|v| (1..=clean_b.n_vertices()).contains(&v)));
+    let shifted = result.map.iter().map(|v| v - 1);
+    assert_eq!(
+        PointMap::from_indices(shifted, clean_b.n_vertices()).unwrap(),
+        base
+    );
     assert_eq!(result.repairs.b.dropped_vertices(), 5);
     assert!(
         !result.collapsed && result.coverage > 0.3,

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use bfm_assign::ndarray::{s, Array2, ArrayView2};
-use bfm_assign::{AssignError, NearestNeighbor, PointMapRecovery};
+use bfm_assign::{AssignError, NearestNeighbor, PointMap, PointMapRecovery};
 use bfm_descriptors::DescriptorKind;
 use bfm_pipeline::{
     build_constraints, fmap_problem_with, match_prepared, match_shapes, minimize, BasisOptions,
@@ -38,7 +38,7 @@ impl PointMapRecovery for CountingNearest {
         phi_m: ArrayView2<'_, f64>,
         phi_n: ArrayView2<'_, f64>,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, AssignError> {
+    ) -> Result<PointMap, AssignError> {
         self.calls.fetch_add(1, Ordering::Relaxed);
         NearestNeighbor::default().recover(phi_m, phi_n, c)
     }
@@ -81,7 +81,7 @@ fn a_plugged_in_recovery_gives_every_point_map_even_under_a_built_in_name() {
             result.fmap.view(),
         )
         .unwrap();
-    assert_eq!(result.map, pa.input.extend_map(&plain, &pb.input));
+    assert_eq!(result.map, pa.input.extend_map(&plain, &pb.input).unwrap());
     // The built-in nearest neighbour takes the refinement's last step, which also matches
     // the shell detail: another map from the same start.
     let builtin = match_prepared(&pa, &pb, &options, &mut Silent).unwrap();

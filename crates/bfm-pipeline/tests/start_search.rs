@@ -1,7 +1,7 @@
 //! The start search: sign starts, the choice among screened candidates, the orientation
 //! score of the chosen map, and clear errors for impossible search options.
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 use bfm_pipeline::{
     build_constraints, detail_residual, final_round, fmap_problem, match_prepared, minimize,
     orientation_agreement, refine_chosen, screen, sign_starts, BasisOptions, CandidateRank,
@@ -200,7 +200,7 @@ fn the_final_round_refines_the_finalists_and_keeps_a_clear_choice() {
         let nn = Recovery::NearestNeighbor;
         let mut screened: Vec<Screened> = Vec::new();
         for start in &starts {
-            let reference = screened.first().map(|s| s.map.as_slice());
+            let reference = screened.first().map(|s| &s.map);
             screened.push(screen(pa, pb, &problem, start, options, &nn, reference).unwrap());
         }
         for repair in [true, false] {
@@ -254,15 +254,15 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
     let pair = bfm_shapes::pose_pair(1000, 3).unwrap();
     let a = pair.a.mesh();
     let n = a.n_vertices();
-    let new_index: Vec<usize> = (0..n).map(|v| (v * 7 + 3) % n).collect();
+    let new_index = PointMap::from_indices((0..n).map(|v| (v * 7 + 3) % n), n).unwrap();
     let mut vertices = a.vertices().to_vec();
-    for (v, &p) in a.vertices().iter().zip(&new_index) {
+    for (v, p) in a.vertices().iter().zip(new_index.iter()) {
         vertices[p] = *v;
     }
     let faces = a
         .faces()
         .iter()
-        .map(|f| f.map(|v| new_index[v as usize] as u32))
+        .map(|f| f.map(|v| new_index.as_slice()[v as usize]))
         .collect();
     let b = TriMesh::new(vertices, faces).unwrap();
     let options = small();
@@ -290,13 +290,16 @@ fn a_relabelled_copy_is_matched_vertex_for_vertex() {
     // The shell detail is carried over exactly by the true map, badly by a scrambled one.
     let exact = detail_residual(&pa, &pb, &new_index);
     assert!(exact < 1e-9, "{exact}");
-    let scrambled: Vec<usize> = (0..n).map(|v| new_index[(v + n / 2) % n]).collect();
+    let scrambled = (0..n).map(|v| new_index.target((v + n / 2) % n));
+    let scrambled = PointMap::from_indices(scrambled, n).unwrap();
     let wrong = detail_residual(&pa, &pb, &scrambled);
     assert!(wrong > 0.5, "{wrong}");
     for options in [&options, &resumed, &short] {
         let result = match_prepared(&pa, &pb, options, &mut Silent).unwrap();
         assert!(result.candidates.iter().all(|c| c.1.detail.is_finite()));
-        let exact = (0..n).filter(|&v| result.map[v] == new_index[v]).count();
+        let exact = (0..n)
+            .filter(|&v| result.map.target(v) == new_index.target(v))
+            .count();
         assert!(
             exact as f64 >= 0.95 * n as f64,
             "{exact} of {n} vertices exact"
@@ -484,7 +487,7 @@ fn impossible_search_options_are_rejected() {
 /// A's conditioned positions turned by 180° about the axis of least spread (the figure
 /// turned upside down and around, its orientation kept), each sent to the nearest vertex
 /// of B.
-fn turned_map(a: &TriMesh, b: &TriMesh) -> Vec<usize> {
+fn turned_map(a: &TriMesh, b: &TriMesh) -> PointMap {
     use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
     let points = |m: &TriMesh| -> Vec<Vector3<f64>> {
         m.vertices()
@@ -502,14 +505,13 @@ fn turned_map(a: &TriMesh, b: &TriMesh) -> Vec<usize> {
         .column(eigen.eigenvalues.imin())
         .into_owned();
     let turn = Rotation3::from_axis_angle(&Unit::new_normalize(axis), std::f64::consts::PI);
-    xa.iter()
-        .map(|p| {
-            let q = turn * p;
-            (0..xb.len())
-                .min_by(|&i, &j| (xb[i] - q).norm().total_cmp(&(xb[j] - q).norm()))
-                .unwrap()
-        })
-        .collect()
+    let nearest = xa.iter().map(|p| {
+        let q = turn * p;
+        (0..xb.len())
+            .min_by(|&i, &j| (xb[i] - q).norm().total_cmp(&(xb[j] - q).norm()))
+            .unwrap()
+    });
+    PointMap::from_indices(nearest, xb.len()).unwrap()
 }
 
 #[test]
@@ -525,15 +527,14 @@ fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
         pair.a.mesh().n_vertices(),
         "nothing repaired"
     );
-    let truth: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
+    let truth = &pair.a_to_b;
     let score = ExtrinsicScore::new(&pa, &pb, &options).unwrap();
-    let correct = score.residual(&truth).unwrap();
+    let correct = score.residual(truth).unwrap();
     let turned = score.residual(&turned_map(pa.mesh(), pb.mesh())).unwrap();
     assert!(correct.is_finite() && correct >= 0.0);
     assert!(correct < 0.5 * turned, "correct {correct}, turned {turned}");
     // A map outside B is an error, not a panic.
-    let mut bad = truth.clone();
-    bad[0] = pb.mesh().n_vertices();
+    let bad = PointMap::new(truth.as_slice().to_vec(), pb.mesh().n_vertices() + 1).unwrap();
     assert!(score.residual(&bad).is_err());
 
     // The search with the extrinsic rank scores every candidate, chooses the lowest
@@ -548,8 +549,8 @@ fn the_extrinsic_score_tells_the_map_from_the_figure_turned_around() {
     assert_eq!(result.start, result.candidates[index].0);
     assert!(result.finalists.is_empty(), "no final round");
     let b_points = pb.mesh().vertices();
-    let error: f64 = (result.map.iter().zip(&truth))
-        .map(|(&i, &j)| (b_points[i] - b_points[j]).norm())
+    let error: f64 = (result.map.iter().zip(truth.iter()))
+        .map(|(i, j)| (b_points[i] - b_points[j]).norm())
         .sum::<f64>()
         / truth.len() as f64;
     assert!(error < 0.05, "mean error {error} of unit area");

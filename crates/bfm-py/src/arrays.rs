@@ -8,7 +8,7 @@
 use std::fmt::Display;
 
 use bfm_laplace::Mass;
-use bfm_mesh::{Point3, PointCloud, Shape, TriMesh};
+use bfm_mesh::{Point3, PointCloud, PointMap, Shape, TriMesh};
 use nalgebra_sparse::CsrMatrix;
 use ndarray::{Array1, Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
@@ -198,8 +198,39 @@ pub fn mass_parts(py: Python<'_>, mass: Mass) -> CsrParts<'_> {
 }
 
 /// A point map as int64 (numpy's index type).
-pub fn map_array(py: Python<'_>, map: Vec<usize>) -> Bound<'_, PyArray1<i64>> {
-    as_i64(map).into_pyarray(py)
+pub fn map_array<'py>(py: Python<'py>, map: &PointMap) -> Bound<'py, PyArray1<i64>> {
+    let values: Vec<i64> = map.as_slice().iter().map(|&v| i64::from(v)).collect();
+    values.into_pyarray(py)
+}
+
+/// Vertex indices (a list of vertices, not a map) as int64.
+pub fn index_array(py: Python<'_>, vertices: Vec<usize>) -> Bound<'_, PyArray1<i64>> {
+    as_i64(vertices).into_pyarray(py)
+}
+
+/// A point map from int64 indices: entry `i` is the target vertex of source vertex `i`,
+/// into a target of `n_target` vertices, or without it of the largest entry + 1 (all that
+/// the indices say). A negative entry or one beyond the target is a `ValueError` naming
+/// the map, the entry and the index.
+pub fn point_map(values: &[i64], n_target: Option<usize>, name: &str) -> PyResult<PointMap> {
+    let limit = n_target.unwrap_or(u32::MAX as usize + 1);
+    let targets = values
+        .iter()
+        .enumerate()
+        .map(|(entry, &v)| {
+            usize::try_from(v)
+                .ok()
+                .filter(|&t| t < limit)
+                .ok_or_else(|| {
+                    value_error(format!(
+                        "{name}: entry {entry} is {v}, not a vertex of the target \
+                     (numbered from 0, below {limit})"
+                    ))
+                })
+        })
+        .collect::<PyResult<Vec<usize>>>()?;
+    let n_target = n_target.unwrap_or_else(|| targets.iter().max().map_or(0, |&t| t + 1));
+    PointMap::from_indices(targets, n_target).map_err(|e| value_error(format!("{name}: {e}")))
 }
 
 /// An owned vector as a numpy array.

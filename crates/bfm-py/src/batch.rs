@@ -10,12 +10,13 @@ use bfm_eval::{
     write_json, Dataset, EvalError, GeodesicCache, Method, Pair, PairInputs, PairRecord,
     PairSelection,
 };
+use bfm_mesh::PointMap;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{map_array, value_error};
+use crate::arrays::{map_array, point_map, value_error};
 
 /// A Python exception for an evaluation error: `FileNotFoundError` for a missing file,
 /// `ValueError` for the rest.
@@ -92,7 +93,7 @@ pub fn evaluate_pairs<'py>(
             let mut maps = HashMap::new();
             let records = run_methods(&inputs, &pairs, &methods, &mut cache, |record, map| {
                 let key = (record.method.clone(), record.pair.clone());
-                maps.insert(key, map.iter().map(|&v| v as usize).collect::<Vec<_>>());
+                maps.insert(key, map.clone());
                 Ok(())
             })?;
             Ok::<_, EvalError>((records, maps))
@@ -104,7 +105,7 @@ pub fn evaluate_pairs<'py>(
             let map = maps
                 .remove(&(r.method.clone(), r.pair.clone()))
                 .expect("a map per record");
-            map_array(py, map)
+            map_array(py, &map)
         })
         .collect();
     Ok((json_string(&records), arrays))
@@ -126,11 +127,12 @@ pub fn report<'py>(
     let records: Vec<PairRecord> =
         records_from_json(records_json).map_err(|e| value_error(format!("records: {e}")))?;
     if let Some(out) = out {
-        let maps: Vec<Vec<i64>> = maps
+        let maps = maps
             .unwrap_or_default()
             .iter()
-            .map(|m| m.as_array().to_vec())
-            .collect();
+            .enumerate()
+            .map(|(i, m)| point_map(&m.as_array().to_vec(), None, &format!("maps[{i}]")))
+            .collect::<PyResult<Vec<PointMap>>>()?;
         if maps.len() != records.len() {
             return Err(value_error(format!(
                 "maps: {} maps for {} records",
@@ -146,7 +148,7 @@ pub fn report<'py>(
 
 fn write_reports(
     records: &[PairRecord],
-    maps: &[Vec<i64>],
+    maps: &[PointMap],
     out: &std::path::Path,
     title: &str,
 ) -> Result<(), EvalError> {
@@ -159,15 +161,7 @@ fn write_reports(
     for (record, map) in records.iter().zip(maps) {
         let dir = out.join("maps").join(&record.method);
         created(&dir)?;
-        let map = map
-            .iter()
-            .map(|&v| u32::try_from(v))
-            .collect::<Result<Vec<u32>, _>>()
-            .map_err(|_| EvalError::BadReport {
-                path: dir.join(record.pair.map_file_name()),
-                problem: "a map entry is not a vertex index".into(),
-            })?;
-        bfm_io::write_map(dir.join(record.pair.map_file_name()), &map)?;
+        bfm_io::write_map(dir.join(record.pair.map_file_name()), map)?;
     }
     write_csv(out.join("pairs.csv"), records)?;
     write_json(out.join("pairs.json"), records)?;

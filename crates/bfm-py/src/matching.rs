@@ -108,9 +108,9 @@ fn details<'py>(py: Python<'py>, result: MatchResult) -> PyResult<Bound<'py, PyD
         timings.set_item(stage.name(), seconds)?;
     }
     d.set_item("timings", timings)?;
-    d.set_item("initial_map", map_array(py, result.initial_map))?;
+    d.set_item("initial_map", map_array(py, &result.initial_map))?;
     d.set_item("fmap", result.fmap.into_pyarray(py))?;
-    d.set_item("map", map_array(py, result.map))?;
+    d.set_item("map", map_array(py, &result.map))?;
     Ok(d)
 }
 
@@ -119,7 +119,7 @@ fn answer<'py>(py: Python<'py>, result: MatchResult, full: bool) -> PyResult<Bou
     if full {
         Ok(details(py, result)?.into_any())
     } else {
-        let map: Bound<'py, PyArray1<i64>> = map_array(py, result.map);
+        let map: Bound<'py, PyArray1<i64>> = map_array(py, &result.map);
         Ok(map.into_any())
     }
 }

@@ -30,8 +30,7 @@ pub fn pose_pair(py: Python<'_>, vertices: usize, seed: u64) -> PyResult<Bound<'
         .map_err(value_error)?;
     let (va, fa) = arrays_of(py, pair.a.mesh());
     let (vb, fb) = arrays_of(py, pair.b.mesh());
-    let truth: Vec<usize> = pair.a_to_b.iter().map(|&v| v as usize).collect();
-    (va, fa, vb, fb, map_array(py, truth))
+    (va, fa, vb, fb, map_array(py, &pair.a_to_b))
         .into_pyobject(py)
         .map(|t| t.into_any())
 }

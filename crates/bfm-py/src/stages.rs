@@ -23,8 +23,8 @@ use pyo3::exceptions::PyFileNotFoundError;
 use pyo3::prelude::*;
 
 use crate::arrays::{
-    csr_parts, indices, map_array, mass_parts, shape, value_error, vector, vector_array, CsrParts,
-    Matrix,
+    csr_parts, index_array, indices, map_array, mass_parts, shape, value_error, vector,
+    vector_array, CsrParts, Matrix,
 };
 use crate::shapes::mesh_arrays;
 
@@ -257,7 +257,7 @@ pub fn keypoints<'py>(
         .map_err(|e| value_error(format!("keypoints: {e}")))?;
     let points = &list.points;
     Ok((
-        map_array(py, list.vertices()),
+        index_array(py, list.vertices()),
         points
             .iter()
             .map(|p| p.persistence)
@@ -401,7 +401,7 @@ pub fn point_map<'py>(
     let map = py
         .detach(|| solver.method().recover(phi_b, phi_a, c))
         .map_err(value_error)?;
-    Ok(map_array(py, map))
+    Ok(map_array(py, &map))
 }
 
 /// ZoomOut from `fmap_ba` (`k × k`) to `k_final × k_final`, adding `step` functions per
@@ -430,5 +430,5 @@ pub fn zoomout<'py>(
     let refined = py
         .detach(|| zoomout.refine(&b, &a, c, solver.method()))
         .map_err(value_error)?;
-    Ok((refined.c.into_pyarray(py), map_array(py, refined.t)))
+    Ok((refined.c.into_pyarray(py), map_array(py, &refined.t)))
 }

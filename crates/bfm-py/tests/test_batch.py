@@ -94,6 +94,11 @@ def test_in_process_evaluation_gives_the_maps_and_files_of_bfm_eval(dataset, cli
             out / "maps" / method / f"{a}_{b}.map"
         ).read_text()
     assert "bfm-init" in ev.summary and "bfm-nostarts" in ev.summary
+    # A map with a negative entry is refused with the map and the entry named.
+    maps = [ev.maps[bfm.batch._key(r)].copy() for r in ev.records]
+    maps[1][3] = -1
+    with pytest.raises(ValueError, match=r"maps\[1\]: entry 3 is -1"):
+        bfm._bfm.report(ev._json, maps, os.fspath(tmp_path / "bad"), "bad")
 
 
 @pytest.fixture(scope="module")

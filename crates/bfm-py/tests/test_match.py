@@ -30,6 +30,9 @@ def test_full_results_and_presets(pose_pair):
         bfm.match(va, fa, vb, fb, kk=3)
     with pytest.raises(ValueError, match="recovery"):
         bfm.match(va, fa, vb, fb, recovery="hungarian")
+    # A landmark index that is no vertex is a ValueError, not a crash.
+    with pytest.raises(ValueError, match="landmarks"):
+        bfm.match(va, fa, vb, fb, preset="init", landmarks=[(-1, 0)])
 
 
 def test_a_config_file_gives_the_options_it_prints(tmp_path, pose_pair):

@@ -5,6 +5,7 @@
 
 use bfm_assign::{AugmentedNearestNeighbor, PointMapRecovery, Search};
 use bfm_fmap::{fmap_from_pointmap, Basis};
+use bfm_mesh::PointMap;
 use nalgebra::{Matrix3, Vector3};
 use ndarray::{s, Array2, ArrayView2};
 
@@ -60,7 +61,7 @@ impl ExtrinsicAlignment {
         basis_n: &BN,
         x_m: &[[f64; 3]],
         x_n: &[[f64; 3]],
-        t0: &[usize],
+        t0: &PointMap,
     ) -> Result<Refined, RefineError>
     where
         BM: Basis + ?Sized,
@@ -77,7 +78,7 @@ impl ExtrinsicAlignment {
             search: Search::Auto,
         };
         let weights = basis_n.mass().vertex_weights();
-        let mut t = t0.to_vec();
+        let mut t = t0.clone();
         let mut c = fmap_from_pointmap(basis_m, basis_n, &t, k, k)?;
         for it in 0..self.iterations {
             let d = if self.iterations > 1 {
@@ -103,7 +104,7 @@ impl ExtrinsicAlignment {
         basis_n: &BN,
         x_m: &[[f64; 3]],
         x_n: &[[f64; 3]],
-        t0: &[usize],
+        t0: &PointMap,
     ) -> Result<(), RefineError>
     where
         BM: Basis + ?Sized,
@@ -138,9 +139,10 @@ impl ExtrinsicAlignment {
                 basis_n.n()
             )));
         }
-        if let Some(&v) = t0.iter().find(|&&v| v >= basis_m.n()) {
+        if t0.n_target() != basis_m.n() {
             return Err(RefineError::DimensionMismatch(format!(
-                "the starting map sends a vertex to {v}, M has {} vertices",
+                "the starting map goes into {} vertices, M has {}",
+                t0.n_target(),
                 basis_m.n()
             )));
         }
@@ -158,7 +160,7 @@ pub fn fit_positions<B: Basis + ?Sized>(
     basis_n: &B,
     x_n: &[[f64; 3]],
     x_m: &[[f64; 3]],
-    t: &[usize],
+    t: &PointMap,
     d: usize,
 ) -> Result<Array2<f64>, RefineError> {
     let weights = basis_n.mass().vertex_weights();
@@ -170,11 +172,11 @@ fn fit_weighted<B: Basis + ?Sized>(
     basis_n: &B,
     x_n: &[[f64; 3]],
     x_m: &[[f64; 3]],
-    t: &[usize],
+    t: &PointMap,
     d: usize,
     weights: &[f64],
 ) -> Result<Array2<f64>, RefineError> {
-    let targets: Vec<[f64; 3]> = t.iter().map(|&v| x_m[v]).collect();
+    let targets: Vec<[f64; 3]> = t.iter().map(|v| x_m[v]).collect();
     let (rotation, shift) = rigid_fit(x_n, &targets, weights);
     let moved = Array2::from_shape_fn((x_n.len(), 3), |(v, j)| {
         (rotation * Vector3::from(x_n[v]) + shift)[j]
@@ -196,13 +198,13 @@ pub fn fit_residual<B: Basis + ?Sized>(
     basis_n: &B,
     x_n: &[[f64; 3]],
     x_m: &[[f64; 3]],
-    t: &[usize],
+    t: &PointMap,
     d: usize,
 ) -> Result<f64, RefineError> {
     let weights = basis_n.mass().vertex_weights();
     let fitted = fit_weighted(basis_n, x_n, x_m, t, d, &weights)?;
     let (mut total, mut weight) = (0.0, 0.0);
-    for ((row, &image), &w) in fitted.rows().into_iter().zip(t).zip(&weights) {
+    for ((row, image), &w) in fitted.rows().into_iter().zip(t.iter()).zip(&weights) {
         let target = x_m[image];
         total += w * (0..3).map(|j| (row[j] - target[j]).powi(2)).sum::<f64>();
         weight += w;
@@ -303,9 +305,8 @@ mod tests {
             .unwrap();
         let x: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
         let n = x.len();
-        let start: Vec<usize> = (0..n)
-            .map(|i| if i % 7 == 0 { n - 1 - i } else { i })
-            .collect();
+        let start = (0..n).map(|i| if i % 7 == 0 { n - 1 - i } else { i });
+        let start = PointMap::from_indices(start, n).unwrap();
         let align = ExtrinsicAlignment {
             k: 10,
             k_deform: 4,
@@ -313,11 +314,13 @@ mod tests {
             iterations: 4,
         };
         let refined = align.refine(&basis, &basis, &x, &x, &start).unwrap();
-        assert_eq!(refined.t, (0..n).collect::<Vec<_>>());
+        assert_eq!(refined.t, PointMap::identity(n));
         assert_eq!(refined.c.dim(), (10, 10));
         // Inputs that do not fit are refused.
-        let short = &start[..n - 1];
-        assert!(align.refine(&basis, &basis, &x, &x, short).is_err());
+        let short = PointMap::from_indices(start.iter().take(n - 1), n).unwrap();
+        assert!(align.refine(&basis, &basis, &x, &x, &short).is_err());
+        let into_more = PointMap::new(start.as_slice().to_vec(), n + 1).unwrap();
+        assert!(align.refine(&basis, &basis, &x, &x, &into_more).is_err());
         let wide = ExtrinsicAlignment {
             k: 13,
             ..align.clone()
@@ -341,12 +344,12 @@ mod tests {
             .iter()
             .map(|p| (r * Vector3::from(*p) + Vector3::new(0.5, 0.0, 2.0)).into())
             .collect();
-        let identity: Vec<usize> = (0..x.len()).collect();
+        let identity = PointMap::identity(x.len());
         for d in [0, 4] {
             let exact = fit_residual(&basis, &x, &moved, &identity, d).unwrap();
             assert!(exact < 1e-20, "{exact}");
         }
-        let reversed: Vec<usize> = identity.iter().rev().copied().collect();
+        let reversed = PointMap::from_indices(identity.iter().rev(), x.len()).unwrap();
         let rigid = fit_residual(&basis, &x, &moved, &reversed, 0).unwrap();
         let deformed = fit_residual(&basis, &x, &moved, &reversed, 8).unwrap();
         assert!(rigid > 1e-3, "{rigid}");

@@ -11,8 +11,9 @@
 //! which is plain ZoomOut when `D = Cᵀ` is the exact inverse, and penalizes a vertex of M
 //! that many vertices of N map to: its images under `D` cannot all agree.
 
-use bfm_assign::{nearest_rows, Search};
+use bfm_assign::{nearest_rows, AssignError, Search};
 use bfm_fmap::Basis;
+use bfm_mesh::PointMap;
 use ndarray::{concatenate, ArrayView2, Axis};
 
 use crate::domain::{check_growth, Domain};
@@ -156,7 +157,7 @@ fn step<BM: Basis + ?Sized, BN: Basis + ?Sized>(
     c: ArrayView2<'_, f64>,
     d: ArrayView2<'_, f64>,
     features: Option<(ArrayView2<'_, f64>, ArrayView2<'_, f64>)>,
-) -> Result<Vec<usize>, RefineError> {
+) -> Result<PointMap, RefineError> {
     let (phi_m, phi_n) = domain.embeddings(c.ncols(), c.nrows());
     let half = std::f64::consts::FRAC_1_SQRT_2;
     let coupled = phi_m.dot(&c.t()) * half;
@@ -172,5 +173,6 @@ fn step<BM: Basis + ?Sized, BN: Basis + ?Sized>(
         concatenate(Axis(1), blocks).map_err(|e| RefineError::DimensionMismatch(e.to_string()))
     };
     let (targets, queries) = (joined(&targets)?, joined(&queries)?);
-    Ok(nearest_rows(targets.view(), queries.view(), Search::Auto))
+    let t = nearest_rows(targets.view(), queries.view(), Search::Auto);
+    Ok(PointMap::from_indices(t, phi_m.nrows()).map_err(AssignError::from)?)
 }

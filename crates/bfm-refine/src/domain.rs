@@ -3,6 +3,7 @@
 
 use bfm_assign::PointMapRecovery;
 use bfm_fmap::{fmap_from_pointmap, least_squares_fmap_with_gram, Basis};
+use bfm_mesh::PointMap;
 use ndarray::{s, Array2, ArrayView2, Axis};
 
 use crate::error::RefineError;
@@ -72,7 +73,7 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
         &self,
         recovery: &R,
         c: ArrayView2<'_, f64>,
-    ) -> Result<Vec<usize>, RefineError> {
+    ) -> Result<PointMap, RefineError> {
         let (phi_m, phi_n) = self.embeddings(c.ncols(), c.nrows());
         Ok(recovery.recover(phi_m, phi_n, c)?)
     }
@@ -80,7 +81,7 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
     /// The `k_n × k_m` functional map of a point map of the domain.
     pub(crate) fn fmap(
         &self,
-        t: &[usize],
+        t: &PointMap,
         k_n: usize,
         k_m: usize,
     ) -> Result<Array2<f64>, RefineError> {
@@ -93,7 +94,8 @@ impl<'a, BM: Basis + ?Sized, BN: Basis + ?Sized> Domain<'a, BM, BN> {
                 phi_n,
                 gram_n,
             } => {
-                let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), t);
+                let rows: Vec<usize> = t.iter().collect();
+                let pulled = phi_m.slice(s![.., ..k_m]).select(Axis(0), &rows);
                 Ok(least_squares_fmap_with_gram(
                     gram_n.slice(s![..k_n, ..k_n]),
                     phi_n.slice(s![.., ..k_n]),

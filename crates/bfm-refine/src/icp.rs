@@ -47,7 +47,7 @@ impl Icp {
         let domain = Domain::new(basis_m, basis_n, self.subsample.as_ref())?;
         let (k_n, k_m) = c.dim();
         let mut c: Array2<f64> = c.to_owned();
-        let mut previous: Option<Vec<usize>> = None;
+        let mut previous = None;
         let mut iterations = 0;
         for _ in 0..self.iterations {
             let t = domain.pointmap(recovery, c.view())?;

@@ -43,7 +43,7 @@
 //! let refined = zoom.refine(&basis, &basis, Array2::eye(4).view(), &NearestNeighbor::default())?;
 //! assert_eq!(refined.c.dim(), (10, 10));
 //! assert!((&refined.c - &Array2::<f64>::eye(10)).iter().all(|e| e.abs() < 1e-9));
-//! assert!(refined.t.iter().enumerate().all(|(i, &v)| i == v));
+//! assert_eq!(refined.t, bfm_mesh::PointMap::identity(m * m));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -65,6 +65,7 @@ pub use icp::Icp;
 pub use subsample::{euclidean_farthest_points, Subsample};
 pub use zoomout::ZoomOut;
 
+use bfm_mesh::PointMap;
 use ndarray::Array2;
 
 /// A refined functional map and its point map on all vertices.
@@ -73,7 +74,7 @@ pub struct Refined {
     /// The refined map (`k_N × k_M`).
     pub c: Array2<f64>,
     /// The point map `N → M` recovered from it, on all vertices.
-    pub t: Vec<usize>,
+    pub t: PointMap,
     /// Iterations performed.
     pub iterations: usize,
 }

@@ -68,7 +68,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         )
         .into());
     }
-    let pairs: Vec<(u32, u32)> = vts_a.iter().copied().zip(vts_b.iter().copied()).collect();
+    let pairs: Vec<(u32, u32)> = (vts_a.as_slice().iter().copied())
+        .zip(vts_b.as_slice().iter().copied())
+        .collect();
 
     let colors_b = position_colors(&b);
     let colors_a = transfer_colors_by_pairs(&colors_b, &pairs, a.n_vertices(), UNMATCHED)?;

@@ -1,6 +1,6 @@
 //! Per-vertex colors: a smooth coloring from positions, and its transfer through a map.
 
-use bfm_mesh::TriMesh;
+use bfm_mesh::{PointMap, TriMesh};
 
 use crate::error::RenderError;
 
@@ -63,15 +63,16 @@ fn empirical_cdf(values: &[f64]) -> Vec<f64> {
 }
 
 /// Colors of shape A seen through a point map A → B: vertex `v` of A gets the color of
-/// vertex `map_a_to_b[v]` of B.
+/// vertex `map_a_to_b.target(v)` of B.
 ///
 /// The result has one color per entry of the map. Fails if an entry is not a vertex of B
 /// (`colors_of_b.len()` vertices).
 pub fn transfer_colors(
     colors_of_b: &[Rgb],
-    map_a_to_b: &[u32],
+    map_a_to_b: &PointMap,
 ) -> Result<VertexColors, RenderError> {
     map_a_to_b
+        .as_slice()
         .iter()
         .enumerate()
         .map(|(entry, &b)| {
@@ -178,21 +179,23 @@ mod tests {
     #[test]
     fn transfer_round_trip_through_a_permutation() {
         let colors_b: Vec<Rgb> = (0..6u8).map(|i| [i, 2 * i, 3 * i]).collect();
-        let a_to_b = [4u32, 0, 5, 1, 3, 2];
+        let a_to_b = PointMap::new(vec![4, 0, 5, 1, 3, 2], 6).unwrap();
         let colors_a = transfer_colors(&colors_b, &a_to_b).unwrap();
-        for (a, &b) in a_to_b.iter().enumerate() {
-            assert_eq!(colors_a[a], colors_b[b as usize]);
+        for (a, b) in a_to_b.iter().enumerate() {
+            assert_eq!(colors_a[a], colors_b[b]);
         }
-        let mut b_to_a = [0u32; 6];
-        for (a, &b) in a_to_b.iter().enumerate() {
-            b_to_a[b as usize] = a as u32;
+        let mut b_to_a = [0; 6];
+        for (a, b) in a_to_b.iter().enumerate() {
+            b_to_a[b] = a;
         }
+        let b_to_a = PointMap::from_indices(b_to_a, 6).unwrap();
         assert_eq!(transfer_colors(&colors_a, &b_to_a).unwrap(), colors_b);
     }
 
     #[test]
     fn transfer_rejects_out_of_range_entries() {
-        let err = transfer_colors(&[[0; 3]; 3], &[0, 3]).unwrap_err();
+        let map = PointMap::new(vec![0, 3], 4).unwrap();
+        let err = transfer_colors(&[[0; 3]; 3], &map).unwrap_err();
         assert!(matches!(
             err,
             RenderError::IndexOutOfRange {

@@ -31,7 +31,7 @@
 //! )?;
 //! // Ground truth: vertex v of A is vertex v of B.
 //! let colors_b = position_colors(&b);
-//! let colors_a = transfer_colors(&colors_b, &[0, 1, 2, 3])?;
+//! let colors_a = transfer_colors(&colors_b, &bfm_mesh::PointMap::identity(4))?;
 //!
 //! let image = render_side_by_side(
 //!     &[(&a, &colors_a), (&b, &colors_b)],

@@ -2,7 +2,7 @@
 
 use std::io::BufReader;
 
-use bfm_mesh::{Point3, TriMesh, Vector3};
+use bfm_mesh::{Point3, PointMap, TriMesh, Vector3};
 use bfm_render::{
     position_colors, render, render_side_by_side, transfer_colors, Camera, ColoredMesh, Image,
     Normals, RenderError, RenderOptions, Rgb, Scene, Shading, Tile, ViewDirection,
@@ -182,18 +182,19 @@ fn wavy_grid(n: u32) -> TriMesh {
 #[test]
 fn colors_transferred_through_a_permutation_render_identically() {
     let b = wavy_grid(12);
-    let n = b.n_vertices() as u32;
-    // A is B with its vertices renumbered: vertex v of A is vertex perm[v] of B.
-    let perm: Vec<u32> = (0..n).map(|v| (v * 7 + 3) % n).collect();
-    let mut inverse = vec![0u32; n as usize];
-    for (a, &bv) in perm.iter().enumerate() {
-        inverse[bv as usize] = a as u32;
+    let n = b.n_vertices();
+    // A is B with its vertices renumbered: vertex v of A is vertex perm(v) of B.
+    let perm = PointMap::from_indices((0..n).map(|v| (v * 7 + 3) % n), n).unwrap();
+    let mut inverse = vec![0; n];
+    for (a, bv) in perm.iter().enumerate() {
+        inverse[bv] = a;
     }
+    let inverse = PointMap::from_indices(inverse, n).unwrap();
     let a = TriMesh::new(
-        perm.iter().map(|&bv| b.vertices()[bv as usize]).collect(),
+        perm.iter().map(|bv| b.vertices()[bv]).collect(),
         b.faces()
             .iter()
-            .map(|f| f.map(|v| inverse[v as usize]))
+            .map(|f| f.map(|v| inverse.as_slice()[v as usize]))
             .collect(),
     )
     .unwrap();

@@ -37,9 +37,7 @@ fn main() -> Result<(), bfm_shapes::ShapeError> {
                 hi = hi.max(angle);
             }
         }
-        let mut hit = vec![false; b.mesh().n_vertices()];
-        map.iter().for_each(|&v| hit[v as usize] = true);
-        let coverage = hit.iter().filter(|&&h| h).count() as f64 / hit.len() as f64;
+        let coverage = map.coverage();
         println!(
             "{target:<8} {:<9} {:<8} {mesh_ms:<8.1} {gt_ms:<6.1} {lo:<10.1} {hi:<10.1} {coverage:.3}",
             m.n_vertices(),

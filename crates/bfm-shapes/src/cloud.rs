@@ -1,6 +1,6 @@
 //! A mesh's vertices as a shuffled point cloud, with the way back to the vertices.
 
-use bfm_mesh::{PointCloud, TriMesh};
+use bfm_mesh::{PointCloud, PointMap, PointMapError, TriMesh};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -9,12 +9,12 @@ use rand_chacha::ChaCha8Rng;
 /// with the mesh is known.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VertexCloud {
-    /// The points: point `i` is vertex `order[i]` of the mesh.
+    /// The points: point `i` is vertex `order.target(i)` of the mesh.
     pub cloud: PointCloud,
     /// The mesh vertex of each point (a permutation of the vertices).
-    pub order: Vec<u32>,
+    pub order: PointMap,
     /// The point of each mesh vertex (the inverse permutation).
-    pub point_of: Vec<u32>,
+    pub point_of: PointMap,
 }
 
 impl VertexCloud {
@@ -25,44 +25,49 @@ impl VertexCloud {
     /// let sphere = bfm_shapes::icosphere(2);
     /// let shuffled = bfm_shapes::VertexCloud::new(&sphere, 3);
     /// assert_eq!(shuffled.cloud.n_points(), sphere.n_vertices());
-    /// for (i, &v) in shuffled.order.iter().enumerate() {
-    ///     assert_eq!(shuffled.cloud.points()[i], sphere.vertices()[v as usize]);
-    ///     assert_eq!(shuffled.point_of[v as usize] as usize, i);
+    /// for (i, v) in shuffled.order.iter().enumerate() {
+    ///     assert_eq!(shuffled.cloud.points()[i], sphere.vertices()[v]);
+    ///     assert_eq!(shuffled.point_of.target(v), i);
     /// }
     /// ```
     pub fn new(mesh: &TriMesh, seed: u64) -> Self {
-        let mut order: Vec<u32> = (0..mesh.n_vertices() as u32).collect();
+        let n = mesh.n_vertices();
+        let mut order = PointMap::identity(n).into_vec();
         order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-        let points = order.iter().map(|&v| mesh.vertices()[v as usize]).collect();
-        let mut point_of = vec![0; order.len()];
-        for (i, &v) in order.iter().enumerate() {
-            point_of[v as usize] = i as u32;
+        let order = PointMap::new(order, n).expect("a permutation of the vertices");
+        let points = order.iter().map(|v| mesh.vertices()[v]).collect();
+        let mut point_of = vec![0; n];
+        for (i, v) in order.iter().enumerate() {
+            point_of[v] = i;
         }
         Self {
             cloud: PointCloud::new(points).expect("a mesh's vertices make a valid cloud"),
             order,
-            point_of,
+            point_of: PointMap::from_indices(point_of, n).expect("the inverse permutation"),
         }
     }
 
     /// A map from this cloud's points to `target`'s as a map between the meshes'
-    /// vertices: `map[i]` is the point of `target` for point `i`; the result's entry `v`
-    /// is the vertex of `target`'s mesh for vertex `v` of this one.
-    pub fn to_vertex_map(&self, map: &[u32], target: &VertexCloud) -> Vec<u32> {
-        let mut vertex_map = vec![0; map.len()];
-        for (i, &j) in map.iter().enumerate() {
-            vertex_map[self.order[i] as usize] = target.order[j as usize];
-        }
-        vertex_map
+    /// vertices: `map.target(i)` is the point of `target` for point `i`; the result sends
+    /// vertex `v` of this mesh to the vertex of `target`'s mesh. Errors: `map` does not
+    /// have one entry per point of this cloud and one target per point of `target`.
+    pub fn to_vertex_map(
+        &self,
+        map: &PointMap,
+        target: &VertexCloud,
+    ) -> Result<PointMap, PointMapError> {
+        self.point_of.compose(map)?.compose(&target.order)
     }
 
-    /// A map between the meshes' vertices (`map[v]` the vertex of `target`'s mesh for
-    /// vertex `v`, such as a ground truth) as a map between the clouds' points.
-    pub fn to_point_map(&self, map: &[u32], target: &VertexCloud) -> Vec<u32> {
-        self.order
-            .iter()
-            .map(|&v| target.point_of[map[v as usize] as usize])
-            .collect()
+    /// A map between the meshes' vertices (`map.target(v)` the vertex of `target`'s mesh
+    /// for vertex `v`, such as a ground truth) as a map between the clouds' points.
+    /// Errors: `map` does not go from this mesh's vertices to `target`'s.
+    pub fn to_point_map(
+        &self,
+        map: &PointMap,
+        target: &VertexCloud,
+    ) -> Result<PointMap, PointMapError> {
+        self.order.compose(map)?.compose(&target.point_of)
     }
 }
 
@@ -75,13 +80,15 @@ mod tests {
         let (a, b) = (crate::icosphere(1), crate::icosphere(1));
         let (ca, cb) = (VertexCloud::new(&a, 1), VertexCloud::new(&b, 2));
         assert_ne!(ca.order, cb.order);
-        let vertex_map: Vec<u32> = (0..a.n_vertices() as u32).rev().collect();
-        let point_map = ca.to_point_map(&vertex_map, &cb);
-        assert_eq!(ca.to_vertex_map(&point_map, &cb), vertex_map);
-        for (i, &j) in point_map.iter().enumerate() {
-            let (v, w) = (ca.order[i] as usize, cb.order[j as usize]);
-            assert_eq!(vertex_map[v], w);
+        let n = a.n_vertices();
+        let vertex_map = PointMap::from_indices((0..n).rev(), b.n_vertices()).unwrap();
+        let point_map = ca.to_point_map(&vertex_map, &cb).unwrap();
+        assert_eq!(ca.to_vertex_map(&point_map, &cb).unwrap(), vertex_map);
+        for (i, j) in point_map.iter().enumerate() {
+            let (v, w) = (ca.order.target(i), cb.order.target(j));
+            assert_eq!(vertex_map.target(v), w);
         }
+        assert!(ca.to_vertex_map(&PointMap::identity(n - 1), &cb).is_err());
         assert_eq!(VertexCloud::new(&a, 1), ca);
     }
 }

@@ -34,7 +34,7 @@
 //! let map = ground_truth(&rest, &bent);
 //! // the left hand goes to the left hand
 //! let [_, left_hand, ..] = rest.extremities();
-//! let image = bent.mesh().vertices()[map[left_hand as usize] as usize];
+//! let image = bent.mesh().vertices()[map.target(left_hand as usize)];
 //! let target = bent.mesh().vertices()[bent.extremities()[1] as usize];
 //! assert!((image - target).norm() < 2.0 * bent.mesh().mean_edge_length());
 //! # Ok::<(), bfm_shapes::ShapeError>(())

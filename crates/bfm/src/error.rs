@@ -14,6 +14,9 @@ pub enum CliError {
     /// A mesh could not be built.
     #[error(transparent)]
     Mesh(#[from] bfm::mesh::MeshError),
+    /// A point map does not fit the shapes it is carried between.
+    #[error(transparent)]
+    PointMap(#[from] bfm::mesh::PointMapError),
     /// Generating a built-in shape failed.
     #[error(transparent)]
     Shape(#[from] bfm::shapes::ShapeError),

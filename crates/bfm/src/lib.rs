@@ -43,6 +43,7 @@ pub mod prelude {
     pub use bfm_fmap::Energy;
     pub use bfm_geodesic::DistanceSolver;
     pub use bfm_laplace::Discretization;
+    pub use bfm_mesh::PointMap;
     pub use bfm_pipeline::{DistanceMethod, EnergyTerm, Progress};
     pub use bfm_spectral::{Basis, Eigensolver};
 }

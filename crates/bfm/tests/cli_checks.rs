@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use bfm::mesh::PointMap;
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("bfm-checks-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -224,16 +226,17 @@ fn write_dataset(dir: &Path) -> (PathBuf, PathBuf) {
     for (name, mesh) in [("a", pair.a.mesh()), ("b", pair.b.mesh())] {
         bfm::io::write_mesh(data.join("vtx_5k").join(format!("{name}.off")), mesh).unwrap();
     }
-    let template: Vec<u32> = (0..pair.a.mesh().n_vertices() as u32).step_by(4).collect();
-    let images: Vec<u32> = template.iter().map(|&v| pair.a_to_b[v as usize]).collect();
+    let (n_a, n_b) = (pair.a.mesh().n_vertices(), pair.b.mesh().n_vertices());
+    let template = PointMap::from_indices((0..n_a).step_by(4), n_a).unwrap();
+    let images = PointMap::from_indices(template.iter().map(|v| pair.a_to_b.target(v)), n_b);
+    let images = images.unwrap();
     bfm::io::write_vts(corres.join("a.vts"), &template).unwrap();
     bfm::io::write_vts(corres.join("b.vts"), &images).unwrap();
     std::fs::write(data.join("test_pairs.txt"), "a\tb\n").unwrap();
     let maps = dir.join("maps").join("shifted");
     std::fs::create_dir_all(&maps).unwrap();
-    let n_b = pair.b.mesh().n_vertices() as u32;
-    let shifted: Vec<u32> = pair.a_to_b.iter().map(|&v| (v + 1) % n_b).collect();
-    bfm::io::write_map(maps.join("a_b.map"), &shifted).unwrap();
+    let shifted = PointMap::from_indices(pair.a_to_b.iter().map(|v| (v + 1) % n_b), n_b);
+    bfm::io::write_map(maps.join("a_b.map"), &shifted.unwrap()).unwrap();
     (data, dir.join("maps"))
 }
 
@@ -316,14 +319,11 @@ fn sharded_evaluations_merge_into_the_unsharded_reports() {
         bfm::io::read_mesh(data.join("vtx_5k").join("a.off")).unwrap(),
         bfm::io::read_mesh(data.join("vtx_5k").join("b.off")).unwrap(),
     );
-    let (n_a, n_b) = (mesh_a.n_vertices() as u32, mesh_b.n_vertices() as u32);
+    let (n_a, n_b) = (mesh_a.n_vertices(), mesh_b.n_vertices());
     let folder = maps.join("shifted");
-    bfm::io::write_map(
-        folder.join("b_a.map"),
-        &(0..n_b).map(|v| (v * 7) % n_a).collect::<Vec<_>>(),
-    )
-    .unwrap();
-    bfm::io::write_map(folder.join("a_a.map"), &(0..n_a).collect::<Vec<_>>()).unwrap();
+    let b_to_a = PointMap::from_indices((0..n_b).map(|v| (v * 7) % n_a), n_a).unwrap();
+    bfm::io::write_map(folder.join("b_a.map"), &b_to_a).unwrap();
+    bfm::io::write_map(folder.join("a_a.map"), &PointMap::identity(n_a)).unwrap();
     let (d, m, c) = (
         data.to_str().unwrap(),
         maps.to_str().unwrap(),

@@ -6,11 +6,12 @@ use std::process::Command;
 
 use bfm::descriptors::DescriptorKind;
 use bfm::eval::TruthScorer;
+use bfm::mesh::PointMap;
 use bfm::pipeline::{match_shapes, BasisOptions, DescriptorOptions, MatchOptions, Silent};
 use bfm::shapes::PosePair;
 
 /// The mean geodesic error (÷ √area of B) of `map` on every 5th vertex of A.
-fn mean_error(pair: &PosePair, map: &[u32]) -> f64 {
+fn mean_error(pair: &PosePair, map: &PointMap) -> f64 {
     TruthScorer::new(pair.a.mesh(), pair.b.mesh(), &pair.a_to_b, 5)
         .and_then(|scorer| scorer.score(map, "map"))
         .unwrap()
@@ -41,9 +42,8 @@ fn every_family_alone_and_all_together_match_the_pose_pair() {
         let result = match_shapes(a, b, &small(descriptors.clone()), &mut Silent)
             .unwrap_or_else(|e| panic!("{names:?}: {e}"));
         assert_eq!(result.map.len(), a.n_vertices(), "{names:?}");
-        assert!(result.map.iter().all(|&v| v < b.n_vertices()), "{names:?}");
-        let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
-        let error = mean_error(&pair, &map);
+        assert_eq!(result.map.n_target(), b.n_vertices(), "{names:?}");
+        let error = mean_error(&pair, &result.map);
         eprintln!("{names:?}: mean error {error:.4}");
         assert!(error < 0.1, "{names:?}: mean error {error}");
     }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use bfm_eval::Shape;
-use bfm_mesh::{Point3, TriMesh};
+use bfm_mesh::{Point3, PointMap, TriMesh};
 
 /// A flat `nx × ny` vertex grid with spacing `step` in the z = 0 plane, vertex `y * nx + x`
 /// at `(x step, y step)`, each square split along its rising diagonal.
@@ -26,20 +26,25 @@ pub fn grid(nx: usize, ny: usize, step: f64) -> TriMesh {
 }
 
 /// Vertex `(x, y)` of an `nx`-wide grid.
-pub fn at(nx: usize, x: usize, y: usize) -> u32 {
-    (y * nx + x) as u32
+pub fn at(nx: usize, x: usize, y: usize) -> usize {
+    y * nx + x
 }
 
-/// The left-right mirror of each grid vertex.
-pub fn mirror(nx: usize, n: usize) -> Vec<u32> {
-    (0..n).map(|k| at(nx, nx - 1 - k % nx, k / nx)).collect()
+/// The left-right mirror of each grid vertex, on a grid of `n` vertices.
+pub fn mirror(nx: usize, n: usize) -> PointMap {
+    PointMap::from_indices((0..n).map(|k| at(nx, nx - 1 - k % nx, k / nx)), n).unwrap()
+}
+
+/// The map of `targets` into the `n` vertices of a grid.
+pub fn map(targets: impl IntoIterator<Item = usize>, n: usize) -> PointMap {
+    PointMap::from_indices(targets, n).unwrap()
 }
 
 /// A grid shape whose template points are all vertices, mirrored template included.
 pub fn grid_shape(name: &str, nx: usize, ny: usize, step: f64) -> Shape {
     let mesh = grid(nx, ny, step);
     let n = mesh.n_vertices();
-    Shape::new(name, mesh, (0..n as u32).collect(), Some(mirror(nx, n))).unwrap()
+    Shape::new(name, mesh, PointMap::identity(n), Some(mirror(nx, n))).unwrap()
 }
 
 /// A fresh empty temporary folder, unique per test.

@@ -109,8 +109,8 @@ pub struct DescriptorOptions {
     /// WKS energies kept as constraints: every `wks_stride`-th of the 100.
     pub wks_stride: usize,
     /// User-given landmark pairs `(vertex of A, vertex of B)`, added as geodesic distance
-    /// functions.
-    pub landmarks: Vec<(usize, usize)>,
+    /// functions; `u32` indices, as in meshes and point maps.
+    pub landmarks: Vec<(u32, u32)>,
     /// Width of the Gaussian distance functions of keypoints and landmarks, relative to
     /// `√area`.
     pub landmark_sigma: f64,

@@ -1,6 +1,6 @@
 //! Ground-truth correspondence between two independently meshed poses.
 
-use bfm_mesh::Point3;
+use bfm_mesh::{Point3, PointMap};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
@@ -16,7 +16,7 @@ pub struct PosePair {
     /// The target pose.
     pub b: PosedMesh,
     /// For each vertex of `a`, the corresponding vertex of `b` ([`ground_truth`]).
-    pub a_to_b: Vec<u32>,
+    pub a_to_b: PointMap,
 }
 
 /// Two random bent poses ([`Pose::bent`]) of the default figure with about
@@ -37,7 +37,7 @@ pub fn pose_pair(target_vertices: usize, seed: u64) -> Result<PosePair, ShapeErr
 /// weights of the implicit surface: one bone away from joints, a smooth blend across
 /// joints), carried into `b`'s pose with `b`'s bone transforms (linear blend skinning),
 /// projected onto `b`'s implicit surface, and assigned the nearest vertex of `b`'s mesh.
-pub fn ground_truth(a: &PosedMesh, b: &PosedMesh) -> Vec<u32> {
+pub fn ground_truth(a: &PosedMesh, b: &PosedMesh) -> PointMap {
     let points: Vec<[f64; 3]> = b
         .mesh()
         .vertices()
@@ -47,7 +47,8 @@ pub fn ground_truth(a: &PosedMesh, b: &PosedMesh) -> Vec<u32> {
     let tree: ImmutableKdTree<f64, 3> =
         ImmutableKdTree::new_from_slice(&points).expect("mesh vertices are finite");
     let (ta, tb) = (a.bone_transforms(), b.bone_transforms());
-    a.mesh()
+    let targets = a
+        .mesh()
         .vertices()
         .par_iter()
         .map(|p| {
@@ -63,7 +64,8 @@ pub fn ground_truth(a: &PosedMesh, b: &PosedMesh) -> Vec<u32> {
                 .execute()
                 .item
         })
-        .collect()
+        .collect();
+    PointMap::new(targets, points.len()).expect("the nearest vertices of b")
 }
 
 #[cfg(test)]
@@ -73,7 +75,8 @@ mod tests {
     use std::collections::BinaryHeap;
 
     /// Shortest-path distances along mesh edges from `source` (Dijkstra).
-    fn edge_distances(mesh: &bfm_mesh::TriMesh, source: u32) -> Vec<f64> {
+    fn edge_distances(mesh: &bfm_mesh::TriMesh, source: usize) -> Vec<f64> {
+        let source = u32::try_from(source).expect("a vertex of the mesh");
         let mut adjacency = vec![Vec::new(); mesh.n_vertices()];
         let v = mesh.vertices();
         for &[a, b] in mesh.edges().endpoints() {
@@ -107,14 +110,14 @@ mod tests {
     /// (closer pairs are dominated by the half-edge quantization of a vertex map).
     fn distance_distortion(pair: &PosePair) -> f64 {
         let (a, b) = (pair.a.mesh(), pair.b.mesh());
-        let samples: Vec<u32> = (0..30).map(|k| (k * a.n_vertices() / 30) as u32).collect();
+        let samples: Vec<usize> = (0..30).map(|k| k * a.n_vertices() / 30).collect();
         let near = 10.0 * a.mean_edge_length();
         let mut errors = Vec::new();
         for &s in &samples {
             let da = edge_distances(a, s);
-            let db = edge_distances(b, pair.a_to_b[s as usize]);
-            for &t in samples.iter().filter(|&&t| da[t as usize] > near) {
-                let (x, y) = (da[t as usize], db[pair.a_to_b[t as usize] as usize]);
+            let db = edge_distances(b, pair.a_to_b.target(s));
+            for &t in samples.iter().filter(|&&t| da[t] > near) {
+                let (x, y) = (da[t], db[pair.a_to_b.target(t)]);
                 errors.push((x - y).abs() / x);
             }
         }
@@ -133,9 +136,7 @@ mod tests {
             assert!(a.n_vertices() != b.n_vertices() || a.faces() != b.faces());
             let distortion = distance_distortion(&pair);
             // most of b is hit
-            let mut hit = vec![false; b.n_vertices()];
-            pair.a_to_b.iter().for_each(|&v| hit[v as usize] = true);
-            let coverage = hit.iter().filter(|&&h| h).count() as f64 / b.n_vertices() as f64;
+            let coverage = pair.a_to_b.coverage();
             println!(
                 "seed {seed}: {} / {} vertices, distance distortion {distortion:.4}, coverage {coverage:.3}",
                 a.n_vertices(),
@@ -145,13 +146,13 @@ mod tests {
             assert!(coverage > 0.8);
             // the map follows the bones: nearly every vertex lands on a vertex of its own bone
             let same = (0..a.n_vertices())
-                .filter(|&v| pair.a.labels()[v] == pair.b.labels()[pair.a_to_b[v] as usize])
+                .filter(|&v| pair.a.labels()[v] == pair.b.labels()[pair.a_to_b.target(v)])
                 .count();
             assert!(same as f64 > 0.95 * a.n_vertices() as f64);
             // extremities map to within two edges of the corresponding extremities
             let scale = a.mean_edge_length();
             for (&ea, &eb) in pair.a.extremities().iter().zip(&pair.b.extremities()) {
-                let image = b.vertices()[pair.a_to_b[ea as usize] as usize];
+                let image = b.vertices()[pair.a_to_b.target(ea as usize)];
                 assert!((image - b.vertices()[eb as usize]).norm() < 2.0 * scale);
             }
         }
@@ -166,8 +167,8 @@ mod tests {
         let b = figure.mesh(&pose, 2000, 2).unwrap();
         let map = ground_truth(&a, &b);
         let edge = b.mesh().mean_edge_length();
-        for (v, &w) in map.iter().enumerate() {
-            let d = (a.mesh().vertices()[v] - b.mesh().vertices()[w as usize]).norm();
+        for (v, w) in map.iter().enumerate() {
+            let d = (a.mesh().vertices()[v] - b.mesh().vertices()[w]).norm();
             assert!(d < edge, "vertex {v} moved {d}");
         }
     }

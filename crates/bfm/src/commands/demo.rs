@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use bfm::eval::TruthScorer;
 use bfm::io::{write_map, write_mesh, write_ply, write_shape, PlyEncoding};
-use bfm::mesh::{Shape, TriMesh};
+use bfm::mesh::{PointMap, Shape, TriMesh};
 use bfm::pipeline::match_shapes;
 use bfm::render::{position_colors, render_side_by_side, transfer_colors, RenderOptions};
 use bfm::shapes::VertexCloud;
@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             files.push(path);
         }
         let cloud_gt = args.out.join("figure_a_cloud_figure_b_cloud.gt.map");
-        write_map(&cloud_gt, &cloud_a.to_point_map(&pair.a_to_b, cloud_b))?;
+        write_map(&cloud_gt, &cloud_a.to_point_map(&pair.a_to_b, cloud_b)?)?;
         files.push(cloud_gt);
         let (a_file, b_file) = (&files[0], &files[1]);
         let result = match_shapes(
@@ -90,15 +90,15 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             &mut StageSpinner::new(true),
         )
         .map_err(|e| pipeline_error(e, a_file, b_file))?;
-        let points: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
         let cloud_map = args.out.join("figure_a_cloud_figure_b_cloud.map");
-        write_map(&cloud_map, &points)?;
+        write_map(&cloud_map, &result.map)?;
         files.push(cloud_map);
-        (result, cloud_a.to_vertex_map(&points, cloud_b), files)
+        let map = cloud_a.to_vertex_map(&result.map, cloud_b)?;
+        (result, map, files)
     } else {
         let result = match_shapes(a, b, &options, &mut StageSpinner::new(true))
             .map_err(|e| pipeline_error(e, &a_file, &b_file))?;
-        let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
+        let map = result.map.clone();
         (result, map, Vec::new())
     };
     write_map(&map_file, &map)?;
@@ -149,8 +149,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 fn score_against(
     a: &TriMesh,
     b: &TriMesh,
-    truth: &[u32],
-    map: &[u32],
+    truth: &PointMap,
+    map: &PointMap,
 ) -> Result<(f64, usize), CliError> {
     let score = TruthScorer::new(a, b, truth, SCORE_STRIDE)?.score(map, "demo map")?;
     Ok((score.direct.mean, score.n_points))

@@ -95,8 +95,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     let result = match_shapes(&a, &b, &options, &mut StageSpinner::new(args.quiet))
         .map_err(|e| pipeline_error(e, a_path, b_path))?;
-    let map: Vec<u32> = result.map.iter().map(|&v| v as u32).collect();
-    write_map(&out, &map)?;
+    write_map(&out, &result.map)?;
     if !args.quiet {
         report_repairs((a_path, b_path), &result);
     }
@@ -112,7 +111,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         eprintln!(
             "wrote {} ({} vertices of A, {} many-to-one) in {:.2} s",
             out.display(),
-            map.len(),
+            result.map.len(),
             result.many_to_one,
             start.elapsed().as_secs_f64()
         );
