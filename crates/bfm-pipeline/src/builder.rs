@@ -7,9 +7,10 @@ use bfm_descriptors::Descriptor;
 use bfm_laplace::Discretization;
 use bfm_spectral::Eigensolver;
 
-use crate::matcher::{Matcher, Plugged};
+use crate::matcher::{Matcher, Plugged, PluggedRefinement};
 use crate::options::MatchOptions;
 use crate::parts::DistanceMethod;
+use crate::pointmap::Refinement;
 use crate::recovery::Recovery;
 use crate::round::Round;
 use crate::solve::EnergyTerm;
@@ -100,6 +101,14 @@ impl MatcherBuilder {
     /// ([`Matcher::rounds`]).
     pub fn rounds(mut self, rounds: Vec<Round>) -> Self {
         self.plugged.rounds = Some(rounds);
+        self
+    }
+
+    /// The refinement of every candidate and of the final map, in place of the built-in one
+    /// ([`crate::Refinement`]; the start search's screening calls it with the screening's
+    /// reduced options, [`crate::MatchOptions::screening`]).
+    pub fn refinement(mut self, refinement: impl Refinement + 'static) -> Self {
+        self.plugged.refinement = Some(PluggedRefinement(Arc::new(refinement)));
         self
     }
 

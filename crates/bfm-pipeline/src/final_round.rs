@@ -11,7 +11,7 @@ use crate::candidate::{CandidateScore, Screened, Start};
 use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
 use crate::options::{MatchOptions, SelectionRule, StartSearch};
-use crate::pointmap::refine_chosen;
+use crate::pointmap::{refine_chosen_with, BuiltinRefinement, Refinement};
 use crate::recovery::Recovery;
 use crate::select::{eligible, map_overlap, overlap_waived};
 use crate::shape::PreparedShape;
@@ -62,6 +62,31 @@ pub fn final_round(
     chosen: usize,
     options: &MatchOptions,
     recovery: &Recovery,
+) -> Result<FinalRound, PipelineError> {
+    final_round_with(
+        a,
+        b,
+        problem,
+        starts,
+        screened,
+        chosen,
+        options,
+        recovery,
+        &BuiltinRefinement,
+    )
+}
+
+/// [`final_round`] with the entrants refined by `refinement`.
+pub(crate) fn final_round_with(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    problem: &FmapProblem,
+    starts: &[Start],
+    screened: &[Screened],
+    chosen: usize,
+    options: &MatchOptions,
+    recovery: &Recovery,
+    refinement: &dyn Refinement,
 ) -> Result<FinalRound, PipelineError> {
     let search = &options.search;
     let rank = search.rule.rank;
@@ -114,7 +139,8 @@ pub fn final_round(
     let mut entrants = jobs
         .into_par_iter()
         .map(|(start, screened, original)| {
-            let (c, map) = refine_chosen(a, b, &start, screened, options, recovery)?;
+            let (c, map) =
+                refine_chosen_with(a, b, &start, screened, options, recovery, refinement)?;
             Ok(Entrant {
                 start,
                 c,

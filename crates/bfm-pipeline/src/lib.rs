@@ -119,7 +119,7 @@ pub use options::{
 };
 pub use orientation::{face_orientations, orientation_agreement};
 pub use parts::{BuiltinDistances, DistanceMethod, Distances, ShapeParts};
-pub use pointmap::{point_map, refine, refine_chosen};
+pub use pointmap::{point_map, refine, refine_chosen, BuiltinRefinement, Refinement};
 pub use progress::{Progress, Silent, Stage, Timings};
 pub use recovery::Recovery;
 pub use result::MatchResult;

@@ -2,6 +2,8 @@
 //! map → refinement → the map on the input's vertices; [`Matcher`] holds the options and
 //! the plugged-in parts, the free functions run it with the built-in parts.
 
+use std::sync::Arc;
+
 use bfm_mesh::ShapeRef;
 use bfm_spectral::SpectralBasis;
 
@@ -14,7 +16,7 @@ use crate::input::{conditioned_landmarks, Repairs};
 use crate::options::MatchOptions;
 use crate::orientation::orientation_agreement;
 use crate::parts::ShapeParts;
-use crate::pointmap::{point_map, refine_chosen};
+use crate::pointmap::{point_map, refine_chosen_with, BuiltinRefinement, Refinement};
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::recovery::Recovery;
 use crate::result::MatchResult;
@@ -58,6 +60,18 @@ pub(crate) struct Plugged {
     pub(crate) parts: ShapeParts,
     /// The start search's rounds, in place of those the options describe.
     pub(crate) rounds: Option<Vec<Round>>,
+    /// The refinement, in place of the built-in one.
+    pub(crate) refinement: Option<PluggedRefinement>,
+}
+
+/// A refinement of one's own, as the matcher holds it.
+#[derive(Clone)]
+pub(crate) struct PluggedRefinement(pub(crate) Arc<dyn Refinement>);
+
+impl std::fmt::Debug for PluggedRefinement {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Refinement(plugged in)")
+    }
 }
 
 impl Matcher {
@@ -93,6 +107,15 @@ impl Matcher {
             ));
         }
         Ok(plan)
+    }
+
+    /// The refinement every candidate and the final map are refined by: the plugged-in one
+    /// ([`crate::MatcherBuilder::refinement`]) or [`BuiltinRefinement`].
+    pub fn refinement(&self) -> &dyn Refinement {
+        match &self.plugged.refinement {
+            Some(refinement) => refinement.0.as_ref(),
+            None => &BuiltinRefinement,
+        }
     }
 
     /// The descriptor families of one's own appended to the options' built-in ones.
@@ -256,6 +279,7 @@ fn match_conditioned(
         constraints: &constraints,
         options,
         recovery,
+        refinement: matcher.refinement(),
         terms: &matcher.plugged.terms,
     };
     let SearchOutcome {
@@ -283,7 +307,15 @@ fn match_conditioned(
         let chosen = starts.swap_remove(index);
         let initial_map = initial(&chosen, progress, &mut timings)?;
         let (fmap, map) = timed(Stage::Refinement, progress, &mut timings, || {
-            refine_chosen(a, b, &chosen, screened.get(index), options, recovery)
+            refine_chosen_with(
+                a,
+                b,
+                &chosen,
+                screened.get(index),
+                options,
+                recovery,
+                matcher.refinement(),
+            )
         })?;
         (chosen, initial_map, fmap, map, Vec::new())
     };

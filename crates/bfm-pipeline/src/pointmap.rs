@@ -1,4 +1,5 @@
-//! Point maps from functional maps: the recovery method and the refinement.
+//! Point maps from functional maps: the recovery method and the refinement (built in, or
+//! one's own through [`Refinement`]).
 
 use bfm_assign::{NearestNeighbor, PointMapRecovery};
 use bfm_mesh::PointMap;
@@ -110,6 +111,19 @@ pub fn refine_chosen(
     options: &MatchOptions,
     recovery: &Recovery,
 ) -> Result<(Array2<f64>, PointMap), PipelineError> {
+    refine_chosen_with(a, b, start, screened, options, recovery, &BuiltinRefinement)
+}
+
+/// [`refine_chosen`] by `refinement`.
+pub(crate) fn refine_chosen_with(
+    a: &PreparedShape,
+    b: &PreparedShape,
+    start: &Start,
+    screened: Option<&Screened>,
+    options: &MatchOptions,
+    recovery: &Recovery,
+    refinement: &dyn Refinement,
+) -> Result<(Array2<f64>, PointMap), PipelineError> {
     match (screened, options.refine.regrow) {
         (Some(screened), Some(regrow)) if options.refine.kind.grows() => {
             let (k_rows, k_cols) = screened.c.dim();
@@ -119,8 +133,46 @@ pub fn refine_chosen(
                 .saturating_sub(regrow)
                 .max(options.basis.k_fmap);
             let leading = screened.c.slice(s![..k.min(k_rows), ..k.min(k_cols)]);
-            refine(a, b, leading, options, recovery)
+            refinement.refine(a, b, leading, options, recovery)
         }
-        _ => refine(a, b, start.c.view(), options, recovery),
+        _ => refinement.refine(a, b, start.c.view(), options, recovery),
+    }
+}
+
+/// The refinement stage of the matcher, replaceable by one's own
+/// ([`crate::MatcherBuilder::refinement`]): a functional map of the pair in, the refined
+/// map and its point map A → B out. The matcher calls it on every candidate it refines —
+/// the screening of the start search (with [`MatchOptions::screening`]'s reduced options),
+/// the final round's entrants and the chosen start — so a refinement should honour
+/// `options.refine` and `options.basis.k` (the size to grow to), and recover its point map
+/// by `recovery` ([`point_map`]). The built-in is [`BuiltinRefinement`].
+pub trait Refinement: Send + Sync {
+    /// The refined functional map of `c` (`k_a × k_b`, coefficients on B to coefficients on
+    /// A) and its point map A → B.
+    fn refine(
+        &self,
+        a: &PreparedShape,
+        b: &PreparedShape,
+        c: ArrayView2<'_, f64>,
+        options: &MatchOptions,
+        recovery: &Recovery,
+    ) -> Result<(Array2<f64>, PointMap), PipelineError>;
+}
+
+/// The built-in refinement: [`refine`] (ZoomOut, ICP, bijective ZoomOut or none, as
+/// `options.refine.kind` names).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BuiltinRefinement;
+
+impl Refinement for BuiltinRefinement {
+    fn refine(
+        &self,
+        a: &PreparedShape,
+        b: &PreparedShape,
+        c: ArrayView2<'_, f64>,
+        options: &MatchOptions,
+        recovery: &Recovery,
+    ) -> Result<(Array2<f64>, PointMap), PipelineError> {
+        refine(a, b, c, options, recovery)
     }
 }

@@ -9,9 +9,9 @@ use rayon::prelude::*;
 use crate::candidate::{CandidateScore, Screened, Start};
 use crate::error::PipelineError;
 use crate::extrinsic::ExtrinsicScore;
-use crate::final_round::{final_round, unconfirmed, FinalRound};
+use crate::final_round::{final_round_with, unconfirmed, FinalRound};
 use crate::options::MatchOptions;
-use crate::pointmap::refine;
+use crate::pointmap::Refinement;
 use crate::progress::{timed, Progress, Stage, Timings};
 use crate::recovery::Recovery;
 use crate::round::{CandidateSource, Round, RoundRefinement, RoundTrigger};
@@ -20,7 +20,7 @@ use crate::solve::UserTerms;
 use crate::starts::{lowest_sign_starts, oriented_solve, scored};
 
 /// What a start search runs on: the pair, its functional-map problem and constraints, the
-/// options, the recovery and the user's energy terms.
+/// options, the recovery, the refinement and the user's energy terms.
 pub(crate) struct Search<'a> {
     pub a: &'a PreparedShape,
     pub b: &'a PreparedShape,
@@ -28,6 +28,7 @@ pub(crate) struct Search<'a> {
     pub constraints: &'a ConstraintSet,
     pub options: &'a MatchOptions,
     pub recovery: &'a Recovery,
+    pub refinement: &'a dyn Refinement,
     pub terms: &'a UserTerms,
 }
 
@@ -86,7 +87,7 @@ impl Search<'_> {
                     let mut options = self.options.clone();
                     (options.search.finalists, options.search.repair) = finals(&round.sources);
                     let full = timed(Stage::Refinement, progress, timings, || {
-                        final_round(
+                        final_round_with(
                             self.a,
                             self.b,
                             self.problem,
@@ -95,6 +96,7 @@ impl Search<'_> {
                             outcome.chosen,
                             &options,
                             self.recovery,
+                            self.refinement,
                         )
                     })?;
                     outcome.full = Some(full);
@@ -167,7 +169,10 @@ impl Search<'_> {
         let new = &outcome.starts[outcome.screened.len()..];
         let refined = new
             .par_iter()
-            .map(|start| refine(a, b, start.c.view(), &screening, self.recovery))
+            .map(|start| {
+                self.refinement
+                    .refine(a, b, start.c.view(), &screening, self.recovery)
+            })
             .collect::<Result<Vec<_>, PipelineError>>()?;
         let mut refined = refined.into_iter();
         let score = |candidate, reference: Option<&PointMap>| {

@@ -1,7 +1,8 @@
 //! The matcher built from parts, from outside the crate: a plugged-in point-map recovery
 //! is the one used (whatever its name), as are a plugged-in eigensolver, distance method
-//! and energy term, plugged-in start search rounds run as the options they describe, and
-//! the free functions equal the matcher of their options.
+//! and energy term; a plugged-in refinement refines every candidate, plugged-in start
+//! search rounds run as the options they describe, and the free functions equal the
+//! matcher of their options.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -473,4 +474,61 @@ fn plugged_in_rounds_run_as_the_options_they_describe() {
         error.contains("start search round 1: a round that refines fully must be the last"),
         "{error}"
     );
+}
+
+/// No refinement at all: the point map of the map given, counting its calls.
+struct Unrefined {
+    calls: Arc<AtomicUsize>,
+}
+
+impl bfm_pipeline::Refinement for Unrefined {
+    fn refine(
+        &self,
+        a: &PreparedShape,
+        b: &PreparedShape,
+        c: ArrayView2<'_, f64>,
+        _options: &MatchOptions,
+        recovery: &Recovery,
+    ) -> Result<(Array2<f64>, bfm_pipeline::PointMap), bfm_pipeline::PipelineError> {
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        let map = bfm_pipeline::point_map(a, b, c, recovery.method())?;
+        Ok((c.to_owned(), map))
+    }
+}
+
+#[test]
+fn a_plugged_in_refinement_refines_every_candidate_and_the_final_map() {
+    use bfm_pipeline::RefineKind;
+    let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
+    let (a, b) = (pair.a.mesh(), pair.b.mesh());
+    let options = MatchOptions {
+        refine: RefineOptions {
+            extrinsic_weight: 0.0,
+            ..small().refine
+        },
+        ..small()
+    };
+    let calls = Arc::new(AtomicUsize::new(0));
+    let plugged = Matcher::builder()
+        .options(options.clone())
+        .refinement(Unrefined {
+            calls: calls.clone(),
+        })
+        .build()
+        .match_shapes(a, b, &mut Silent)
+        .unwrap();
+    // The same as the built-in matcher with no refinement, screening included.
+    let none = MatchOptions {
+        refine: RefineOptions {
+            kind: RefineKind::None,
+            ..options.refine.clone()
+        },
+        ..options
+    };
+    let unrefined = match_shapes(a, b, &none, &mut Silent).unwrap();
+    assert_eq!(plugged.map, unrefined.map);
+    assert_eq!(plugged.candidates, unrefined.candidates);
+    // Called once per screened candidate and once per final map.
+    let refined = plugged.candidates.len() + plugged.finalists.len().max(1);
+    assert_eq!(calls.load(Ordering::Relaxed), refined);
 }

@@ -44,6 +44,6 @@ pub mod prelude {
     pub use bfm_geodesic::DistanceSolver;
     pub use bfm_laplace::Discretization;
     pub use bfm_mesh::PointMap;
-    pub use bfm_pipeline::{DistanceMethod, EnergyTerm, Progress};
+    pub use bfm_pipeline::{DistanceMethod, EnergyTerm, Progress, Refinement};
     pub use bfm_spectral::{Basis, Eigensolver};
 }
