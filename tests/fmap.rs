@@ -46,11 +46,7 @@ fn pair() -> &'static Pair {
 fn shuffled_copy(mesh: &TriMesh) -> (TriMesh, PointMap, PointMap) {
     let n = mesh.n_vertices();
     let perm = PointMap::from_indices((0..n).map(|i| (i * 7919 + 13) % n), n).unwrap();
-    let mut inverse = vec![0; n];
-    for (i, old) in perm.iter().enumerate() {
-        inverse[old] = i;
-    }
-    let inverse = PointMap::from_indices(inverse, n).unwrap();
+    let inverse = perm.inverse().unwrap();
     let vertices = perm.iter().map(|old| mesh.vertices()[old]).collect();
     let faces = mesh
         .faces()

@@ -52,6 +52,16 @@ pub enum PointMapError {
         /// Number of vertices of the target.
         n_target: usize,
     },
+    /// [`PointMap::inverse`] of a map that is not a bijection.
+    #[error("a map from {n_source} vertices into {n_target} is not one-to-one and onto (target vertex {target})")]
+    NotBijective {
+        /// A target vertex hit twice, or the first size beyond the smaller one.
+        target: usize,
+        /// Number of source vertices.
+        n_source: usize,
+        /// Number of target vertices.
+        n_target: usize,
+    },
     /// [`PointMap::compose`] of a map into a target of one size with a map from a source
     /// of another.
     #[error("cannot compose a map into {n_target} vertices with a map from {n_source} vertices")]
@@ -176,6 +186,33 @@ impl PointMap {
         })
     }
 
+    /// The inverse of a bijection: the map sending `target(v)` back to `v`. Errors: the map
+    /// is not one-to-one and onto (a target vertex is hit twice or not at all, or the
+    /// sizes differ).
+    pub fn inverse(&self) -> Result<PointMap, PointMapError> {
+        let not_bijective = |target: usize| PointMapError::NotBijective {
+            target,
+            n_source: self.len(),
+            n_target: self.n_target,
+        };
+        if self.len() != self.n_target {
+            return Err(not_bijective(self.n_target.min(self.len())));
+        }
+        let mut inverse = vec![u32::MAX; self.n_target];
+        for (v, &t) in self.targets.iter().enumerate() {
+            let slot = &mut inverse[t as usize];
+            if *slot != u32::MAX {
+                return Err(not_bijective(t as usize));
+            }
+            // `v` is below `len() = n_target ≤ 2^32`, so it fits.
+            *slot = u32::try_from(v).map_err(|_| not_bijective(t as usize))?;
+        }
+        Ok(Self {
+            targets: inverse,
+            n_target: self.len(),
+        })
+    }
+
     /// Number of entries that share their target with another entry: `len − |image|` (0
     /// for an injective map).
     pub fn many_to_one(&self) -> usize {
@@ -279,5 +316,26 @@ mod tests {
             (&[1, 1, 0, 0, 1][..], 2)
         );
         assert_eq!(composed.into_vec(), [1, 1, 0, 0, 1]);
+    }
+
+    #[test]
+    fn a_bijection_composes_with_its_inverse_to_the_identity() {
+        let perm = PointMap::new(vec![2, 0, 3, 1], 4).unwrap();
+        let inverse = perm.inverse().unwrap();
+        assert_eq!(inverse.as_slice(), [1, 3, 0, 2]);
+        assert_eq!(perm.compose(&inverse).unwrap(), PointMap::identity(4));
+        assert_eq!(inverse.compose(&perm).unwrap(), PointMap::identity(4));
+        // Not one-to-one, not onto, or of other sizes: no inverse.
+        let twice = PointMap::new(vec![2, 0, 2, 1], 4).unwrap();
+        assert_eq!(
+            twice.inverse().unwrap_err().to_string(),
+            "a map from 4 vertices into 4 is not one-to-one and onto (target vertex 2)"
+        );
+        assert!(PointMap::new(vec![0, 1], 3).unwrap().inverse().is_err());
+        assert!(PointMap::new(vec![0, 1, 1], 2).unwrap().inverse().is_err());
+        assert_eq!(
+            PointMap::identity(0).inverse().unwrap(),
+            PointMap::identity(0)
+        );
     }
 }

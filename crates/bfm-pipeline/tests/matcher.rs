@@ -24,6 +24,18 @@ fn small() -> MatchOptions {
     }
 }
 
+/// [`small`] without the extrinsic alignment: the final map is then the refinement's (and
+/// the recovery's) map of the final functional map.
+fn small_unaligned() -> MatchOptions {
+    MatchOptions {
+        refine: RefineOptions {
+            extrinsic_weight: 0.0,
+            ..small().refine
+        },
+        ..small()
+    }
+}
+
 /// Plain nearest neighbour under the built-in method's name, counting its calls.
 struct CountingNearest {
     calls: Arc<AtomicUsize>,
@@ -49,15 +61,7 @@ impl PointMapRecovery for CountingNearest {
 fn a_plugged_in_recovery_gives_every_point_map_even_under_a_built_in_name() {
     let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    // No extrinsic alignment: the final map is then the recovery's map of the final
-    // functional map.
-    let options = MatchOptions {
-        refine: RefineOptions {
-            extrinsic_weight: 0.0,
-            ..small().refine
-        },
-        ..small()
-    };
+    let options = small_unaligned();
     let calls = Arc::new(AtomicUsize::new(0));
     let matcher = MatcherBuilder::default()
         .options(options.clone())
@@ -501,13 +505,7 @@ fn a_plugged_in_refinement_refines_every_candidate_and_the_final_map() {
     use bfm_pipeline::RefineKind;
     let pair = bfm_shapes::pose_pair(1200, 2).unwrap();
     let (a, b) = (pair.a.mesh(), pair.b.mesh());
-    let options = MatchOptions {
-        refine: RefineOptions {
-            extrinsic_weight: 0.0,
-            ..small().refine
-        },
-        ..small()
-    };
+    let options = small_unaligned();
     let calls = Arc::new(AtomicUsize::new(0));
     let plugged = Matcher::builder()
         .options(options.clone())

@@ -185,11 +185,7 @@ fn colors_transferred_through_a_permutation_render_identically() {
     let n = b.n_vertices();
     // A is B with its vertices renumbered: vertex v of A is vertex perm(v) of B.
     let perm = PointMap::from_indices((0..n).map(|v| (v * 7 + 3) % n), n).unwrap();
-    let mut inverse = vec![0; n];
-    for (a, bv) in perm.iter().enumerate() {
-        inverse[bv] = a;
-    }
-    let inverse = PointMap::from_indices(inverse, n).unwrap();
+    let inverse = perm.inverse().unwrap();
     let a = TriMesh::new(
         perm.iter().map(|bv| b.vertices()[bv]).collect(),
         b.faces()

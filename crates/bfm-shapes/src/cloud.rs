@@ -36,14 +36,10 @@ impl VertexCloud {
         order.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
         let order = PointMap::new(order, n).expect("a permutation of the vertices");
         let points = order.iter().map(|v| mesh.vertices()[v]).collect();
-        let mut point_of = vec![0; n];
-        for (i, v) in order.iter().enumerate() {
-            point_of[v] = i;
-        }
         Self {
             cloud: PointCloud::new(points).expect("a mesh's vertices make a valid cloud"),
+            point_of: order.inverse().expect("a permutation has an inverse"),
             order,
-            point_of: PointMap::from_indices(point_of, n).expect("the inverse permutation"),
         }
     }
 
