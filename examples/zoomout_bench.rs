@@ -1,9 +1,12 @@
-//! Timing of nearest-neighbour search (kd-tree vs blocked brute force, by dimension) and of
+//! Timing of nearest-neighbour search (kd-tree, blocked brute force and ball tree, by
+//! dimension) and of
 //! ZoomOut on a benchmark pair, with the start map fitted to the ground truth.
 //!
 //! ```text
-//! cargo run --release --example zoomout_bench -- [DATASET_DIR] [A] [B] [K0] [NIT]
+//! cargo run --release --example zoomout_bench -- [DATASET_DIR] [A] [B] [K0] [NIT] [ROWS]
 //! ```
+//! ROWS (comma-separated row counts, `all` for every vertex): only the nearest-neighbour
+//! tables, at these sizes.
 //! Defaults: ../shared/data/TOSCA_Isometric, cat0, cat1, K0 = 20, NIT = 70 (pyFM's
 //! `zoomout_refine(FM, nit=70, step=1)`: 20 → 90 functions). N = A, M = B; the start map
 //! is the least-squares fit of the ground-truth template pairs at K0 functions.
@@ -80,12 +83,19 @@ fn main() {
     );
     println!("threads: {}", rayon_threads());
 
-    for rows in [
-        mesh_n.n_vertices().min(mesh_m.n_vertices()),
-        2000,
-        1000,
-        500,
-    ] {
+    let all = mesh_n.n_vertices().min(mesh_m.n_vertices());
+    if let Some(sizes) = args.get(5) {
+        for rows in sizes.split(',') {
+            let rows = if rows == "all" {
+                all
+            } else {
+                rows.parse().expect("ROWS")
+            };
+            nn_table(&basis_m, &basis_n, &vts_m, &vts_n, rows.min(all));
+        }
+        return;
+    }
+    for rows in [all, 2000, 1000, 500] {
         nn_table(&basis_m, &basis_n, &vts_m, &vts_n, rows);
     }
 
@@ -154,8 +164,14 @@ fn nn_table(
     let spread = |n: usize| -> Vec<usize> { (0..rows).map(|i| i * n / rows).collect() };
     let (rows_m, rows_n) = (spread(basis_m.n()), spread(basis_n.n()));
     println!("\nnearest neighbour, {rows} queries into {rows} points (ms, best of 3):");
-    println!("{:>5} {:>10} {:>12}", "dim", "kd-tree", "brute force");
+    println!(
+        "{:>5} {:>10} {:>12} {:>10}",
+        "dim", "kd-tree", "brute force", "ball tree"
+    );
     for d in [5, 10, 15, 20, 25, 30, 40, 50, 60, 80, 100] {
+        if rows > 20_000 && d < 20 {
+            continue;
+        }
         let c = fit(basis_m, basis_n, vts_m, vts_n, d);
         let targets = basis_m
             .eigenvectors()
@@ -175,10 +191,15 @@ fn nn_table(
                 })
                 .fold(f64::INFINITY, f64::min)
         };
+        let kd = if d <= 30 {
+            format!("{:.1}", time(Search::KdTree))
+        } else {
+            "—".into()
+        };
         println!(
-            "{d:>5} {:>10.1} {:>12.1}",
-            time(Search::KdTree),
-            time(Search::BruteForce)
+            "{d:>5} {kd:>10} {:>12.1} {:>10.1}",
+            time(Search::BruteForce),
+            time(Search::BallTree)
         );
     }
 }

@@ -7,7 +7,9 @@
 //! rows of `Φ_M Cᵀ` (the step of ZoomOut and pyFM's `FM_to_p2p`).
 //!
 //! - [`NearestNeighbor`]: exact nearest neighbour ([`Search`]: a run-time-dimension kd-tree
-//!   up to [`kd_tree_max_dim`] dimensions, a blocked parallel brute force above).
+//!   up to [`kd_tree_max_dim`] dimensions, a blocked parallel brute force above, and from
+//!   [`ball_tree_min_targets`] points a tree of balls around Voronoi cells; all give the
+//!   same indices).
 //! - [`AugmentedNearestNeighbor`]: the same with per-vertex feature columns appended to
 //!   both embeddings.
 //! - [`ExactAssignment`]: the optimal linear assignment of the squared distances (a
@@ -39,6 +41,7 @@
 use bfm_openblas as _;
 
 mod balanced;
+mod balltree;
 mod brute;
 mod error;
 mod exact;
@@ -62,4 +65,4 @@ pub use kdtree::KdTree;
 pub use ndarray;
 pub use nn::{AugmentedNearestNeighbor, NearestNeighbor};
 pub use recovery::{target_embedding, PointMapRecovery};
-pub use search::{kd_tree_max_dim, nearest_rows, Search};
+pub use search::{ball_tree_min_targets, kd_tree_max_dim, nearest_rows, Search};
