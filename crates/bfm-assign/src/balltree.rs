@@ -42,9 +42,11 @@ struct Node {
     radius: f64,
     start: usize,
     end: usize,
-    /// The centres of the children, one row each (`children × d`, row-major, contiguous
-    /// for the query's scan).
-    child_centres: Vec<f64>,
+    /// The centres of the children less the root's centre, in single precision, one row
+    /// each (`children × d`, row-major, contiguous for the query's scan).
+    child_centres: Vec<f32>,
+    /// The norms of the children's centres less the root's centre (`f64`).
+    child_norms: Vec<f64>,
     /// The distances between the children's centres (`children × children`, row-major).
     child_gaps: Vec<f64>,
     /// The Voronoi cells of the node's samples; none for a leaf.
@@ -60,6 +62,8 @@ pub(crate) struct BallTree {
     ids: Vec<usize>,
     root_centre: Vec<f64>,
     root: Node,
+    /// The scale of the single-precision centres (a power of two).
+    unit: f64,
 }
 
 impl BallTree {
@@ -72,7 +76,19 @@ impl BallTree {
             .for_each(|(i, row)| row.iter_mut().zip(targets.row(i)).for_each(|(s, v)| *s = v));
         let mut ids: Vec<usize> = (0..n).collect();
         let mean = mean_of(&rows, d, &ids);
-        let root = build(&rows, d, &mut ids, 0, &mean);
+        // The single-precision centres are scaled by a power of two that brings the root's
+        // radius to about 1 (no overflow or underflow of their squares).
+        let radius = rows
+            .par_chunks(d)
+            .map(|x| squared(x, &mean))
+            .reduce(|| 0.0, f64::max)
+            .sqrt();
+        let unit = if radius > 0.0 && radius.is_finite() {
+            2f64.powi(-(radius.log2().ceil().clamp(-1000.0, 1000.0) as i32))
+        } else {
+            1.0
+        };
+        let root = build(&rows, d, &mut ids, 0, &mean, (&mean, unit));
         let points: Vec<f64> = ids
             .iter()
             .flat_map(|&i| rows[i * d..(i + 1) * d].iter().copied())
@@ -83,6 +99,7 @@ impl BallTree {
             ids,
             root_centre: mean,
             root,
+            unit,
         }
     }
 
@@ -93,10 +110,16 @@ impl BallTree {
             .into_par_iter()
             .with_min_len(32)
             .map_init(
-                || (vec![0.0; self.d], BinaryHeap::new(), vec![0.0; BRANCH]),
-                |(q, queue, to_centre), i| {
+                || Scratch {
+                    q: vec![0.0; self.d],
+                    q32: vec![0.0; self.d],
+                    queue: BinaryHeap::new(),
+                    to_centre: vec![(0.0, 0.0); BRANCH],
+                },
+                |scratch, i| {
+                    let q = &mut scratch.q;
                     q.iter_mut().zip(queries.row(i)).for_each(|(s, v)| *s = v);
-                    self.nearest(q, queue, to_centre)
+                    self.nearest(scratch)
                 },
             )
             .collect()
@@ -137,13 +160,28 @@ impl BallTree {
     /// The original index of the target nearest to `q`: the nodes in increasing order of
     /// their bound `‖q − c‖ − r` (best first), until the next bound exceeds the best
     /// distance found. `queue` is scratch space.
-    fn nearest<'a>(
-        &'a self,
-        q: &[f64],
-        queue: &mut BinaryHeap<Pending<'a>>,
-        to_centre: &mut [f64],
-    ) -> usize {
+    fn nearest<'a>(&'a self, scratch: &mut Scratch<'a>) -> usize {
+        let Scratch {
+            q,
+            q32,
+            queue,
+            to_centre,
+        } = scratch;
+        let q: &[f64] = q;
+        let unit = self.unit;
+        for ((s, v), o) in q32.iter_mut().zip(q).zip(&self.root_centre) {
+            *s = ((v - o) * unit) as f32;
+        }
         let to_root = squared(&self.root_centre, q).sqrt();
+        // The single-precision distances to the centres: relative rounding `γ` of the sum
+        // (twice the `(d + 2) u` of a sum of `d` rounded squares of rounded differences,
+        // `u = 2⁻²⁴`), and the rounding of the inputs to single precision, which moves the
+        // difference vector by at most `u (‖q‖ + ‖c‖)` (doubled).
+        let rounding = f64::from(f32::EPSILON) / 2.0;
+        let gamma = 2.0 * (self.d as f64 + 2.0) * rounding;
+        let shift = 2.0 * rounding;
+        // Far below the scaled root radius (about 1): covers underflow.
+        let floor = 1e-15;
         let slack = MARGIN * (to_root + self.root.radius);
         // Below the rounding of a squared distance among these points.
         let tiny = slack * slack;
@@ -175,27 +213,40 @@ impl BallTree {
             }
             let b = node.children.len();
             let to_centre = &mut to_centre[..b];
-            for (t, centre) in to_centre
+            let q_norm = to_root;
+            for ((t, centre), &c_norm) in to_centre
                 .iter_mut()
                 .zip(node.child_centres.chunks_exact(self.d))
+                .zip(&node.child_norms)
             {
-                *t = squared(centre, q);
+                let s = f64::from(lane_squared(centre, &q32[..]));
+                let widen = shift * (q_norm + c_norm) * unit + floor;
+                // The true distance lies in `[lower, upper]` (nothing known when the
+                // single-precision square overflows).
+                *t = if s.is_finite() {
+                    let lower = ((s / (1.0 + gamma)).sqrt() - widen).max(0.0);
+                    let upper = (s / (1.0 - gamma)).sqrt() + widen;
+                    (lower / unit, upper / unit)
+                } else {
+                    (0.0, f64::INFINITY)
+                };
             }
             let nearest = (0..b)
-                .min_by(|&i, &j| to_centre[i].total_cmp(&to_centre[j]))
+                .min_by(|&i, &j| to_centre[i].1.total_cmp(&to_centre[j].1))
                 .unwrap_or(0);
+            let near = to_centre[nearest].1;
             for (i, child) in node.children.iter().enumerate() {
-                let ball = to_centre[i].sqrt() - child.radius;
+                let (lower, upper) = to_centre[i];
+                let ball = lower - child.radius;
                 // The cell's points are on the far side of the bisector between its centre
-                // and the query's nearest centre.
+                // and the query's nearest centre (up to the rounding of the assignment).
                 let gap = node.child_gaps[i * b + nearest];
                 let plane = if i == nearest || gap <= 0.0 {
                     f64::NEG_INFINITY
                 } else {
-                    let rounding = MARGIN
-                        * (to_centre[i] + to_centre[nearest] + child.radius * child.radius)
-                        / gap;
-                    (to_centre[i] - to_centre[nearest]) / (2.0 * gap) - rounding
+                    let rounding =
+                        MARGIN * (upper * upper + near * near + child.radius * child.radius) / gap;
+                    (lower * lower - near * near) / (2.0 * gap) - rounding
                 };
                 let bound = ball.max(plane).max(bound);
                 if bound - slack <= best.1.sqrt() {
@@ -205,6 +256,16 @@ impl BallTree {
         }
         best.0
     }
+}
+
+/// The buffers of one thread's queries.
+struct Scratch<'a> {
+    q: Vec<f64>,
+    /// The query less the root's centre, in single precision.
+    q32: Vec<f32>,
+    queue: BinaryHeap<Pending<'a>>,
+    /// Per child of the node at hand, bounds `(lower, upper)` of its centre's distance.
+    to_centre: Vec<(f64, f64)>,
 }
 
 /// `Σ_l (x_l − q_l)²` in column order when it is at most `best` (ties included), `None`
@@ -226,20 +287,30 @@ fn distance_at_most(x: &[f64], q: &[f64], best: f64) -> Option<f64> {
 /// `‖a − b‖²` summed in eight interleaved lanes (vectorized; not in column order, so
 /// within a relative `d · 2⁻⁵²` or so of the column-order sum).
 fn squared(a: &[f64], b: &[f64]) -> f64 {
-    let mut lanes = [0.0f64; 8];
+    lane_squared(a, b)
+}
+
+/// `‖a − b‖²` in eight interleaved lanes, in the precision of the inputs.
+fn lane_squared<T>(a: &[T], b: &[T]) -> T
+where
+    T: Copy
+        + Default
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<Output = T>,
+{
+    let mut lanes = [T::default(); 8];
     let (ac, bc) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f64 = ac
-        .remainder()
-        .iter()
-        .zip(bc.remainder())
-        .map(|(x, y)| (x - y) * (x - y))
-        .sum();
+    let mut tail = T::default();
+    for (&x, &y) in ac.remainder().iter().zip(bc.remainder()) {
+        tail = tail + (x - y) * (x - y);
+    }
     for (x, y) in ac.zip(bc) {
         for l in 0..8 {
-            lanes[l] += (x[l] - y[l]) * (x[l] - y[l]);
+            lanes[l] = lanes[l] + (x[l] - y[l]) * (x[l] - y[l]);
         }
     }
-    lanes.iter().sum::<f64>() + tail
+    lanes.iter().fold(T::default(), |s, &v| s + v) + tail
 }
 
 /// The mean of the rows `ids` of `rows` (`d` columns).
@@ -259,7 +330,14 @@ fn mean_of(rows: &[f64], d: usize, ids: &[usize]) -> Vec<f64> {
 /// contiguous range. An inner node's children are the Voronoi cells of [`BRANCH`]
 /// farthest-point samples of its points (the first the point farthest from `centre`), each
 /// around its sample.
-fn build(rows: &[f64], d: usize, ids: &mut [usize], start: usize, centre: &[f64]) -> Node {
+fn build(
+    rows: &[f64],
+    d: usize,
+    ids: &mut [usize],
+    start: usize,
+    centre: &[f64],
+    (origin, unit): (&[f64], f64),
+) -> Node {
     let row = |i: usize| &rows[i * d..(i + 1) * d];
     let radius = ids
         .iter()
@@ -272,6 +350,7 @@ fn build(rows: &[f64], d: usize, ids: &mut [usize], start: usize, centre: &[f64]
         start,
         end,
         child_centres: Vec::new(),
+        child_norms: Vec::new(),
         child_gaps: Vec::new(),
         children: Vec::new(),
     };
@@ -330,9 +409,18 @@ fn build(rows: &[f64], d: usize, ids: &mut [usize], start: usize, centre: &[f64]
         cells.push((cell, start + counts[c], row(s)));
         rest = tail;
     }
-    let child_centres: Vec<f64> = samples
+    let child_centres: Vec<f32> = samples
         .iter()
-        .flat_map(|&s| row(s).iter().copied())
+        .flat_map(|&s| {
+            row(s)
+                .iter()
+                .zip(origin)
+                .map(move |(v, o)| ((v - o) * unit) as f32)
+        })
+        .collect();
+    let child_norms: Vec<f64> = samples
+        .iter()
+        .map(|&s| squared(row(s), origin).sqrt())
         .collect();
     let child_gaps: Vec<f64> = samples
         .iter()
@@ -342,12 +430,12 @@ fn build(rows: &[f64], d: usize, ids: &mut [usize], start: usize, centre: &[f64]
     let children = if end - start >= PARALLEL {
         cells
             .into_par_iter()
-            .map(|(cell, first, c)| build(rows, d, cell, first, c))
+            .map(|(cell, first, c)| build(rows, d, cell, first, c, (origin, unit)))
             .collect()
     } else {
         cells
             .into_iter()
-            .map(|(cell, first, c)| build(rows, d, cell, first, c))
+            .map(|(cell, first, c)| build(rows, d, cell, first, c, (origin, unit)))
             .collect()
     };
     Node {
@@ -355,6 +443,7 @@ fn build(rows: &[f64], d: usize, ids: &mut [usize], start: usize, centre: &[f64]
         start,
         end,
         child_centres,
+        child_norms,
         child_gaps,
         children,
     }
@@ -399,6 +488,37 @@ mod tests {
             let own = tree.nearest_rows(tr);
             assert!(own.iter().enumerate().all(|(i, &j)| i == j));
         }
+    }
+
+    #[test]
+    fn any_magnitude_finds_the_same_neighbours() {
+        let t = surface(3000, 24, 5);
+        let q = surface(300, 24, 6);
+        let unit = BallTree::new(Rows::new(t.view())).nearest_rows(Rows::new(q.view()));
+        assert_eq!(
+            unit,
+            nearest_rows_brute_force(Rows::new(t.view()), Rows::new(q.view()))
+        );
+        // Powers of two, so that the double-precision distances scale exactly; the
+        // single-precision squares of 2⁸⁰ overflow, those of 2⁻¹⁰⁰ underflow.
+        for scale in [
+            2f64.powi(80),
+            2f64.powi(-100),
+            2f64.powi(500),
+            2f64.powi(-500),
+        ] {
+            let (ts, qs) = (&t * scale, &q * scale);
+            let found = BallTree::new(Rows::new(ts.view())).nearest_rows(Rows::new(qs.view()));
+            assert_eq!(found, unit, "scale {scale}");
+        }
+        // Queries far outside the targets (not so far that the double-precision distances
+        // of different targets round to the same value).
+        let far = &q * 100.0;
+        let (tr, fr) = (Rows::new(t.view()), Rows::new(far.view()));
+        assert_eq!(
+            BallTree::new(tr).nearest_rows(fr),
+            nearest_rows_brute_force(tr, fr)
+        );
     }
 
     #[test]
