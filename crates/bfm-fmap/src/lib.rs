@@ -81,7 +81,7 @@ pub use error::FmapError;
 pub use lbfgs::{lbfgs, LbfgsOptions, LbfgsReport};
 /// The array crate of the public API (re-exported so users need not match its version).
 pub use ndarray;
-pub use orientation::orientation_operator;
+pub use orientation::{orientation_operator, OrientationOperators};
 pub use pointmap::{
     check_pointmap, fmap_from_correspondences, fmap_from_pointmap, least_squares_fmap,
     least_squares_fmap_with_gram,

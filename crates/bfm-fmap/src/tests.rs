@@ -297,6 +297,35 @@ fn orientation_operator_differentiates_along_the_rotated_gradient() {
 }
 
 #[test]
+fn orientation_operators_of_one_mesh_share_its_geometry() {
+    // One per-mesh part for both coordinate functions: ∂/∂y for f = x, −∂/∂x for f = y,
+    // and a function of the wrong length or with a NaN refused.
+    let mesh = flat_grid(5);
+    let n = mesh.n_vertices();
+    let basis = pointwise_basis(n);
+    let on_mesh = crate::OrientationOperators::new(&mesh, &basis, n).unwrap();
+    let x: Array1<f64> = mesh.vertices().iter().map(|p| p.x).collect();
+    let y: Array1<f64> = mesh.vertices().iter().map(|p| p.y).collect();
+    assert!(on_mesh
+        .operator(x.view())
+        .unwrap()
+        .dot(&y)
+        .iter()
+        .all(|v| (v - 1.0).abs() < 1e-12));
+    assert!(on_mesh
+        .operator(y.view())
+        .unwrap()
+        .dot(&x)
+        .iter()
+        .all(|v| (v + 1.0).abs() < 1e-12));
+    assert!(on_mesh.operator(y.slice(ndarray::s![..3])).is_err());
+    let mut bad = x.clone();
+    bad[2] = f64::NAN;
+    assert!(on_mesh.operator(bad.view()).is_err());
+    assert!(crate::OrientationOperators::new(&mesh, &basis, n + 1).is_err());
+}
+
+#[test]
 fn orientation_operator_of_a_function_constant_on_part_of_the_mesh() {
     // An indicator of the x ≥ 3 columns, as a region indicator is: constant (0 or 1) on most
     // faces. The operator still has a row for every vertex, zero where f is constant.

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use bfm_descriptors::ConstraintSet;
 use bfm_fmap::{
-    multiplication_operator, orientation_operator, DescriptorPreservation, EigenvalueScaling,
-    Energy, FmapProblem, LaplacianCommutativity, OperatorCommutativity,
+    multiplication_operator, DescriptorPreservation, EigenvalueScaling, Energy, FmapProblem,
+    LaplacianCommutativity, OperatorCommutativity, OrientationOperators,
 };
 use bfm_mesh::TriMesh;
 use bfm_spectral::Basis;
@@ -140,7 +140,15 @@ pub fn fmap_energy(
         )?;
     }
     // The operators of each constraint column, built in parallel and added in order.
-    let meshes = meshes.filter(|_| w.orientation > 0.0);
+    let orientation = meshes
+        .filter(|_| w.orientation > 0.0)
+        .map(|(mesh_a, mesh_b)| {
+            Ok::<_, bfm_fmap::FmapError>((
+                OrientationOperators::new(mesh_a, basis_a, k)?,
+                OrientationOperators::new(mesh_b, basis_b, k)?,
+            ))
+        })
+        .transpose()?;
     let columns: Vec<_> = descr_a
         .axis_iter(Axis(1))
         .zip(descr_b.axis_iter(Axis(1)))
@@ -155,11 +163,10 @@ pub fn fmap_energy(
                     OperatorCommutativity::new(x, y)
                 })
                 .transpose()?;
-            let oriented = meshes
-                .map(|(mesh_a, mesh_b)| {
-                    let x = orientation_operator(mesh_b, basis_b, fb, k)?;
-                    let y = orientation_operator(mesh_a, basis_a, fa, k)?;
-                    OperatorCommutativity::new(x, y)
+            let oriented = orientation
+                .as_ref()
+                .map(|(on_a, on_b)| {
+                    OperatorCommutativity::new(on_b.operator(fb)?, on_a.operator(fa)?)
                 })
                 .transpose()?;
             Ok((commutativity, oriented))
