@@ -1,6 +1,7 @@
 //! Timing of nearest-neighbour search (kd-tree, blocked brute force and ball tree, by
-//! dimension) and of
-//! ZoomOut on a benchmark pair, with the start map fitted to the ground truth.
+//! dimension) and of ZoomOut on a benchmark pair, with the start map fitted to the ground
+//! truth. The kd-tree is timed up to 30 dimensions, and above 20 000 rows only from 20
+//! dimensions (where it is slowest).
 //!
 //! ```text
 //! cargo run --release --example zoomout_bench -- [DATASET_DIR] [A] [B] [K0] [NIT] [ROWS]

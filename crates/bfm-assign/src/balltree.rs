@@ -8,10 +8,13 @@
 //! (farthest-point samples of the node), down to leaves of at most [`LEAF`] points, and every
 //! node keeps its centre `c` and the largest distance `r` of its points from it (a
 //! hierarchical k-centres tree, as in the exact search of Fukunaga & Narendra 1975). A query
-//! `q` takes the nodes in increasing order of `‖q − c‖ − r` and stops when that bound exceeds
+//! `q` takes the nodes in increasing order of a lower bound of their points' distances, the
+//! larger of the ball bound `‖q − c‖ − r` and the distance to the bisector between the
+//! node's centre and the query's nearest sibling centre, and stops when that bound exceeds
 //! the distance of the best point found: exact, since no point of a node is nearer than its
-//! bound. The bound is loosened by a margin far above its rounding error, so rounding never
-//! skips the nearest point.
+//! bound. The centres are read in single precision, each distance widened to an interval
+//! that holds the true one, and the bounds are loosened by a margin far above their
+//! rounding error, so rounding never skips the nearest point.
 //!
 //! The distances compared are `Σ_l (q_l − x_l)²` in column order, the sums of the brute
 //! force ([`crate::brute`]), and ties go to the first index: the result is the brute force's,
@@ -75,7 +78,7 @@ impl BallTree {
             .enumerate()
             .for_each(|(i, row)| row.iter_mut().zip(targets.row(i)).for_each(|(s, v)| *s = v));
         let mut ids: Vec<usize> = (0..n).collect();
-        let mean = mean_of(&rows, d, &ids);
+        let mean = mean_of(&rows, d);
         // The single-precision centres are scaled by a power of two that brings the root's
         // radius to about 1 (no overflow or underflow of their squares).
         let radius = rows
@@ -158,8 +161,8 @@ impl PartialOrd for Pending<'_> {
 
 impl BallTree {
     /// The original index of the target nearest to `q`: the nodes in increasing order of
-    /// their bound `‖q − c‖ − r` (best first), until the next bound exceeds the best
-    /// distance found. `queue` is scratch space.
+    /// their lower bound (best first), until the next bound exceeds the best distance
+    /// found; the query is `scratch.q`.
     fn nearest<'a>(&'a self, scratch: &mut Scratch<'a>) -> usize {
         let Scratch {
             q,
@@ -213,14 +216,13 @@ impl BallTree {
             }
             let b = node.children.len();
             let to_centre = &mut to_centre[..b];
-            let q_norm = to_root;
             for ((t, centre), &c_norm) in to_centre
                 .iter_mut()
                 .zip(node.child_centres.chunks_exact(self.d))
                 .zip(&node.child_norms)
             {
                 let s = f64::from(lane_squared(centre, &q32[..]));
-                let widen = shift * (q_norm + c_norm) * unit + floor;
+                let widen = shift * (to_root + c_norm) * unit + floor;
                 // The true distance lies in `[lower, upper]` (nothing known when the
                 // single-precision square overflows).
                 *t = if s.is_finite() {
@@ -313,15 +315,14 @@ where
     lanes.iter().fold(T::default(), |s, &v| s + v) + tail
 }
 
-/// The mean of the rows `ids` of `rows` (`d` columns).
-fn mean_of(rows: &[f64], d: usize, ids: &[usize]) -> Vec<f64> {
+/// The mean of the rows of `rows` (`d` columns, row-major, at least one row).
+fn mean_of(rows: &[f64], d: usize) -> Vec<f64> {
     let mut mean = vec![0.0; d];
-    for &i in ids {
-        mean.iter_mut()
-            .zip(&rows[i * d..(i + 1) * d])
-            .for_each(|(m, v)| *m += v);
+    for row in rows.chunks_exact(d) {
+        mean.iter_mut().zip(row).for_each(|(m, v)| *m += v);
     }
-    mean.iter_mut().for_each(|m| *m /= ids.len() as f64);
+    let n = (rows.len() / d) as f64;
+    mean.iter_mut().for_each(|m| *m /= n);
     mean
 }
 
@@ -339,11 +340,16 @@ fn build(
     (origin, unit): (&[f64], f64),
 ) -> Node {
     let row = |i: usize| &rows[i * d..(i + 1) * d];
-    let radius = ids
+    // The point farthest from the centre (the first sample) and its distance, the radius.
+    let (mut far, radius) = ids
         .iter()
         .map(|&i| squared(row(i), centre))
-        .fold(0.0, f64::max)
-        .sqrt();
+        .enumerate()
+        .fold(
+            (0, 0.0f64),
+            |(k, r), (j, s)| if s > r { (j, s) } else { (k, r) },
+        );
+    let radius = radius.sqrt();
     let end = start + ids.len();
     let leaf = || Node {
         radius,
@@ -359,11 +365,6 @@ fn build(
     }
     // Farthest-point samples, with every point's nearest sample so far.
     let mut nearest = vec![(f64::INFINITY, 0usize); ids.len()];
-    let mut far = ids
-        .iter()
-        .enumerate()
-        .max_by(|a, b| squared(row(*a.1), centre).total_cmp(&squared(row(*b.1), centre)))
-        .map_or(0, |(k, _)| k);
     let mut samples = Vec::with_capacity(BRANCH);
     while samples.len() < BRANCH {
         let s = ids[far];
